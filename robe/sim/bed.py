@@ -1,0 +1,44 @@
+"""The hospital bed: mattress-top geometry and the action space over it (metres)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Mattress top: x in [-BED_X, BED_X], y in [-BED_Y, BED_Y], at height BED_Z.
+BED_X = 0.44
+BED_Y = 1.05
+BED_Z = 0.58
+#: Mattress thickness below the top surface (its box reaches the floor's height).
+BED_THICKNESS = 0.20
+
+#: The simulation action space A: (grasp x, grasp y, release x, release y) bounds.
+ACTION_LOW = np.array([-BED_X, -BED_Y, -BED_X, -BED_Y])
+ACTION_HIGH = -ACTION_LOW
+
+#: A grasp is valid when a cloth vertex lies within this 2D distance of it (paper: lambda).
+GRASP_RADIUS = 0.028
+
+
+class InvalidActionError(ValueError):
+    """An action that is malformed or outside the bed's action bounds."""
+
+
+def check_action(action) -> np.ndarray:
+    """Return ``action`` as a float array of 4, or raise ``InvalidActionError``."""
+    try:
+        a = np.asarray(action, dtype=float).reshape(-1)
+    except (TypeError, ValueError) as err:
+        raise InvalidActionError(f"action must be 4 numbers, got {action!r}") from err
+    if a.shape != (4,):
+        raise InvalidActionError(
+            f"action must be (grasp x, grasp y, release x, release y), got {a.size} values"
+        )
+    if not np.all(np.isfinite(a)):
+        raise InvalidActionError(f"action has NaN or infinite values: {a.tolist()}")
+    tol = 1e-9
+    if np.any(a < ACTION_LOW - tol) or np.any(a > ACTION_HIGH + tol):
+        raise InvalidActionError(
+            f"action {a.round(4).tolist()} is outside the bed: x must lie in "
+            f"[-{BED_X}, {BED_X}] and y in [-{BED_Y}, {BED_Y}]"
+        )
+    return a

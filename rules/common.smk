@@ -1,0 +1,21 @@
+# Config validation, wildcard constraints and a few named helpers.
+import hashlib
+from pathlib import Path
+
+from snakemake.utils import validate
+
+validate(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
+
+
+def code_hash(*packages):
+    """Content hash of robe/ modules: a params entry, so that changed code reruns its steps
+    (Snakemake itself tracks only the script: file's time)."""
+    digest = hashlib.sha256()
+    root = Path(workflow.basedir) / "robe"
+    for package in packages:
+        base = root / package
+        files = sorted(base.rglob("*.py")) if base.is_dir() else [base.with_suffix(".py")]
+        for path in files:
+            digest.update(str(path.relative_to(root)).encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]

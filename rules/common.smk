@@ -4,7 +4,11 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
-validate(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
+from robe.config import check_config
+
+SCHEMA = os.path.join(workflow.basedir, "config", "schema.yaml")
+check_config(config, SCHEMA)  # short messages for the user ...
+validate(config, SCHEMA)  # ... and the schema's defaults filled in
 
 
 def code_hash(*packages):

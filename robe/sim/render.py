@@ -56,12 +56,9 @@ def draw_rollout(
             ax.scatter(
                 cloth[:, 0],
                 cloth[:, 1],
-                s=2,
-                c=cloth[:, 2],
-                cmap="Blues_r",
-                vmin=0.2,
-                vmax=0.9,
-                alpha=0.7,
+                s=3,
+                color="#1f5fa8",
+                alpha=0.45,
                 zorder=2,
                 lw=0,
             )

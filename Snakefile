@@ -2,6 +2,8 @@
 #
 # Path conventions (all under the working directory; outputs are functions of wildcards):
 #   results/demo/rollout.npz, results/demo/rollout.png    one simulated rollout
+#   results/data/{distribution}/shard-{shard}.npz|.json   collected samples + sidecar
+#   results/data/{distribution}/manifest.json|stats.json  merged dataset, split, statistics
 #   logs/{rule}/{wildcards}.log                           every rule's log
 #   benchmarks/{rule}/{wildcards}.tsv                     heavy rules' benchmarks
 from snakemake.utils import min_version
@@ -14,9 +16,11 @@ configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 include: "rules/common.smk"
 include: "rules/demo.smk"
+include: "rules/collect.smk"
 
 
 rule all:
     input:
         "results/demo/rollout.npz",
         "results/demo/rollout.png",
+        expand("results/data/{distribution}/manifest.json", distribution=collected_distributions()),

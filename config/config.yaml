@@ -12,3 +12,26 @@ demo:
   distribution: training
   seed: 0
   action: [0.0, 0.95, 0.0, 0.05]
+
+# Random-interaction data (SPEC 2-3): per distribution, shards x samples_per_shard samples.
+# Training uses the "training" distribution; the small held-out sets of the others measure
+# how the model generalises.
+data:
+  shards:
+    training: 24
+    body: 1
+    pose: 1
+    blanket: 1
+    combo: 1
+  samples_per_shard: 50
+  actions_per_scene: 1
+  max_retries: 200
+  split:
+    seed: 0
+    val_fraction: 0.1
+    test_fraction: 0.1
+
+# Point cloud -> graph (SPEC 3): voxel size and edge radius, metres.
+graph:
+  voxel: 0.05
+  radius: 0.06

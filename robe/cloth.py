@@ -182,7 +182,7 @@ def process_cloud(
     """Turn raw (N, 3) blanket clouds into corresponding downsampled node positions.
 
     Mode "2d" (the paper's main model): unfold the overhang of both clouds, voxelise the
-    unfolded initial cloud on (x, y), and keep x, y (D = 2). Mode "3d": no unfolding (z keeps
+    unfolded initial cloud in 3D, and keep x, y (D = 2). Mode "3d": no unfolding (z keeps
     the hanging geometry), a 3D voxel grid, and x, y, z kept (D = 3). The voxel choice is made
     on the initial cloud only and read off the final cloud by vertex index, so `final` must
     be the same vertices in the same order.
@@ -195,8 +195,17 @@ def process_cloud(
             f"final must have the same vertices as initial: {fin.shape} vs {init.shape}"
         )
     if mode == "2d":
-        init = unfold_overhang(init)[:, :2]
-        fin = None if fin is None else unfold_overhang(fin)[:, :2]
+        # As the paper (and the reference's 3D voxel filter): voxelise the unfolded cloud in
+        # 3D, then project. Layers of a fold stay separate nodes; a 2D grid would merge them
+        # and lose ~10% of the nodes and a third of the edges.
+        init = unfold_overhang(init)
+        fin = None if fin is None else unfold_overhang(fin)
+        idx = voxel_downsample(init, voxel, dims=3)
+        return ProcessedCloud(
+            indices=idx,
+            initial=init[idx, :2],
+            final=None if fin is None else fin[idx, :2],
+        )
     idx = voxel_downsample(init, voxel)
     return ProcessedCloud(indices=idx, initial=init[idx], final=None if fin is None else fin[idx])
 

@@ -23,3 +23,27 @@ def code_hash(*packages):
             digest.update(str(path.relative_to(root)).encode())
             digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
+
+
+DISTRIBUTIONS = ["training", "body", "pose", "blanket", "combo"]
+
+
+wildcard_constraints:
+    distribution="|".join(DISTRIBUTIONS),
+    shard=r"\d+",
+
+
+def collected_distributions():
+    """Distributions with at least one shard configured."""
+    return [d for d in DISTRIBUTIONS if config["data"]["shards"].get(d, 0) > 0]
+
+
+def shard_files(distribution, ext):
+    """An input function: the shard files of one distribution."""
+
+    def files(wildcards):
+        dist = distribution.format(**wildcards)
+        n = config["data"]["shards"][dist]
+        return [f"results/data/{dist}/shard-{k}.{ext}" for k in range(n)]
+
+    return files

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import re
 import subprocess
 import sys
@@ -45,6 +46,8 @@ def test_dry_run_lists_expected_jobs(tmp_path):
     proc = snakemake(tmp_path, "-n")
     counts = job_counts(proc.stdout + proc.stderr)
     assert counts["demo_rollout"] == 1
+    assert counts["collect_shard"] == 6
+    assert counts["merge_data"] == 5
     assert counts["all"] == 1
 
 
@@ -72,5 +75,7 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
     assert (tmp_path / "results/demo/rollout.npz").stat().st_size > 0
     assert (tmp_path / "results/demo/rollout.png").stat().st_size > 0
     assert (tmp_path / "logs/demo_rollout/demo.log").exists()
+    manifest = json.loads((tmp_path / "results/data/training/manifest.json").read_text())
+    assert manifest["samples"] == 6
     again = snakemake(tmp_path, "-n")
     assert "Nothing to be done" in again.stdout + again.stderr

@@ -1,0 +1,39 @@
+# Random-interaction data: one job per shard, then one merge per distribution.
+
+
+rule collect_shard:
+    output:
+        npz="results/data/{distribution}/shard-{shard}.npz",
+        meta="results/data/{distribution}/shard-{shard}.json",
+    log:
+        "logs/collect_shard/{distribution}-{shard}.log",
+    benchmark:
+        "benchmarks/collect_shard/{distribution}-{shard}.tsv"
+    params:
+        samples=config["data"]["samples_per_shard"],
+        actions_per_scene=config["data"]["actions_per_scene"],
+        max_retries=config["data"]["max_retries"],
+        seed=config["seed"],
+        sim=config["sim"],
+        code=code_hash("sim", "collect"),
+    threads: 1
+    script:
+        "scripts/collect_shard.py"
+
+
+rule merge_data:
+    input:
+        npz=shard_files("{distribution}", "npz"),
+        meta=shard_files("{distribution}", "json"),
+    output:
+        manifest="results/data/{distribution}/manifest.json",
+        stats="results/data/{distribution}/stats.json",
+    log:
+        "logs/merge_data/{distribution}.log",
+    params:
+        split=config["data"]["split"],
+        graph=config["graph"],
+        code=code_hash("dataset", "graph", "cloth"),
+    threads: 1
+    script:
+        "scripts/merge_data.py"

@@ -1,0 +1,109 @@
+"""Data collection, shards, the merge step and the graph dataset."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from robe.collect import CollectParams, ShardError, collect_shard, load_shard, shard_seed
+from robe.dataset import ClothGraphDataset, GraphSettings, SplitSettings, merge, split_indices
+
+
+def test_shard_seeds_depend_on_base_distribution_and_shard_only():
+    a = shard_seed(0, "training", 3).generate_state(4)
+    np.testing.assert_array_equal(a, shard_seed(0, "training", 3).generate_state(4))
+    for other in (
+        shard_seed(1, "training", 3),
+        shard_seed(0, "combo", 3),
+        shard_seed(0, "training", 4),
+    ):
+        assert not np.array_equal(a, other.generate_state(4))
+
+
+def test_split_is_deterministic_disjoint_and_complete():
+    parts = split_indices(103, SplitSettings(seed=5, val_fraction=0.1, test_fraction=0.2))
+    again = split_indices(103, SplitSettings(seed=5, val_fraction=0.1, test_fraction=0.2))
+    for k in parts:
+        np.testing.assert_array_equal(parts[k], again[k])
+    joined = np.concatenate(list(parts.values()))
+    assert sorted(joined.tolist()) == list(range(103))
+    assert (len(parts["val"]), len(parts["test"])) == (10, 21)
+    with pytest.raises(ValueError, match="nothing to train"):
+        split_indices(2, SplitSettings(val_fraction=0.5, test_fraction=0.5))
+
+
+def test_corrupted_shard_is_reported_by_name(tmp_path):
+    bad = tmp_path / "shard-7.npz"
+    bad.write_bytes(b"PK\x03\x04 not really a zip file")
+    with pytest.raises(ShardError, match=r"shard-7\.npz"):
+        load_shard(bad)
+
+
+@pytest.fixture(scope="module")
+def collected(tmp_path_factory):
+    root = tmp_path_factory.mktemp("data")
+    params = CollectParams("training", shard=0, samples=3, base_seed=11, actions_per_scene=2)
+    meta = collect_shard(params, root / "shard-0.npz", root / "shard-0.json")
+    return root, params, meta
+
+
+@pytest.mark.slow
+def test_collection_is_reproducible_and_complete(collected, tmp_path):
+    root, params, meta = collected
+    first = load_shard(root / "shard-0.npz")
+    assert meta["samples"] == 3
+    assert first["cloth_initial"].dtype == np.float32
+    assert first["cloth_initial"].shape == first["cloth_final"].shape
+    # Two actions share the first settled scene (exact re-use), the third gets a new one.
+    np.testing.assert_array_equal(first["cloth_initial"][0], first["cloth_initial"][1])
+    assert first["scene_seed"][0] == first["scene_seed"][1] != first["scene_seed"][2]
+    assert not np.array_equal(first["cloth_final"][0], first["cloth_final"][1])
+    collect_shard(params, tmp_path / "again.npz", tmp_path / "again.json")
+    again = load_shard(tmp_path / "again.npz")
+    for key in first:
+        np.testing.assert_array_equal(first[key], again[key])
+    assert not list(root.glob(".*tmp"))  # nothing half-written left behind
+
+
+@pytest.mark.slow
+def test_merge_and_dataset_give_pyg_graphs(collected):
+    root, _, _ = collected
+    manifest = merge(
+        [root / "shard-0.npz"],
+        [root / "shard-0.json"],
+        root / "manifest.json",
+        root / "stats.json",
+        split=SplitSettings(val_fraction=0.34),
+        graph=GraphSettings(),
+    )
+    assert manifest["samples"] == 3
+    stats = json.loads((root / "stats.json").read_text())
+    assert len(stats["2d"]["x"]["mean"]) == 6
+    assert len(stats["3d"]["y"]["std"]) == 3
+    train = ClothGraphDataset(root / "manifest.json", "train")
+    val = ClothGraphDataset(root / "manifest.json", "val", GraphSettings(mode="3d"))
+    assert (len(train), len(val)) == (2, 1)
+    g = train[0]
+    assert g.x.shape[1] == 6
+    assert g.pos.shape == g.y.shape
+    assert g.edge_attr.shape == (g.num_edges, 3)
+    assert 500 < g.num_nodes < 1500
+    assert val[0].x.shape[1] == 7
+
+
+@pytest.mark.slow
+def test_tampered_shard_fails_merge_by_name(collected, tmp_path):
+    root, _, _ = collected
+    tampered = tmp_path / "shard-0.npz"
+    tampered.write_bytes((root / "shard-0.npz").read_bytes()[:-10])
+    with pytest.raises(ShardError, match=r"shard-0\.npz"):
+        merge(
+            [tampered],
+            [root / "shard-0.json"],
+            tmp_path / "m.json",
+            tmp_path / "s.json",
+            split=SplitSettings(),
+            graph=GraphSettings(),
+        )

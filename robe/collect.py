@@ -74,7 +74,7 @@ def collect_shard(params: CollectParams, out: str | Path, sidecar: str | Path) -
     scene_seeds = iter(np.random.default_rng(scene_ss).integers(0, 2**31 - 1, size=10**6))
 
     rows: dict[str, list] = {k: [] for k in SHARD_KEYS}
-    exploded, skipped_scenes, total_retries = 0, 0, 0
+    exploded, skipped_scenes, total_retries, below = 0, 0, 0, 0
     t0 = time.perf_counter()
     while len(rows["action"]) < params.samples:
         seed = int(next(scene_seeds))
@@ -99,6 +99,7 @@ def collect_shard(params: CollectParams, out: str | Path, sidecar: str | Path) -
                     exploded += 1
                     log.warning("scene %d exploded during the action, skipped: %s", seed, err)
                     break
+                below += outcome.info.get("below_mattress", 0)
                 for key, value in (
                     ("cloth_initial", initial),
                     ("cloth_final", outcome.cloth.astype(np.float32)),
@@ -141,6 +142,7 @@ def collect_shard(params: CollectParams, out: str | Path, sidecar: str | Path) -
         "grasp_retries": total_retries,
         "exploded": exploded,
         "skipped_scenes": skipped_scenes,
+        "vertices_below_mattress": below,  # diagnostic, summed over samples
         "seconds": round(time.perf_counter() - t0, 2),
         "sha256": file_sha256(out),
         "robe_version": __version__,

@@ -175,7 +175,13 @@ class Scene:
             buf = io.BytesIO()
             try:
                 out = self._execute(a, vertex)
-                np.savez(buf, cloth=out.cloth, steps=out.steps, settled=out.settled)
+                np.savez(
+                    buf,
+                    cloth=out.cloth,
+                    steps=out.steps,
+                    settled=out.settled,
+                    below=out.info["below_mattress"],
+                )
             except ClothExplodedError as err:
                 np.savez(buf, error=np.array(str(err)))
             except BaseException as err:
@@ -195,7 +201,13 @@ class Scene:
             if "fatal" in data:
                 raise SimulationError(str(data["fatal"]))
             return Outcome(
-                data["cloth"], True, a, vertex, int(data["steps"]), bool(data["settled"])
+                data["cloth"],
+                True,
+                a,
+                vertex,
+                int(data["steps"]),
+                bool(data["settled"]),
+                {"below_mattress": int(data["below"])},
             )
 
     def _execute(self, a: np.ndarray, vertex: int) -> Outcome:
@@ -228,7 +240,16 @@ class Scene:
         for anchor in anchors:
             c.removeConstraint(anchor)
         settle_steps, settled = self._settle(s.release_settle_min_s, s.release_settle_max_s)
-        return Outcome(self._read_cloth(), True, a, vertex, steps + settle_steps, settled)
+        final = self._read_cloth()
+        return Outcome(
+            final,
+            True,
+            a,
+            vertex,
+            steps + settle_steps,
+            settled,
+            {"below_mattress": below_mattress(final)},
+        )
 
     # -- building and settling -----------------------------------------------------------
     def _build(self) -> None:
@@ -314,6 +335,16 @@ class Scene:
                 f"{np.abs(now).max():.2f} m from the bed centre"
             )
         return speed
+
+
+def below_mattress(cloth: np.ndarray, tol: float = 0.005) -> int:
+    """Vertices inside the mattress: within its footprint, more than ``tol`` below its top.
+
+    A diagnostic: a long drag dropped from 0.40 m can push a few vertices a few cm into the
+    mattress (soft bodies have no continuous collision detection in pybullet).
+    """
+    inside = (np.abs(cloth[:, 0]) < BED_X) & (np.abs(cloth[:, 1]) < BED_Y)
+    return int(np.count_nonzero(inside & (cloth[:, 2] < BED_Z - tol)))
 
 
 def _segment(a: np.ndarray, b: np.ndarray, step: float) -> list[np.ndarray]:

@@ -1,0 +1,1 @@
+"""Baseline policies that RoBE is compared against (paper Sec. IV-B)."""

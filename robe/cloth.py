@@ -17,9 +17,7 @@ from typing import Literal
 
 import numpy as np
 
-BED_X = 0.44
-BED_Y = 1.05
-BED_Z = 0.58
+from robe.bed import BED_X, BED_Y, BED_Z
 
 Mode = Literal["2d", "3d"]
 MODES: tuple[str, ...] = ("2d", "3d")

@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from robe import __version__
+from robe.bed import ACTION_HIGH, ACTION_LOW
 from robe.sim import DISTRIBUTIONS, ClothExplodedError, make_scene
-from robe.sim.bed import ACTION_HIGH, ACTION_LOW
 from robe.sim.io import write_npz_atomic
 from robe.sim.settings import DEFAULT
 

@@ -4,8 +4,8 @@ Covered: a body point is covered when some cloth point lies strictly within ``ra
 in 2D (paper: C(x, V) = 0). The paper's lambda = 2.8 cm was tuned for the full-resolution mesh
 (~2.7 cm vertex spacing); on the 5 cm-voxelised cloud that the model predicts, 2.8 cm leaves
 holes between neighbouring voxel points under a flat blanket, so ``COVER_RADIUS`` = 5 cm, the
-radius the reference code applies to that cloud. ``GRASP_RADIUS`` (the paper's lambda) is for
-grasp validity on the full mesh.
+radius the reference code applies to that cloud. ``robe.bed.GRASP_RADIUS`` (the paper's
+lambda) is for grasp validity on the full mesh.
 
 Objective O = O_t + O_n + O_h + O_d (maximised; best value 100). Two readings:
 
@@ -49,7 +49,6 @@ from robe.body import target_mask as _target_mask
 #: Cover radius (m) for the 5 cm-voxelised cloud; see the module docstring.
 COVER_RADIUS = 0.05
 #: The paper's lambda (m): a grasp is valid when a full-mesh cloth point lies this close.
-GRASP_RADIUS = 0.028
 
 READINGS = ("paper", "reference")
 #: SPEC section 5: follow the paper.

@@ -78,22 +78,10 @@ from typing import Literal
 
 import numpy as np
 
+from robe.bed import ACTION_SPACES, BED_X, BED_Y
 from robe.body import JOINTS, TARGETS
-from robe.cloth import BED_X, BED_Y
 
 Strategy = Literal["arm", "lower_body", "upper_body"]
-
-#: Action spaces as (low, high) 4-vectors over (grasp x, grasp y, release x, release y), open
-#: bounds. "sim" is the paper's A (the whole mattress top, as ``robe.sim.bed``); "robot" is
-#: A_RW, the real robot's reach from the person's right side. Defined here rather than
-#: imported from ``robe.sim.bed`` so the baseline does not load the simulator.
-ACTION_SPACES: dict[str, tuple[np.ndarray, np.ndarray]] = {
-    "sim": (np.array([-BED_X, -BED_Y, -BED_X, -BED_Y]), np.array([BED_X, BED_Y, BED_X, BED_Y])),
-    "robot": (np.array([0.0, -BED_Y / 2, 0.0, -BED_Y]), np.array([BED_X, BED_Y, BED_X, BED_Y])),
-}
-for _low, _high in ACTION_SPACES.values():
-    _low.setflags(write=False)
-    _high.setflags(write=False)
 
 #: Distance (m) inside the open action-space bounds that clipped points are put at.
 ACTION_INSET = 1e-3

@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from robe.sim.bed import BED_Z
+from robe.bed import BED_Z
 
 #: Order of the 9 body measurements (radii, metres) in ``Scene.body``.
 MEASUREMENTS = (

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robe.sim.bed import check_action
+from robe.bed import check_action
 from robe.sim.distributions import make_scene, variation
 
 log = logging.getLogger(__name__)

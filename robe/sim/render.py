@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robe.sim.bed import BED_X, BED_Y
+from robe.bed import BED_X, BED_Y
 from robe.sim.human import Capsule
 
 

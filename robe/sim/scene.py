@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
+from robe.bed import BED_THICKNESS, BED_X, BED_Y, BED_Z, GRASP_RADIUS, check_action
 from robe.sim._pybullet import BulletClient, pb, quiet_stdout
-from robe.sim.bed import BED_THICKNESS, BED_X, BED_Y, BED_Z, GRASP_RADIUS, check_action
 from robe.sim.human import Capsule, Person
 from robe.sim.settings import SimSettings
 

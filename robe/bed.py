@@ -1,4 +1,8 @@
-"""The hospital bed: mattress-top geometry and the action space over it (metres)."""
+"""The hospital bed: mattress-top geometry and the action spaces over it (metres).
+
+Numpy only, so the planner, baselines and cloud processing can use it without loading the
+simulator.
+"""
 
 from __future__ import annotations
 
@@ -14,6 +18,17 @@ BED_THICKNESS = 0.20
 #: The simulation action space A: (grasp x, grasp y, release x, release y) bounds.
 ACTION_LOW = np.array([-BED_X, -BED_Y, -BED_X, -BED_Y])
 ACTION_HIGH = -ACTION_LOW
+
+#: Named action spaces as (low, high) 4-vectors, open bounds: "sim" is the paper's A (the
+#: whole mattress top); "robot" is A_RW, the real robot's reach from the person's right side
+#: (grasps away from the head and neck).
+ACTION_SPACES: dict[str, tuple[np.ndarray, np.ndarray]] = {
+    "sim": (ACTION_LOW.copy(), ACTION_HIGH.copy()),
+    "robot": (np.array([0.0, -BED_Y / 2, 0.0, -BED_Y]), np.array([BED_X, BED_Y, BED_X, BED_Y])),
+}
+for _low, _high in ACTION_SPACES.values():
+    _low.setflags(write=False)
+    _high.setflags(write=False)
 
 #: A grasp is valid when a cloth vertex lies within this 2D distance of it (paper: lambda).
 GRASP_RADIUS = 0.028

@@ -1,0 +1,304 @@
+"""The PPO baseline: the one-step bedding env, training, saving and acting."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+import torch
+from gymnasium.utils.env_checker import check_env
+
+from robe.baselines.ppo import (
+    POLICY_FORMAT,
+    BeddingEnv,
+    PaperFoldScene,
+    PolicyActor,
+    PPOConfig,
+    load_policy,
+    pose_observation,
+    ppo_action,
+    scale_action,
+    train_policy,
+    unscale_action,
+)
+from robe.bed import ACTION_SPACES
+from robe.body import body_points, head_mask, target_mask
+from robe.cloth import process_cloud
+from robe.objective import covered, f_score, objective
+from robe.sim.scene import Outcome
+
+TINY = PPOConfig(timesteps=64, n_steps=32, batch_size=16, n_epochs=2, pool_size=2, seed=3)
+
+
+class RecordingScene(PaperFoldScene):
+    """A paper-fold scene that remembers the metric actions it was asked."""
+
+    def __init__(self, seed: int = 0) -> None:
+        super().__init__(seed)
+        self.actions: list[np.ndarray] = []
+
+    def apply(self, action):
+        self.actions.append(np.asarray(action, dtype=float).copy())
+        return super().apply(action)
+
+
+class LyingScene(PaperFoldScene):
+    """Reports every grasp as invalid yet returns a moved cloth: the env must not use it."""
+
+    def apply(self, action):
+        moved = self.cloth
+        moved[:, 0] += 5.0
+        return Outcome(moved, False, np.asarray(action, dtype=float))
+
+
+def _expected(scene: PaperFoldScene, target: str, metric: np.ndarray, final: np.ndarray):
+    """O and F1 computed directly, as the planner scores an outcome."""
+    bp = body_points(scene.pose, scene.body)
+    pc = process_cloud(scene.cloth, final)
+    before = covered(bp.points, pc.initial)
+    after = covered(bp.points, pc.final)
+    terms = objective(bp.points, bp.segments, target, before, after, metric)
+    fs = f_score(target_mask(target, bp.segments), before, after, head_mask(bp.segments))
+    return terms.total, fs.f1
+
+
+def _env(target: str = "right_arm", **kwargs) -> BeddingEnv:
+    kwargs.setdefault("scene_factory", PaperFoldScene)
+    kwargs.setdefault("pool_size", 3)
+    return BeddingEnv(target, **kwargs)
+
+
+# --- the environment ----------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("space", ["sim", "robot"])
+def test_check_env_passes_with_fake_scenes(space: str) -> None:
+    env = _env(action_space_name=space)
+    try:
+        check_env(env, skip_render_check=True)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("space", ["sim", "robot"])
+def test_action_scaling_maps_corners_to_the_bounds(space: str) -> None:
+    low, high = ACTION_SPACES[space]
+    for corner in itertools.product((-1.0, 1.0), repeat=4):
+        u = np.array(corner)
+        np.testing.assert_allclose(scale_action(u, space), np.where(u > 0, high, low), atol=1e-12)
+        np.testing.assert_allclose(unscale_action(scale_action(u, space), space), u, atol=1e-12)
+    np.testing.assert_allclose(scale_action(np.zeros(4), space), (low + high) / 2)
+    # Beyond [-1, 1] clips to the bounds (SB3 clips its Gaussian samples the same way).
+    np.testing.assert_allclose(scale_action(np.full(4, 7.0), space), high)
+
+    # The env hands the scene the scaled action and reports it.
+    env = _env(action_space_name=space, scene_factory=RecordingScene, pool_size=1)
+    env.reset(seed=0)
+    *_, info = env.step(np.array([1, -1, -1, 1], dtype=np.float32))
+    want = np.array([high[0], low[1], low[2], high[3]])
+    np.testing.assert_allclose(info["action"], want)
+    np.testing.assert_allclose(env._pool[0].scene.actions[-1], want)
+    env.close()
+
+
+def test_reward_is_the_objective_of_the_outcome() -> None:
+    env = _env("right_arm")
+    obs, info = env.reset(seed=1, options={"scene": 1})
+    scene = PaperFoldScene(info["scene_seed"])
+    np.testing.assert_array_equal(obs, pose_observation(scene.pose))
+    # Fold the sheet's right side over the body: a real, partly uncovering outcome.
+    grasp = scene.cloth[scene.grasp_vertex([0.42, -0.20]), :2]
+    metric = np.array([*grasp, -0.05, -0.20])
+    _, reward, terminated, truncated, info = env.step(unscale_action(metric))
+    assert terminated
+    assert not truncated
+    assert info["grasp_valid"]
+    np.testing.assert_allclose(info["action"], metric, atol=1e-12)
+    want, want_f1 = _expected(scene, "right_arm", info["action"], scene.apply(info["action"]).cloth)
+    assert reward == pytest.approx(want, abs=1e-9)
+    assert info["f1"] == pytest.approx(want_f1, abs=1e-12)
+    assert info["tp"] > 0  # the fold uncovered some of the arm
+    assert reward > 0
+    assert reward == pytest.approx(
+        info["o_target"] + info["o_nontarget"] + info["o_head"] + info["o_distance"]
+    )
+    env.close()
+
+
+@pytest.mark.parametrize("factory", [PaperFoldScene, LyingScene])
+def test_an_invalid_grasp_scores_the_unchanged_cloth(factory) -> None:
+    env = _env("left_leg", scene_factory=factory, pool_size=1)
+    _, info = env.reset(seed=0)
+    scene = factory(info["scene_seed"])
+    metric = np.array([0.0, -1.0, 0.3, 0.8])  # the sheet starts at y = -0.65: no cloth here
+    assert scene.grasp_vertex(metric[:2]) == -1
+    _, reward, *_, info = env.step(unscale_action(metric))
+    assert not info["grasp_valid"]
+    want, want_f1 = _expected(scene, "left_leg", info["action"], scene.cloth)
+    assert reward == pytest.approx(want, abs=1e-9)
+    assert info["f1"] == pytest.approx(want_f1)
+    assert info["tp"] == 0  # nothing moved, so no covered target point came bare
+    env.close()
+
+
+def test_pool_is_seeded_lazy_and_reset_picks_reproducibly() -> None:
+    built: list[int] = []
+
+    def factory(seed: int) -> PaperFoldScene:
+        built.append(seed)
+        return PaperFoldScene(seed)
+
+    env = _env(scene_factory=factory, pool_size=4, seed=7)
+    assert env.scene_seeds == [None] * 4
+    assert not built
+    picks = [env.reset(seed=11)[1]["scene"]] + [env.reset()[1]["scene"] for _ in range(20)]
+    again = [env.reset(seed=11)[1]["scene"]] + [env.reset()[1]["scene"] for _ in range(20)]
+    assert picks == again
+    assert set(picks) == {0, 1, 2, 3}
+    assert len(built) == 4  # each slot settled once, however often it is picked
+    seeds = env.scene_seeds
+    env.reset(seed=0)
+    env.step(np.zeros(4, dtype=np.float32))
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(np.zeros(4, dtype=np.float32))
+    scenes = [p.scene for p in env._pool]
+    env.close()
+    assert all(s.closed for s in scenes)
+
+    same = _env(pool_size=4, seed=7, build=True)
+    other_target = _env("left_arm", pool_size=4, seed=7, build=True)
+    other_seed = _env(pool_size=4, seed=8, build=True)
+    assert same.scene_seeds == seeds
+    assert other_target.scene_seeds != seeds
+    assert other_seed.scene_seeds != seeds
+    for e in (same, other_target, other_seed):
+        e.close()
+
+
+def test_same_action_on_the_same_scene_gives_the_same_outcome() -> None:
+    env = _env(pool_size=2)
+    u = np.array([0.9, 0.1, -0.2, 0.1], dtype=np.float32)
+    results = []
+    for _ in range(2):
+        env.reset(options={"scene": 0})
+        results.append(env.step(u)[1:])
+    assert results[0][0] == results[1][0]
+    np.testing.assert_array_equal(results[0][3]["action"], results[1][3]["action"])
+    env.close()
+
+
+def test_bad_arguments_are_rejected() -> None:
+    with pytest.raises(ValueError, match="target"):
+        _env("tail")
+    with pytest.raises(ValueError, match="action space"):
+        _env(action_space_name="moon")
+    with pytest.raises(ValueError, match="pool_size"):
+        _env(pool_size=0)
+    with pytest.raises(ValueError, match="distribution"):
+        BeddingEnv("right_arm", distribution="zero-g")
+    with pytest.raises(ValueError, match="multiple of batch_size"):
+        PPOConfig(n_steps=100, batch_size=64)
+    with pytest.raises(ValueError, match="unknown PPO settings: gamma"):
+        PPOConfig.from_mapping({"gamma": 0.9})
+    assert PPOConfig.from_mapping({"net_arch": [64, 64]}).net_arch == (64, 64)
+
+
+# --- training and acting ----------------------------------------------------------------------
+
+
+def _mlp_mean(state: dict[str, torch.Tensor], obs: np.ndarray) -> np.ndarray:
+    """The policy mean of an SB3 MlpPolicy [h, h] tanh network, by hand."""
+    x = torch.as_tensor(obs, dtype=torch.float32)
+    for k in (0, 2):
+        w, b = (
+            state[f"mlp_extractor.policy_net.{k}.weight"],
+            state[f"mlp_extractor.policy_net.{k}.bias"],
+        )
+        x = torch.tanh(x @ w.T + b)
+    return (x @ state["action_net.weight"].T + state["action_net.bias"]).numpy()
+
+
+def test_train_save_load_act(tmp_path) -> None:
+    updates: list[dict] = []
+    out = tmp_path / "policies" / "right_arm.pt"
+    summary = train_policy("right_arm", TINY, out, updates.append, scene_factory=PaperFoldScene)
+    assert out.exists()
+    assert not list(out.parent.glob(".*tmp*"))
+    assert summary["timesteps"] == 64
+    assert len(updates) == 2
+    assert [u["timesteps"] for u in updates] == [32, 64]
+    for u in updates:
+        assert np.isfinite(u["mean_reward"])
+        assert 0.0 <= u["mean_f1"] <= 1.0
+        assert u["episodes"] == 32
+        assert "value_loss" in u
+    assert summary["history"] == updates
+
+    blob = torch.load(out, weights_only=True)  # plain containers only: no pickle needed
+    assert blob["format"] == POLICY_FORMAT
+    actor = load_policy(out)
+    assert isinstance(actor, PolicyActor)
+    assert (actor.target, actor.action_space, actor.config) == ("right_arm", "sim", TINY)
+
+    pose = PaperFoldScene(5).pose
+    u = actor.normalized_action(pose)
+    np.testing.assert_array_equal(u, actor.normalized_action(pose))
+    mean = _mlp_mean(blob["state_dict"], pose_observation(pose)[None])[0]
+    np.testing.assert_allclose(u, np.clip(mean, -1, 1), atol=1e-6)
+    a = ppo_action(actor, pose)
+    np.testing.assert_allclose(a, scale_action(u, "sim"))
+    np.testing.assert_array_equal(a, ppo_action(out, pose))
+    low, high = ACTION_SPACES["sim"]
+    assert np.all(a >= low)
+    assert np.all(a <= high)
+    with pytest.raises(ValueError, match="trained in action space 'sim'"):
+        ppo_action(actor, pose, "robot")
+
+    # Seeded: the same config trains the same network.
+    again = tmp_path / "again.pt"
+    train_policy("right_arm", TINY, again, scene_factory=PaperFoldScene)
+    for k, v in torch.load(again, weights_only=True)["state_dict"].items():
+        torch.testing.assert_close(v, blob["state_dict"][k], rtol=0, atol=0)
+
+
+def test_load_policy_rejects_other_files(tmp_path) -> None:
+    bad = tmp_path / "bad.pt"
+    torch.save({"format": "something else"}, bad)
+    with pytest.raises(ValueError, match="not a robe-ppo-policy"):
+        load_policy(bad)
+    junk = tmp_path / "junk.pt"
+    junk.write_bytes(b"not a torch file")
+    with pytest.raises(ValueError, match="not a readable PPO policy"):
+        load_policy(junk)
+
+
+def test_two_envs_in_subprocesses_train(tmp_path) -> None:
+    cfg = PPOConfig(timesteps=32, n_steps=16, batch_size=16, n_epochs=1, pool_size=1, n_envs=2)
+    updates: list[dict] = []
+    summary = train_policy(
+        "left_arm", cfg, tmp_path / "p.pt", updates.append, scene_factory=PaperFoldScene
+    )
+    assert summary["timesteps"] == 32
+    assert updates[-1]["episodes"] == 32
+
+
+# --- the simulator -----------------------------------------------------------------------------
+
+
+@pytest.mark.slow
+def test_real_simulator_env() -> None:
+    env = BeddingEnv("right_lower_leg", pool_size=1, seed=0)
+    try:
+        check_env(env, skip_render_check=True)
+        env.reset(seed=0)
+        # Grasp the blanket over the right shin, pull it toward the head.
+        metric = np.array([0.12, 0.5, 0.12, -0.3])
+        _, reward, terminated, _, info = env.step(unscale_action(metric))
+        assert terminated
+        assert np.isfinite(reward)
+        assert 0.0 <= info["f1"] <= 1.0
+        assert info["grasp_valid"]
+        assert not info["exploded"]
+    finally:
+        env.close()

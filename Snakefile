@@ -4,6 +4,8 @@
 #   results/demo/rollout.npz, results/demo/rollout.png    one simulated rollout
 #   results/data/{distribution}/shard-{shard}.npz|.json   collected samples + sidecar
 #   results/data/{distribution}/manifest.json|stats.json  merged dataset, split, statistics
+#   results/mlflow/mlflow.db, results/mlflow/experiment.json  the tracking store
+#   results/models/{variant}/model.pt|run.json|metrics.json   trained dynamics models
 #   logs/{rule}/{wildcards}.log                           every rule's log
 #   benchmarks/{rule}/{wildcards}.tsv                     heavy rules' benchmarks
 from snakemake.utils import min_version
@@ -17,6 +19,7 @@ configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 include: "rules/common.smk"
 include: "rules/demo.smk"
 include: "rules/collect.smk"
+include: "rules/train.smk"
 
 
 rule all:
@@ -24,3 +27,4 @@ rule all:
         "results/demo/rollout.npz",
         "results/demo/rollout.png",
         expand("results/data/{distribution}/manifest.json", distribution=collected_distributions()),
+        expand("results/models/{variant}/model.pt", variant=VARIANTS),

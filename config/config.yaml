@@ -35,3 +35,26 @@ data:
 graph:
   voxel: 0.05
   radius: 0.06
+
+# Experiment tracking: an explicit store (never MLflow's CWD-dependent default).
+mlflow:
+  uri: sqlite:///results/mlflow/mlflow.db
+  artifact_root: results/mlflow/artifacts
+  experiment: robe
+
+# Dynamics-model training, shared by every variant (a variant may override any key).
+train:
+  epochs: 60
+  batch_size: 16
+  lr: 0.001
+  seed: 0
+  device: auto
+  threads: 2
+
+# Model variants trained side by side (results/models/{variant}/). Keys per variant:
+# mode (2d/3d), train_samples (null = all), hidden, steps (message passing), and any key of
+# `train` to override it.
+models:
+  gnn2d: {mode: 2d}
+  gnn3d: {mode: 3d}
+  gnn2d_n100: {mode: 2d, train_samples: 100}

@@ -90,3 +90,42 @@ properties:
     properties:
       voxel: {type: number, exclusiveMinimum: 0, default: 0.05, description: Voxel grid size in metres.}
       radius: {type: number, exclusiveMinimum: 0, default: 0.06, description: Edge radius d in metres.}
+  mlflow:
+    description: MLflow store of the workflow's runs (relative paths are relative to the workdir).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      uri: {type: string, default: "sqlite:///results/mlflow/mlflow.db", description: "Tracking URI: a SQLite file (sqlite:///relative or sqlite:////absolute) or an http(s) tracking server."}
+      artifact_root: {type: string, default: results/mlflow/artifacts, description: Artifact root of the experiment (a path or a URI).}
+      experiment: {type: string, default: robe, description: Experiment name.}
+  train:
+    description: Training settings shared by every model variant.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      epochs: {type: integer, minimum: 1, default: 60, description: Training epochs (paper 250).}
+      batch_size: {type: integer, minimum: 1, default: 16, description: Graphs per batch (paper 100).}
+      lr: {type: number, exclusiveMinimum: 0, default: 0.001, description: Adam learning rate (paper 1e-4).}
+      seed: {type: integer, minimum: 0, default: 0, description: Seed of initialisation and batch order.}
+      device: {type: string, enum: [cpu, cuda, auto], default: auto, description: "Where to train; auto = cuda if available."}
+      threads: {type: integer, minimum: 1, default: 2, description: CPU threads (and Snakemake threads) of a training job.}
+  models:
+    description: Model variants, by name (the name becomes a wildcard and a run name).
+    type: object
+    default: {gnn2d: {mode: 2d}}
+    minProperties: 1
+    propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      properties:
+        mode: {type: string, enum: [2d, 3d], default: 2d, description: 2D graphs (the paper's main model) or 3D.}
+        train_samples: {type: [integer, "null"], minimum: 1, default: null, description: Training graphs used (a prefix of the training split; null = all).}
+        hidden: {type: integer, minimum: 4, description: Latent width (default the model's).}
+        steps: {type: integer, minimum: 1, description: Message-passing steps (default 4).}
+        epochs: {type: integer, minimum: 1, description: Overrides train.epochs.}
+        batch_size: {type: integer, minimum: 1, description: Overrides train.batch_size.}
+        lr: {type: number, exclusiveMinimum: 0, description: Overrides train.lr.}
+        seed: {type: integer, minimum: 0, description: Overrides train.seed.}

@@ -141,7 +141,8 @@ class ClothGraphDataset(PygDataset):
     """The graphs of one split of a merged dataset, built in memory from the shards.
 
     ``manifest`` is the merge step's ``manifest.json``; shards are found beside it and
-    verified against its checksums. ``limit`` keeps the first n samples of the split (for
+    verified against its checksums. ``split`` is train, val, test or all (every sample, for
+    a held-out distribution). ``limit`` keeps the first n samples of the split (for
     training-set-size variants: a smaller set is a prefix of a larger one).
     """
 
@@ -153,8 +154,8 @@ class ClothGraphDataset(PygDataset):
         limit: int | None = None,
     ) -> None:
         super().__init__(root=None)
-        if split not in SPLITS:
-            raise ValueError(f"split must be one of {SPLITS}, got {split!r}")
+        if split not in (*SPLITS, "all"):
+            raise ValueError(f"split must be one of {SPLITS} or 'all', got {split!r}")
         manifest = Path(manifest)
         meta = json.loads(manifest.read_text())
         arrays = []
@@ -167,9 +168,11 @@ class ClothGraphDataset(PygDataset):
             arrays.append(load_shard(path))
         joined = {k: np.concatenate([a[k] for a in arrays]) for k in arrays[0]}
         s = meta["split"]
-        rows = split_indices(
-            meta["samples"], SplitSettings(s["seed"], s["val_fraction"], s["test_fraction"])
-        )[split]
+        if split == "all":  # a held-out distribution: every sample
+            rows = np.arange(meta["samples"])
+        else:
+            settings = SplitSettings(s["seed"], s["val_fraction"], s["test_fraction"])
+            rows = split_indices(meta["samples"], settings)[split]
         if limit is not None:
             rows = rows[:limit]
         self.rows = rows

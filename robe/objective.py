@@ -48,7 +48,6 @@ from robe.body import target_mask as _target_mask
 
 #: Cover radius (m) for the 5 cm-voxelised cloud; see the module docstring.
 COVER_RADIUS = 0.05
-#: The paper's lambda (m): a grasp is valid when a full-mesh cloth point lies this close.
 
 READINGS = ("paper", "reference")
 #: SPEC section 5: follow the paper.

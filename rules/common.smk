@@ -47,3 +47,20 @@ def shard_files(distribution, ext):
         return [f"results/data/{dist}/shard-{k}.{ext}" for k in range(n)]
 
     return files
+
+
+VARIANTS = list(config["models"])
+
+
+wildcard_constraints:
+    variant="|".join(VARIANTS),
+
+
+def variant_config(wildcards):
+    """A params function: the config of one model variant."""
+    return config["models"][wildcards.variant]
+
+
+def heldout_manifests():
+    """Manifests the training job measures model quality on (every collected distribution)."""
+    return [f"results/data/{d}/manifest.json" for d in collected_distributions()]

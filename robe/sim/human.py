@@ -15,37 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from robe.bed import BED_Z
-
-#: Order of the 9 body measurements (radii, metres) in ``Scene.body``.
-MEASUREMENTS = (
-    "hand",
-    "forearm",
-    "upper_arm",
-    "foot",
-    "shin",
-    "thigh",
-    "upper_chest",
-    "waist",
-    "head",
-)
-
-#: Order of the 14 joints whose 2D positions make up the 28-D pose.
-JOINTS = (
-    "right_wrist",
-    "right_elbow",
-    "right_shoulder",
-    "right_ankle",
-    "right_knee",
-    "right_hip",
-    "left_wrist",
-    "left_elbow",
-    "left_shoulder",
-    "left_ankle",
-    "left_knee",
-    "left_hip",
-    "upper_chest",
-    "head",
-)
+from robe.body import JOINTS, MEASUREMENTS  # the observation's orders, defined once
 
 
 @dataclass(frozen=True)

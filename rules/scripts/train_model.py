@@ -1,0 +1,24 @@
+"""Snakemake adapter: train one model variant and log it to MLflow."""
+
+import logging
+from pathlib import Path
+
+from robe.experiment import VariantParams, train_variant
+from robe.tracking import TrackingConfig
+
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
+params = VariantParams.from_config(
+    snakemake.wildcards.variant,
+    dict(snakemake.params.variant),
+    {**snakemake.params.train, "threads": snakemake.threads},
+)
+train_variant(
+    params,
+    snakemake.input.manifest,
+    snakemake.input.stats,
+    {Path(p).parent.name: p for p in snakemake.input.heldout},  # distribution -> manifest
+    TrackingConfig(**snakemake.params.tracking),
+    snakemake.output.model,
+    snakemake.output.run,
+    snakemake.output.metrics,
+)

@@ -1,0 +1,39 @@
+# Dynamics models: one tracking store, then one training job per configured variant.
+
+
+rule mlflow_setup:
+    output:
+        "results/mlflow/experiment.json",
+    log:
+        "logs/mlflow_setup/setup.log",
+    params:
+        tracking=config["mlflow"],
+    localrule: True
+    script:
+        "scripts/mlflow_setup.py"
+
+
+rule train_model:
+    input:
+        manifest="results/data/training/manifest.json",
+        stats="results/data/training/stats.json",
+        heldout=heldout_manifests(),
+        store="results/mlflow/experiment.json",
+    output:
+        model="results/models/{variant}/model.pt",
+        run="results/models/{variant}/run.json",
+        metrics="results/models/{variant}/metrics.json",
+    log:
+        "logs/train_model/{variant}.log",
+    benchmark:
+        "benchmarks/train_model/{variant}.tsv"
+    params:
+        variant=variant_config,
+        train=config["train"],
+        tracking=config["mlflow"],
+        code=code_hash("model", "train", "experiment", "dataset", "graph", "cloth"),
+    threads: config["train"]["threads"]
+    resources:
+        gpu=1,
+    script:
+        "scripts/train_model.py"

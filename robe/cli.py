@@ -115,11 +115,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return func(args)
     except (UsageError, ValueError, OSError) as err:
-        print(f"robe {args.command}: error: {err}", file=sys.stderr)
+        print(f"robe {args.command}: error: {_one_line(err)}", file=sys.stderr)
         return 2
     except RuntimeError as err:  # SimulationError and kin: the run failed, not the input
-        print(f"robe {args.command}: failed: {err}", file=sys.stderr)
+        print(f"robe {args.command}: failed: {_one_line(err)}", file=sys.stderr)
         return 1
+
+
+def _one_line(err: BaseException) -> str:
+    """The first line of an error's message (library messages can run to paragraphs)."""
+    text = str(err).strip() or type(err).__name__
+    return text.splitlines()[0]
 
 
 if __name__ == "__main__":

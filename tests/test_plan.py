@@ -1,0 +1,178 @@
+"""The planner, its inputs and the robe plan command (fast: an untrained model)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import torch
+
+from robe.bed import ACTION_SPACES
+from robe.body import DEFAULT_BODY, DEFAULT_POSE, JOINTS
+from robe.inputs import InputError, load_cloud, load_person
+from robe.model import ClothDynamics, ModelConfig, save_model
+from robe.plan import PlanConfig, Problem, plan
+
+
+def sheet(z: float = 0.75) -> np.ndarray:
+    """A flat 4.5 cm blanket lattice over the bed's lower part, a raw (N, 3) cloud."""
+    xs, ys = np.arange(-0.62, 0.63, 0.045), np.arange(-0.6, 1.05, 0.045)
+    gx, gy = np.meshgrid(xs, ys)
+    return np.stack([gx.ravel(), gy.ravel(), np.full(gx.size, z)], 1)
+
+
+@pytest.fixture(scope="module")
+def model():
+    torch.manual_seed(0)
+    m = ClothDynamics(ModelConfig(hidden=16, steps=2))
+    m.eval()
+    return m
+
+
+def test_plan_is_deterministic_and_inside_the_space(model):
+    cfg = PlanConfig(iterations=4, action_space="robot", seed=3)
+    a = plan(model, sheet(), DEFAULT_POSE, DEFAULT_BODY, "right_arm", cfg)
+    b = plan(model, sheet(), DEFAULT_POSE, DEFAULT_BODY, "right_arm", cfg)
+    np.testing.assert_array_equal(a.action, b.action)
+    low, high = ACTION_SPACES["robot"]
+    assert np.all(a.action >= low)
+    assert np.all(a.action <= high)
+    assert a.evaluations == 32
+    assert 0.0 <= a.predicted_f1 <= 1.0
+    assert a.predicted_cloth.shape == a.initial_cloth.shape
+    other = plan(
+        model,
+        sheet(),
+        DEFAULT_POSE,
+        DEFAULT_BODY,
+        "right_arm",
+        PlanConfig(iterations=4, action_space="robot", seed=4),
+    )
+    assert not np.array_equal(a.action, other.action)
+
+
+def test_batched_and_sequential_agree(model):
+    cfg = PlanConfig(iterations=3, seed=1)
+    a = plan(model, sheet(), DEFAULT_POSE, DEFAULT_BODY, "left_leg", cfg, batched=True)
+    b = plan(model, sheet(), DEFAULT_POSE, DEFAULT_BODY, "left_leg", cfg, batched=False)
+    np.testing.assert_allclose(a.action, b.action, atol=1e-6)
+    assert a.objective == pytest.approx(b.objective, abs=1e-4)
+
+
+def test_grasps_near_head_are_forbidden():
+    problem = Problem(sheet(), DEFAULT_POSE, DEFAULT_BODY, "upper_body", PlanConfig())
+    head = DEFAULT_POSE.reshape(14, 2)[JOINTS.index("head")]
+    acts = np.array([[*head, 0.0, 0.5], [0.3, 0.6, 0.0, 0.0]])
+    np.testing.assert_array_equal(problem.forbidden(acts), [True, False])
+
+
+def test_explicit_bounds_and_bad_space():
+    cfg = PlanConfig(bounds=((0, 0, 0, 0), (0.2, 0.5, 0.2, 0.5)))
+    _, high = cfg.space()
+    np.testing.assert_array_equal(high, [0.2, 0.5, 0.2, 0.5])
+    with pytest.raises(ValueError, match="unknown action space"):
+        PlanConfig(action_space="moon").space()
+    with pytest.raises(ValueError, match="low < high"):
+        PlanConfig(bounds=((0, 0, 0, 0), (0, 1, 1, 1))).space()
+
+
+def test_cloud_files(tmp_path):
+    cloud = sheet()
+    np.save(tmp_path / "c.npy", cloud)
+    np.savez(tmp_path / "c.npz", cloud=cloud)
+    header = (
+        f"ply\nformat ascii 1.0\nelement vertex {len(cloud)}\nproperty float x\n"
+        "property float y\nproperty float z\nend_header\n"
+    )
+    (tmp_path / "a.ply").write_text(header + "\n".join(" ".join(map(str, p)) for p in cloud))
+    binary = header.replace("ascii", "binary_little_endian").encode()
+    (tmp_path / "b.ply").write_bytes(binary + cloud.astype("<f4").tobytes())
+    for name in ("c.npy", "c.npz", "a.ply", "b.ply"):
+        np.testing.assert_allclose(load_cloud(tmp_path / name), cloud, atol=1e-6)
+    bad = {"nan.npy": np.full((5, 3), np.nan), "shape.npy": np.zeros((5, 2))}
+    for name, arr in bad.items():
+        np.save(tmp_path / name, arr)
+        with pytest.raises(InputError, match=name):
+            load_cloud(tmp_path / name)
+    (tmp_path / "junk.npz").write_bytes(b"not a zip")
+    for name in ("junk.npz", "missing.npy", "x.txt"):
+        with pytest.raises(InputError):
+            load_cloud(tmp_path / name)
+
+
+def test_person_file(tmp_path):
+    good = tmp_path / "p.json"
+    good.write_text(json.dumps({"pose": DEFAULT_POSE.tolist(), "body": DEFAULT_BODY.tolist()}))
+    pose, body = load_person(good)
+    np.testing.assert_array_equal(body, DEFAULT_BODY)
+    np.testing.assert_array_equal(pose, DEFAULT_POSE)
+    named = tmp_path / "n.json"
+    joints = DEFAULT_POSE.reshape(14, 2)
+    named.write_text(
+        json.dumps(
+            {
+                "pose": {j: joints[k].tolist() for k, j in enumerate(JOINTS)},
+                "body": DEFAULT_BODY.tolist(),
+            }
+        )
+    )
+    np.testing.assert_array_equal(load_person(named)[0], DEFAULT_POSE)
+    for text, needle in (
+        ("{", "not valid JSON"),
+        ('{"pose": [1, 2]}', "pose"),
+        ('{"pose": [1, 2], "body": [1]}', "28 values"),
+    ):
+        good.write_text(text)
+        with pytest.raises(InputError, match=needle):
+            load_person(good)
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "robe.cli", "plan", *args],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+
+
+def test_plan_cli(tmp_path, model):
+    np.save(tmp_path / "c.npy", sheet())
+    (tmp_path / "p.json").write_text(
+        json.dumps({"pose": DEFAULT_POSE.tolist(), "body": DEFAULT_BODY.tolist()})
+    )
+    save_model(model, tmp_path / "m.pt")
+    torch.save({"weights": torch.zeros(3)}, tmp_path / "foreign.pt")
+    base = ["--cloud", str(tmp_path / "c.npy"), "--pose", str(tmp_path / "p.json")]
+    ok = _cli(
+        *base,
+        "--target",
+        "right_arm",
+        "--model",
+        str(tmp_path / "m.pt"),
+        "--iterations",
+        "2",
+        "--png",
+        str(tmp_path / "plan.png"),
+    )
+    assert ok.returncode == 0, ok.stderr
+    result = json.loads(ok.stdout)
+    assert len(result["action"]) == 4
+    assert result["evaluations"] == 16
+    assert (tmp_path / "plan.png").stat().st_size > 5000
+    geo = _cli(*base, "--target", "upper_body", "--method", "geometric")
+    assert json.loads(geo.stdout)["strategy"] == "upper_body"
+    for args in (
+        ["--target", "nose", "--model", str(tmp_path / "m.pt")],
+        ["--target", "right_arm", "--model", str(tmp_path / "foreign.pt")],
+        ["--target", "right_arm", "--model", str(tmp_path / "p.json")],
+        ["--target", "right_arm", "--model", str(tmp_path / "none.pt")],
+        ["--target", "right_arm"],
+    ):
+        bad = _cli(*base, *args)
+        assert bad.returncode == 2, (args, bad.stderr)
+        assert "Traceback" not in bad.stderr
+        assert len(bad.stderr.strip().splitlines()) == 1, bad.stderr

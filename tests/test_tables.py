@@ -1,0 +1,351 @@
+"""Tables I and II, paired differences and the writers, on a small synthetic record set."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from robe import tables
+from robe.body import TARGETS
+from robe.tables import (
+    PAPER_TABLE1,
+    PAPER_TABLE2,
+    RECORD_COLUMNS,
+    all_paired_differences,
+    figure_f1_by_method,
+    load_records,
+    method_label,
+    paired_differences,
+    table1,
+    table1_long,
+    table2,
+    table2_long,
+    with_labels,
+    write_tables,
+)
+
+MAIN = "gnn2d"
+DISTS = ("training", "combo")
+N_SEEDS = 20
+METHODS = (("robe", MAIN), ("robe", "gnn3d"), ("ppo", ""), ("geometric", ""))
+
+
+def make_records(seed: int = 0) -> pd.DataFrame:
+    """2 distributions x 4 methods x 20 paired seeds, every column of a record file.
+
+    F1s are drawn at random, with RoBE higher than PPO by construction (known offsets)."""
+    rng = np.random.default_rng(seed)
+    offset = {MAIN: 0.3, "gnn3d": 0.2, "ppo": 0.0, "geometric": 0.1}
+    rows = []
+    for dist in DISTS:
+        for s in range(N_SEEDS):
+            scene_seed = 1000 + s
+            target = TARGETS[s % len(TARGETS)]
+            for shard_method, (method, variant) in enumerate(METHODS):
+                f1 = float(np.clip(rng.uniform(0.0, 0.6) + offset[variant or method], 0.0, 1.0))
+                rows.append(
+                    {
+                        "method": method,
+                        "variant": variant,
+                        "distribution": dist,
+                        "shard": shard_method,
+                        "rollout": s,
+                        "scene_seed": scene_seed,
+                        "target": target,
+                        "action_gx": 0.1,
+                        "action_gy": 0.2,
+                        "action_rx": 0.3,
+                        "action_ry": 0.4,
+                        "grasp_valid": True,
+                        "tp": 3,
+                        "fn": 1,
+                        "fp": 0.5,
+                        "f1": f1,
+                        "objective": -f1,
+                        "predicted_f1": f1 if method == "robe" else math.nan,
+                        "planning_s": 1.5,
+                    }
+                )
+    return pd.DataFrame(rows, columns=list(RECORD_COLUMNS))
+
+
+@pytest.fixture(scope="module")
+def records() -> pd.DataFrame:
+    return make_records()
+
+
+def write_shards(df: pd.DataFrame, folder) -> list:
+    paths = []
+    for (method, variant, dist), part in df.groupby(["method", "variant", "distribution"]):
+        path = folder / f"{method}-{variant or 'base'}-{dist}-0.parquet"
+        part.to_parquet(path, index=False)
+        paths.append(path)
+    return paths
+
+
+# --------------------------------------------------------------------------- loading, labels
+
+
+def test_load_records_round_trip(tmp_path, records):
+    paths = write_shards(records, tmp_path)
+    loaded = load_records(paths)
+    assert list(loaded.columns) == list(RECORD_COLUMNS)
+    assert len(loaded) == len(records)
+    key = ["method", "variant", "distribution", "scene_seed"]
+    a = loaded.sort_values(key).reset_index(drop=True)
+    b = records.sort_values(key).reset_index(drop=True)
+    np.testing.assert_allclose(a["f1"], b["f1"])
+    assert (a["variant"] == b["variant"]).all()
+
+
+def test_load_records_missing_column_names_file(tmp_path, records):
+    good, bad = tmp_path / "good.parquet", tmp_path / "bad.parquet"
+    records.to_parquet(good, index=False)
+    records.drop(columns=["f1", "scene_seed"]).to_parquet(bad, index=False)
+    with pytest.raises(ValueError, match=r"bad\.parquet.*f1"):
+        load_records([good, bad])
+
+
+def test_load_records_rejects_duplicates_and_bad_f1(tmp_path, records):
+    path = tmp_path / "all.parquet"
+    records.to_parquet(path, index=False)
+    with pytest.raises(ValueError, match="share"):
+        load_records([path, path])
+    broken = records.copy()
+    broken.loc[0, "f1"] = math.nan
+    broken.to_parquet(tmp_path / "nan.parquet", index=False)
+    with pytest.raises(ValueError, match=r"nan\.parquet"):
+        load_records(tmp_path / "nan.parquet")
+    with pytest.raises(ValueError, match="no files"):
+        load_records([])
+
+
+def test_method_label():
+    assert method_label("robe", MAIN, MAIN) == "RoBE"
+    assert method_label("robe", "gnn3d", MAIN) == "RoBE (gnn3d)"
+    assert method_label("ppo", "", MAIN) == "PPO"
+    assert method_label("geometric", "", MAIN) == "Geometric"
+    with pytest.raises(ValueError, match="unknown method"):
+        method_label("oracle", "", MAIN)
+
+
+def test_paper_constants_match_spec():
+    from robe.sim.distributions import DISTRIBUTIONS
+
+    assert tables.DISTRIBUTIONS == DISTRIBUTIONS == ("training", "body", "pose", "blanket", "combo")
+    assert PAPER_TABLE1["training"]["RoBE"] == (0.77, 0.23)
+    assert PAPER_TABLE1["combo"]["PPO"] == (0.33, 0.38)
+    assert PAPER_TABLE1["pose"]["Geometric"] == (0.39, 0.26)
+    means = {t: m for t, (m, _) in PAPER_TABLE2.items()}
+    assert means == {
+        "right_arm": 0.50,
+        "right_lower_leg": 0.57,
+        "upper_body": 0.87,
+        "right_leg": 0.52,
+        "both_lower_legs": 0.77,
+        "lower_body": 0.84,
+        "entire_body": 0.96,
+    }
+    assert tables.PAPER_TABLE2_OVERALL[0] == 0.65
+    assert set(tables.TABLE2_ROWS) == {*TARGETS, "overall"}
+
+
+# --------------------------------------------------------------------------- tables
+
+
+def test_table1_matches_pandas(records):
+    long = table1_long(records, MAIN)
+    labelled = with_labels(records, MAIN)
+    expected = labelled.groupby(["distribution", "label"])["f1"].agg(["mean", "std", "count"])
+    have = long[long["n"] > 0].set_index(["distribution", "label"])
+    assert len(have) == len(expected) == len(DISTS) * len(METHODS)
+    for key, row in expected.iterrows():
+        assert have.loc[key, "mean"] == pytest.approx(row["mean"], abs=1e-12)
+        assert have.loc[key, "std"] == pytest.approx(row["std"], abs=1e-12)
+        assert have.loc[key, "n"] == row["count"] == N_SEEDS
+    assert have.loc[("training", "PPO"), "paper_mean"] == 0.25
+    # every paper distribution is a row, in the paper's order; missing cells are empty
+    assert list(dict.fromkeys(long["distribution"])) == list(tables.DISTRIBUTIONS)
+    assert (long.loc[long["distribution"] == "body", "n"] == 0).all()
+
+    wide = table1(records, MAIN)
+    assert list(wide.index) == list(tables.DISTRIBUTIONS)
+    assert list(wide.columns) == [
+        "RoBE",
+        "RoBE (paper)",
+        "RoBE (gnn3d)",
+        "PPO",
+        "PPO (paper)",
+        "Geometric",
+        "Geometric (paper)",
+    ]
+    m, s = expected.loc[("combo", "RoBE"), ["mean", "std"]]
+    assert wide.loc["combo", "RoBE"] == f"{m:.2f} ± {s:.2f} (n={N_SEEDS})"
+    assert wide.loc["combo", "RoBE (paper)"] == "0.65 ± 0.30"
+    assert wide.loc["body", "PPO"] == "—"
+
+
+def test_table2_per_target(records):
+    long = table2_long(records, MAIN).set_index("target")
+    robe = records[(records["variant"] == MAIN) & (records["distribution"] == "combo")]
+    for target, f1 in robe.groupby("target")["f1"]:
+        assert long.loc[target, "mean"] == pytest.approx(f1.mean(), abs=1e-12)
+        assert long.loc[target, "n"] == len(f1)
+    assert long.loc["overall", "mean"] == pytest.approx(robe["f1"].mean(), abs=1e-12)
+    assert long.loc["overall", "n"] == N_SEEDS
+    assert long.loc["upper_body", "paper_mean"] == 0.87
+    assert math.isnan(long.loc["left_arm", "paper_mean"])
+    wide = table2(records, MAIN)
+    assert list(wide.columns) == ["RoBE", "RoBE (paper)"]
+    assert wide.index[-1] == "overall"
+    assert wide.loc["entire_body", "RoBE (paper)"] == "0.96 ± 0.09"
+    assert wide.loc["left_leg", "RoBE (paper)"] == "—"
+
+
+def test_table_functions_require_columns(records):
+    for fn in (table1, table2, table1_long, all_paired_differences):
+        with pytest.raises(ValueError, match="missing columns f1"):
+            fn(records.drop(columns="f1"), MAIN)
+
+
+# --------------------------------------------------------------------------- differences
+
+
+def test_paired_differences_mean_and_interval(records):
+    labelled = with_labels(records, MAIN)
+    diffs = paired_differences(labelled, "RoBE", "PPO", n_boot=500, seed=3)
+    assert list(diffs["distribution"]) == list(DISTS)
+    for row in diffs.itertuples():
+        a = records[(records["variant"] == MAIN) & (records["distribution"] == row.distribution)]
+        b = records[(records["method"] == "ppo") & (records["distribution"] == row.distribution)]
+        pairs = a.merge(b, on=["distribution", "scene_seed"])
+        expected = (pairs["f1_x"] - pairs["f1_y"]).mean()
+        assert row.n == N_SEEDS
+        assert row.mean_diff == pytest.approx(expected, abs=1e-12)
+        assert row.ci_low <= row.mean_diff <= row.ci_high
+        assert row.ci_low > 0.0  # RoBE is 0.3 better by construction
+    again = paired_differences(labelled, "RoBE", "PPO", n_boot=500, seed=3)
+    pd.testing.assert_frame_equal(diffs, again)
+    other = paired_differences(labelled, "RoBE", "PPO", n_boot=500, seed=4)
+    assert not np.array_equal(other["ci_low"], diffs["ci_low"])
+    np.testing.assert_array_equal(other["mean_diff"], diffs["mean_diff"])
+    # main_variant instead of a label column gives the same
+    same = paired_differences(records, "RoBE", "PPO", n_boot=500, seed=3, main_variant=MAIN)
+    pd.testing.assert_frame_equal(diffs, same)
+
+
+def test_paired_differences_excludes_unpaired(records):
+    # Drop PPO's first 5 combo seeds and add RoBE rows for seeds PPO never ran.
+    ppo_gone = (records["method"] == "ppo") & (records["distribution"] == "combo")
+    ppo_gone &= records["scene_seed"] < 1005
+    extra = records[(records["variant"] == MAIN) & (records["distribution"] == "combo")].copy()
+    extra["scene_seed"] += 5000
+    extra["f1"] = 0.0
+    df = pd.concat([records[~ppo_gone], extra], ignore_index=True)
+    diffs = paired_differences(df, "RoBE", "PPO", n_boot=200, main_variant=MAIN)
+    combo = diffs.set_index("distribution").loc["combo"]
+    assert combo["n"] == N_SEEDS - 5
+    a = records[(records["variant"] == MAIN) & (records["distribution"] == "combo")]
+    b = records[(records["method"] == "ppo") & (records["distribution"] == "combo")]
+    a, b = a[a["scene_seed"] >= 1005], b[b["scene_seed"] >= 1005]
+    expected = a["f1"].mean() - b["f1"].mean()  # same seeds on both sides
+    assert combo["mean_diff"] == pytest.approx(expected, abs=1e-12)
+    assert combo["mean_a"] == pytest.approx(a["f1"].mean(), abs=1e-12)
+
+
+def test_paired_differences_errors(records):
+    with pytest.raises(ValueError, match="label"):
+        paired_differences(records, "RoBE", "PPO")
+    with pytest.raises(ValueError, match="no records labelled 'Oracle'"):
+        paired_differences(records, "RoBE", "Oracle", main_variant=MAIN)
+    clash = records.copy()
+    ppo = clash["method"] == "ppo"
+    clash.loc[ppo, "target"] = clash.loc[ppo, "target"].map(
+        lambda t: "entire_body" if t != "entire_body" else "right_arm"
+    )
+    with pytest.raises(ValueError, match="not paired"):
+        paired_differences(clash, "RoBE", "PPO", main_variant=MAIN)
+
+
+def test_all_paired_differences(records):
+    diffs = all_paired_differences(records, MAIN, n_boot=100)
+    pairs = list(dict.fromkeys(zip(diffs["a"], diffs["b"], strict=True)))
+    assert pairs == [("RoBE", "PPO"), ("RoBE", "Geometric"), ("RoBE", "RoBE (gnn3d)")]
+    assert (diffs["n"] == N_SEEDS).all()
+
+
+# --------------------------------------------------------------------------- writers, figure
+
+
+def test_write_tables_deterministic(tmp_path, records):
+    first = write_tables(records, MAIN, tmp_path / "a", n_boot=200)
+    second = write_tables(
+        records.sample(frac=1.0, random_state=1), MAIN, tmp_path / "b", n_boot=200
+    )
+    names = {
+        "table1.csv",
+        "table1.md",
+        "table1.tex",
+        "table2.csv",
+        "table2.md",
+        "table2.tex",
+        "differences.csv",
+        "differences.md",
+    }
+    assert names <= set(first)
+    assert set(first) == set(second)
+    for name, path in first.items():
+        assert path.is_file()
+        assert path.read_bytes() == second[name].read_bytes(), name
+    assert not list((tmp_path / "a").glob(".*tmp"))  # no temporary files left behind
+
+    md1 = first["table1.md"].read_text(encoding="utf-8")
+    for dist, cells in PAPER_TABLE1.items():
+        assert tables.DISTRIBUTION_NAMES[dist] in md1
+        for mean, std in cells.values():
+            assert f"{mean:.2f} ± {std:.2f}" in md1
+    md2 = first["table2.md"].read_text(encoding="utf-8")
+    for mean, std in PAPER_TABLE2.values():
+        assert f"{mean:.2f} ± {std:.2f}" in md2
+    assert "Overall" in md2
+    tex = first["table1.tex"].read_text(encoding="utf-8")
+    assert r"\toprule" in tex
+    assert r"$0.77 \pm 0.23$" in tex
+    assert "RoBE (gnn3d)" in tex
+    back = pd.read_csv(first["table1.csv"])
+    assert {"distribution", "label", "n", "mean", "std", "paper_mean"} <= set(back.columns)
+    diffs = pd.read_csv(first["differences.csv"])
+    assert len(diffs) == 3 * len(DISTS)
+
+
+def test_write_tables_overwrites_atomically(tmp_path, records):
+    out = tmp_path / "t"
+    write_tables(records, MAIN, out, n_boot=50)
+    (out / "table1.md").write_text("stale")
+    write_tables(records, MAIN, out, n_boot=50)
+    assert (out / "table1.md").read_text(encoding="utf-8").startswith("Table I")
+
+
+def test_latex_escapes_variant_names(tmp_path, records):
+    df = records.copy()
+    df.loc[df["variant"] == "gnn3d", "variant"] = "gnn_3d&x"
+    tex = write_tables(df, MAIN, tmp_path, n_boot=20)["table1.tex"].read_text(encoding="utf-8")
+    assert r"RoBE (gnn\_3d\&x)" in tex
+    md = (tmp_path / "table1.md").read_text(encoding="utf-8")
+    assert "RoBE (gnn_3d&x)" in md
+
+
+def test_markdown_writer_escapes_pipes():
+    md = tables.to_markdown(["a", "b"], [["x|y", "1"]])
+    assert md.splitlines()[2] == r"| x\|y |   1 |"
+
+
+def test_figure_f1_by_method(tmp_path, records):
+    path = figure_f1_by_method(records, MAIN, tmp_path / "f1.png")
+    assert path.is_file()
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    again = figure_f1_by_method(records, MAIN, tmp_path / "f1b.png")
+    assert again.read_bytes() == path.read_bytes()

@@ -6,6 +6,10 @@
 #   results/data/{distribution}/manifest.json|stats.json  merged dataset, split, statistics
 #   results/mlflow/mlflow.db, results/mlflow/experiment.json  the tracking store
 #   results/models/{variant}/model.pt|run.json|metrics.json   trained dynamics models
+#   results/ppo/{target}/policy.pt|run.json                   PPO baseline policies
+#   results/eval/{method}/{distribution}/shard-{shard}.parquet per-rollout records
+#   results/tables/table1|table2|differences.{csv,md,tex}    the paper's tables, ours beside
+#   results/figures/*.png                                     figures for the report
 #   logs/{rule}/{wildcards}.log                           every rule's log
 #   benchmarks/{rule}/{wildcards}.tsv                     heavy rules' benchmarks
 from snakemake.utils import min_version
@@ -16,10 +20,16 @@ min_version("9.0")
 configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
+report: "report/workflow.rst"
+
+
 include: "rules/common.smk"
 include: "rules/demo.smk"
 include: "rules/collect.smk"
 include: "rules/train.smk"
+include: "rules/ppo.smk"
+include: "rules/evaluate.smk"
+include: "rules/tables.smk"
 
 
 rule all:
@@ -28,3 +38,5 @@ rule all:
         "results/demo/rollout.png",
         expand("results/data/{distribution}/manifest.json", distribution=collected_distributions()),
         expand("results/models/{variant}/model.pt", variant=VARIANTS),
+        "results/tables/table1.md",
+        "results/tables/table2.md",

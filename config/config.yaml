@@ -58,3 +58,33 @@ models:
   gnn2d: {mode: 2d}
   gnn3d: {mode: 3d}
   gnn2d_n100: {mode: 2d, train_samples: 100}
+
+# PPO baseline: one policy per target (SPEC 6; paper: 1,000,000 timesteps, [100, 100]).
+# One timestep is one simulated pick-and-place (~2.5 s on one core).
+ppo:
+  timesteps: 1000
+  n_steps: 250
+  batch_size: 50
+  n_epochs: 10
+  learning_rate: 0.0003
+  net_arch: [100, 100]
+  pool_size: 8
+
+# CMA-ES planner (SPEC 6): 38 iterations x population 8, stop at O >= 95.
+plan:
+  iterations: 38
+  population: 8
+  sigma0: 0.2
+  stop_at: 95.0
+  reading: paper
+
+# The evaluation grid (SPEC 7): methods x distributions, shards x rollouts_per_shard
+# rollouts per cell on seeds shared by every method.
+evaluate:
+  methods: [robe, geometric, ppo]
+  variants: [gnn2d, gnn3d, gnn2d_n100]
+  main_variant: gnn2d
+  distributions: [training, body, pose, blanket, combo]
+  shards: 2
+  rollouts_per_shard: 10
+  action_space: sim

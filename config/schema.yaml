@@ -129,3 +129,52 @@ properties:
         batch_size: {type: integer, minimum: 1, description: Overrides train.batch_size.}
         lr: {type: number, exclusiveMinimum: 0, description: Overrides train.lr.}
         seed: {type: integer, minimum: 0, description: Overrides train.seed.}
+  ppo:
+    description: PPO baseline training, one policy per target (stable-baselines3).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      timesteps: {type: integer, minimum: 1, default: 1000, description: "Environment steps per policy (paper: 1,000,000); each is one simulated pick-and-place."}
+      n_steps: {type: integer, minimum: 1, default: 250, description: Rollout length per update.}
+      batch_size: {type: integer, minimum: 1, default: 50, description: Minibatch size (must divide n_steps).}
+      n_epochs: {type: integer, minimum: 1, default: 10, description: Optimisation epochs per update.}
+      learning_rate: {type: number, exclusiveMinimum: 0, default: 0.0003, description: Adam learning rate.}
+      net_arch: {type: array, items: {type: integer, minimum: 1}, default: [100, 100], description: "Hidden layers of policy and value networks (paper: [100, 100])."}
+      pool_size: {type: integer, minimum: 1, default: 8, description: Pre-settled scenes per policy, re-used exactly by forking.}
+  plan:
+    description: CMA-ES planner settings (robe.plan.PlanConfig).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      iterations: {type: integer, minimum: 1, default: 38, description: CMA-ES iterations.}
+      population: {type: integer, minimum: 2, default: 8, description: CMA-ES population size.}
+      sigma0: {type: number, exclusiveMinimum: 0, default: 0.2, description: "Initial step size in the normalised [-1, 1]^4 space."}
+      stop_at: {type: number, default: 95.0, description: Stop once the best objective reaches this.}
+      reading: {type: string, enum: [paper, reference], default: paper, description: Reading of the objective (robe.objective).}
+  evaluate:
+    description: The evaluation grid.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      methods:
+        description: Methods to evaluate.
+        type: array
+        items: {type: string, enum: [robe, geometric, ppo]}
+        default: [robe, geometric, ppo]
+      variants:
+        description: RoBE model variants to evaluate (names from `models`).
+        type: array
+        items: {type: string, pattern: "^[A-Za-z0-9_]+$"}
+        default: [gnn2d]
+      main_variant: {type: string, default: gnn2d, description: The variant reported as "RoBE" in the tables.}
+      distributions:
+        description: Distributions of the grid.
+        type: array
+        items: {type: string, enum: [training, body, pose, blanket, combo]}
+        default: [training, body, pose, blanket, combo]
+      shards: {type: integer, minimum: 1, default: 2, description: Shards (jobs) per cell.}
+      rollouts_per_shard: {type: integer, minimum: 1, default: 10, description: "Rollouts per shard (paper: 500 per cell)."}
+      action_space: {type: string, enum: [sim, robot], default: sim, description: Action space of every method.}

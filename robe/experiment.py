@@ -142,3 +142,59 @@ def train_variant(params: VariantParams, manifest: str | Path, stats: str | Path
     log.info("%s done: best epoch %d, val %.5f, run %s", params.name, result.best_epoch,
              result.best_val_loss, run_id)
     return metrics
+
+
+def train_ppo(target: str, settings: dict, tracking: TrackingConfig, out_policy: str | Path,
+              out_run: str | Path, sim: dict | None = None) -> dict:
+    """Train the PPO policy of one target, its curves logged to MLflow."""
+    from robe.baselines.ppo import PPOConfig, train_policy
+
+    cfg = PPOConfig.from_mapping(settings)
+    with run(tracking, f"ppo-{target}", tags={"method": "ppo", "target": target,
+                                              "rule": "train_ppo"}) as active:
+        import mlflow
+
+        mlflow.log_params({"target": target, **{k: str(v) for k, v in cfg.as_dict().items()}})
+
+        def on_update(record: dict) -> None:
+            step = int(record["timesteps"])
+            mlflow.log_metrics({k: float(v) for k, v in record.items()
+                                if k != "timesteps" and np.isfinite(float(v))}, step=step)
+            log.info("ppo %s: %d/%d timesteps, mean reward %.1f, mean F1 %.2f", target, step,
+                     cfg.timesteps, record["mean_reward"], record["mean_f1"])
+
+        summary = train_policy(target, cfg, out_policy, on_update, sim_config=sim or None)
+        mlflow.log_artifact(str(out_policy))
+        run_id = active.info.run_id
+    write_json_atomic(out_run, {"run_id": run_id, "target": target,
+                                "run_name": f"ppo-{target}",
+                                "seconds": summary.get("seconds")})
+    return summary
+
+
+def evaluate_tracked(params, tracking: TrackingConfig, out: str | Path,
+                     model_path: str | None = None, policies: dict[str, str] | None = None,
+                     parent_run: str | Path | None = None) -> list[dict]:
+    """Evaluate one shard and log it as a child of the model's training run (RoBE)."""
+    from robe.evaluate import evaluate_shard, write_records
+
+    records = evaluate_shard(params, model_path, policies)
+    write_records(records, out)
+    parent = json.loads(Path(parent_run).read_text())["run_id"] if parent_run else None
+    label = f"{params.method}-{params.variant}" if params.variant else params.method
+    name = f"eval-{label}-{params.distribution}-{params.shard}"
+    tags = {"method": params.method, "variant": params.variant,
+            "distribution": params.distribution, "rule": "evaluate"}
+    with run(tracking, name, tags=tags, parent_run_id=parent):
+        import mlflow
+
+        mlflow.log_params({"method": params.method, "variant": params.variant,
+                           "distribution": params.distribution, "shard": params.shard,
+                           "rollouts": params.rollouts, "action_space": params.action_space})
+        if records:
+            f1 = np.array([r["f1"] for r in records])
+            mlflow.log_metrics({"f1_mean": float(f1.mean()), "f1_std": float(f1.std()),
+                                "rollouts": len(records),
+                                "planning_s_mean": float(np.mean([r["planning_s"]
+                                                                  for r in records]))})
+    return records

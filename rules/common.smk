@@ -64,3 +64,46 @@ def variant_config(wildcards):
 def heldout_manifests():
     """Manifests the training job measures model quality on (every collected distribution)."""
     return [f"results/data/{d}/manifest.json" for d in collected_distributions()]
+
+
+TARGETS = [
+    "right_arm", "right_lower_leg", "right_leg", "left_arm", "left_lower_leg", "left_leg",
+    "both_lower_legs", "upper_body", "lower_body", "entire_body",
+]
+
+
+def eval_methods():
+    """Evaluation labels: robe-{variant} per evaluated variant, then the baselines."""
+    ev = config["evaluate"]
+    unknown = [v for v in ev["variants"] if v not in config["models"]]
+    if unknown:
+        raise ValueError(f"evaluate.variants names unknown models: {unknown}")
+    labels = [f"robe-{v}" for v in ev["variants"]] if "robe" in ev["methods"] else []
+    return labels + [m for m in ("geometric", "ppo") if m in ev["methods"]]
+
+
+wildcard_constraints:
+    method="|".join(["robe-[A-Za-z0-9_]+", "geometric", "ppo"]),
+    target="|".join(TARGETS),
+
+
+def ppo_settings(wildcards):
+    """A params function: the PPO config with the workflow's base seed."""
+    return {**config["ppo"], "seed": config["seed"]}
+
+
+def evaluation_inputs(wildcards):
+    """An input function: what a method needs (a model and its run, or the ten policies)."""
+    method, _, variant = wildcards.method.partition("-")
+    if method == "robe":
+        return {"model": f"results/models/{variant}/model.pt",
+                "run": f"results/models/{variant}/run.json"}
+    if method == "ppo":
+        return {"policies": [f"results/ppo/{t}/policy.pt" for t in TARGETS]}
+    return {}
+
+
+def evaluation_outputs():
+    ev = config["evaluate"]
+    return [f"results/eval/{m}/{d}/shard-{k}.parquet" for m in eval_methods()
+            for d in ev["distributions"] for k in range(ev["shards"])]

@@ -3,12 +3,19 @@
 from __future__ import annotations
 
 import json
+import os
 import re
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import pytest
+
+from robe.collect import CollectParams, collect_shard
 
 ROOT = Path(__file__).resolve().parents[1]
 CI_CONFIG = ROOT / "tests" / "config" / "ci.yaml"
@@ -48,6 +55,9 @@ def test_dry_run_lists_expected_jobs(tmp_path):
     assert counts["demo_rollout"] == 1
     assert counts["collect_shard"] == 6
     assert counts["merge_data"] == 5
+    assert counts["train_model"] == 3
+    assert counts["train_ppo"] == 10
+    assert counts["evaluate"] == 25  # (3 RoBE variants + 2 baselines) x 5 distributions
     assert counts["all"] == 1
 
 
@@ -77,5 +87,60 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
     assert (tmp_path / "logs/demo_rollout/demo.log").exists()
     manifest = json.loads((tmp_path / "results/data/training/manifest.json").read_text())
     assert manifest["samples"] == 6
+    for variant in ("gnn2d", "gnn3d", "gnn2d_n100"):
+        run = json.loads((tmp_path / f"results/models/{variant}/run.json").read_text())
+        assert len(run["run_id"]) == 32
+    table1 = (tmp_path / "results/tables/table1.md").read_text()
+    assert "0.77" in table1  # the paper's value beside ours
+    records = pd.read_parquet(tmp_path / "results/eval/robe-gnn2d/combo/shard-0.parquet")
+    assert len(records) == 1
+    assert 0.0 <= records["f1"].iloc[0] <= 1.0
     again = snakemake(tmp_path, "-n")
     assert "Nothing to be done" in again.stdout + again.stderr
+
+    # A changed model config reruns that model, its evaluations and the tables, nothing else.
+    change = tmp_path / "change.yaml"
+    change.write_text("models:\n  gnn3d: {mode: 3d, hidden: 32}\n")
+    proc = snakemake(tmp_path, "-n", "--configfile", str(CI_CONFIG), str(change))
+    counts = job_counts(proc.stdout + proc.stderr)
+    assert counts == {"train_model": 1, "evaluate": 5, "tables": 1, "all": 1, "total": 8}
+
+
+@pytest.mark.slow
+def test_killed_collection_job_is_completed_by_a_rerun(tmp_path):
+    target = "results/data/training/shard-0.npz"
+    cmd = [
+        SNAKEMAKE,
+        "-s",
+        str(ROOT / "Snakefile"),
+        "--directory",
+        str(tmp_path),
+        "--configfile",
+        str(CI_CONFIG),
+        "--cores",
+        "1",
+        target,
+    ]
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
+    log = tmp_path / "logs/collect_shard/training-0.log"
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and "sample 1/" not in (
+        log.read_text() if log.exists() else ""
+    ):
+        time.sleep(0.5)
+    os.killpg(proc.pid, signal.SIGKILL)  # the whole job, mid-shard
+    proc.wait()
+    assert "sample 1/" in log.read_text()
+    assert not (tmp_path / target).exists()  # nothing that looks complete
+
+    snakemake(tmp_path, "--unlock")  # a killed Snakemake leaves its lock behind
+    snakemake(tmp_path, target, "--rerun-incomplete")
+    data = np.load(tmp_path / target, allow_pickle=False)
+    meta = json.loads((tmp_path / "results/data/training/shard-0.json").read_text())
+    assert len(data["action"]) == meta["samples"] == 3  # nothing lost, nothing duplicated
+    assert len(set(data["scene_seed"].tolist())) == 3
+    direct = tmp_path / "direct"
+    collect_shard(CollectParams("training", 0, 3), direct / "s.npz", direct / "s.json")
+    np.testing.assert_array_equal(np.load(direct / "s.npz")["cloth_final"], data["cloth_final"])

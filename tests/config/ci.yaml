@@ -7,3 +7,12 @@ train:
   epochs: 2
   batch_size: 4
   threads: 1
+ppo:
+  timesteps: 8
+  n_steps: 4
+  batch_size: 4
+  n_epochs: 1
+  pool_size: 1
+evaluate:
+  shards: 1
+  rollouts_per_shard: 1

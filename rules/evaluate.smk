@@ -1,0 +1,25 @@
+# The evaluation grid: every method x distribution, sharded, on paired seeds.
+
+
+rule evaluate:
+    input:
+        unpack(evaluation_inputs),
+        store="results/mlflow/experiment.json",
+    output:
+        "results/eval/{method}/{distribution}/shard-{shard}.parquet",
+    log:
+        "logs/evaluate/{method}-{distribution}-{shard}.log",
+    benchmark:
+        "benchmarks/evaluate/{method}-{distribution}-{shard}.tsv"
+    params:
+        rollouts=config["evaluate"]["rollouts_per_shard"],
+        seed=config["seed"],
+        action_space=config["evaluate"]["action_space"],
+        plan=config["plan"],
+        sim=config["sim"],
+        tracking=config["mlflow"],
+        code=code_hash("sim", "evaluate", "planning", "plan", "objective", "body", "cloth",
+                       "baselines"),
+    threads: 1
+    script:
+        "scripts/evaluate.py"

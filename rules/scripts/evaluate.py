@@ -1,0 +1,31 @@
+"""Snakemake adapter: evaluate one method on one shard of one distribution."""
+
+import logging
+from pathlib import Path
+
+from robe.evaluate import EvalParams, split_method
+from robe.experiment import evaluate_tracked
+from robe.tracking import TrackingConfig
+
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
+method, variant = split_method(snakemake.wildcards.method)  # "robe-gnn2d" -> robe, gnn2d
+params = EvalParams(
+    method=method,
+    variant=variant,
+    distribution=snakemake.wildcards.distribution,
+    shard=int(snakemake.wildcards.shard),
+    rollouts=int(snakemake.params.rollouts),
+    base_seed=int(snakemake.params.seed),
+    action_space=snakemake.params.action_space,
+    plan=dict(snakemake.params.plan),
+    sim=dict(snakemake.params.sim),
+)
+inputs = snakemake.input
+evaluate_tracked(
+    params,
+    TrackingConfig(**snakemake.params.tracking),
+    snakemake.output[0],
+    model_path=inputs.get("model"),
+    policies={Path(p).parent.name: p for p in inputs.get("policies", [])},
+    parent_run=inputs.get("run"),
+)

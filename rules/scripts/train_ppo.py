@@ -1,0 +1,16 @@
+"""Snakemake adapter: train the PPO policy of one target."""
+
+import logging
+
+from robe.experiment import train_ppo
+from robe.tracking import TrackingConfig
+
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
+train_ppo(
+    snakemake.wildcards.target,
+    dict(snakemake.params.ppo),
+    TrackingConfig(**snakemake.params.tracking),
+    snakemake.output.policy,
+    snakemake.output.run,
+    sim=dict(snakemake.params.sim),
+)

@@ -1,0 +1,24 @@
+# Tables I and II, paired differences and figures, flagged for `snakemake --report`.
+
+
+rule tables:
+    input:
+        evaluation_outputs(),
+    output:
+        table1=report("results/tables/table1.md", caption="../report/table1.rst", category="Tables"),
+        table2=report("results/tables/table2.md", caption="../report/table2.rst", category="Tables"),
+        differences=report("results/tables/differences.md", caption="../report/differences.rst", category="Tables"),
+        csv1="results/tables/table1.csv",
+        csv2="results/tables/table2.csv",
+        tex1="results/tables/table1.tex",
+        tex2="results/tables/table2.tex",
+        figure=report("results/figures/f1_by_method.png", caption="../report/f1_by_method.rst", category="Figures"),
+    log:
+        "logs/tables/tables.log",
+    params:
+        main_variant=config["evaluate"]["main_variant"],
+        seed=config["seed"],
+        code=code_hash("tables"),
+    threads: 1
+    script:
+        "scripts/tables.py"

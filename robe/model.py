@@ -1,32 +1,41 @@
 """The cloth dynamics model F(G, a) = predicted displacement of every node (SPEC section 4).
 
-A GNS-style encoder / processor / decoder (after learning_to_simulate and meshgraphnets):
+A GNS-style encoder / processor / decoder (after learning_to_simulate and meshgraphnets),
+node latent width H, edge latent width H_e (`ModelConfig.hidden`, `.edge_width`):
 
-    node encoder   x_n (M, D + 4)  -> h (M, H)      MLP + LayerNorm
-    edge encoder   e_n (E, D + 1)  -> e (E, H)      MLP + LayerNorm
+    node encoder   x_n (M, D + 4) -> h (M, H)         MLP + LayerNorm
+    edge encoder   e_n (E, D + 1) -> e (E, H_e)       MLP + LayerNorm
     processor      `steps` unshared interaction blocks, each
-                       e_ij <- e_ij + edge_mlp([e_ij, h_j, h_i])      (3H -> H) + LayerNorm
-                       h_i  <- h_i  + node_mlp([h_i, sum_j e_ij])     (2H -> H) + LayerNorm
-                   with j = edge_index[0] the sender and i = edge_index[1] the receiver
-    decoder        h (M, H) -> normalised displacement (M, D)        MLP, no LayerNorm
+                       e_ij <- e_ij + edge_mlp([e_ij, h_j, h_i])   (H_e + 2H -> H_e) + LayerNorm
+                       h_i  <- h_i  + node_mlp([h_i, sum_j e_ij])  (H + H_e -> H) + LayerNorm
+                   with j = edge_index[0] the sender, i = edge_index[1] the receiver, and
+                   the sum over the updated latents of i's incoming edges
+    decoder        h (M, H) -> normalised displacement (M, D)     MLP, no LayerNorm
 
 Features (D = 2 for the main 2D model, 3 for the 3D variant; see `robe.graph.build_graph`):
     x (M, D + 4): [node position (D), action (4) = grasp xy, release xy], the action repeated
         on every node;
     edge_attr (E, D + 1): [pos_i - pos_j (D), |pos_i - pos_j| (1)];
     y (M, D): displacement from the initial to the final cloud, metres.
-Inputs and targets are standardised per feature with training-set statistics kept in buffers
-(x_mean/x_std, e_mean/e_std, y_mean/y_std), so a saved model carries them and follows `.to()`.
+Inputs and targets are standardised per feature with training-set statistics held in
+buffers (x_mean/x_std, e_mean/e_std, y_mean/y_std), so a saved model carries them and they
+follow `.to()`. `forward` returns the normalised prediction (the training loss compares it
+with the normalised target); `predict` and `predict_actions` return metres.
 
-Cheaper computation, same function (exact up to float rounding):
-    * factorised edge input: the first linear layer of an edge MLP on [e_ij, h_j, h_i] is
-      W_e e_ij + (W_s h)_j + (W_r h)_i + b, so the E x 3H x H product becomes E x H x H plus
-      N x 2H x H and two gathers (N ~ E / 4). `ModelConfig.factorised`; the parameters are
-      the same either way, so a model can be evaluated with both.
-    * `predict_actions` evaluates B candidate actions on one graph in one batched pass: the
-      edge encoder, the first step's W_e e and the node encoder's W_p pos are computed once
-      and broadcast; the action enters only as one vector W_a a per candidate.
-    * a smaller default network (hidden 64, 2-layer MLPs; see `ModelConfig`).
+Cheaper computation (SPEC section 8), each measured in `bench/model.py`:
+    * factorised edge input: the edge MLP's first layer on [e_ij, h_j, h_i] is
+      W_e e_ij + (W_s h)_j + (W_r h + b)_i, so the E x (H_e + 2H) x H_e product becomes
+      E x H_e x H_e plus N x 2H x H_e and one `embedding_bag` gather (E ~ 4.3 N). Same
+      parameters and function as the concatenation (`ModelConfig.factorised=False`).
+    * narrow edges: the edge latents, which cost per edge, are narrower than the node
+      latents (default H = 64, H_e = 16, 2-layer MLPs), about 14x fewer multiply-adds than
+      the reference size (H = 128 everywhere, 3-layer MLPs) at the same validation loss on
+      the benchmark's task.
+    * an inference path (no autograd): `embedding_bag` sums for gathers and aggregation,
+      intermediates reused in place; same function as the training path.
+    * `predict_actions`: B candidate actions on one graph, with the edge encoder, the first
+      step's W_e e, the node encoder's W_p pos + b, the topology and the rearranged weights
+      computed once; each action adds its own W_a a (one vector per candidate).
 """
 
 from __future__ import annotations
@@ -57,20 +66,23 @@ class ModelConfig:
     """Size and compute strategy of the network.
 
     dim: spatial dimension D of positions and displacements (2 or 3).
-    hidden: latent width H of every node and edge latent and of every MLP's hidden layers.
+    hidden: node latent width H (and the hidden width of the node MLPs and the decoder).
+    edge_hidden: edge latent width H_e (and the hidden width of the edge MLPs); None means
+        the same as hidden.
     mlp_layers: linear layers per MLP (2 = Linear-ReLU-Linear; the reference used 3).
     steps: message-passing steps (interaction blocks, unshared weights; paper: 4).
     factorised: compute the edge MLP's first layer per node and gather (True), or on the
         concatenated [e_ij, h_j, h_i] per edge (False, the reference way). Same parameters,
         same function; only the cost differs.
 
-    The default (hidden 64, 2-layer MLPs, 4 steps, factorised) is about 8x cheaper per
-    training graph than the reference size at equal validation loss in `bench/model.py`.
+    The default (hidden 64, edge_hidden 16, 2-layer MLPs, 4 steps, factorised) trains about
+    15x faster per graph than `reference()` on one core and reached the same validation
+    loss within seed noise on the benchmark's task; see `bench/model.py`.
     """
 
     dim: int = 2
     hidden: int = 64
-    edge_hidden: int | None = None
+    edge_hidden: int | None = 16
     mlp_layers: int = 2
     steps: int = 4
     factorised: bool = True
@@ -111,7 +123,7 @@ class ModelConfig:
     def reference(cls, dim: int = 2) -> ModelConfig:
         """The reference code's size: hidden 128, 3-layer MLPs, 4 steps, concatenated edge
         input (plus our normalisation and LayerNorm), for comparison."""
-        return cls(dim=dim, hidden=128, mlp_layers=3, steps=4, factorised=False)
+        return cls(dim=dim, hidden=128, edge_hidden=None, mlp_layers=3, steps=4, factorised=False)
 
 
 class MLP(nn.Module):
@@ -372,11 +384,12 @@ class ClothDynamics(nn.Module):
         return F.mse_loss(self(data), self.normalise_target(data.y))
 
     def predict(self, data: Data) -> Tensor:
-        """Displacement in metres (M, D), without autograd."""
+        """Displacement in metres (M, D) of `data` (on the model's device), without
+        autograd."""
         with torch.inference_mode():
             return self.denormalise(self(data))
 
-    def predict_actions(self, graph: Data, actions: Tensor, chunk: int = 1) -> Tensor:
+    def predict_actions(self, graph: Data, actions: Tensor, chunk: int | None = None) -> Tensor:
         """Displacements in metres (B, M, D) of one graph under B candidate actions (B, 4).
 
         Equal (to float rounding) to `predict` on `graph` with its action replaced by each
@@ -384,14 +397,16 @@ class ClothDynamics(nn.Module):
         the edge encoder, the first step's W_e e, the node encoder's position term
         W_p pos + b, the topology and the rearranged weights; each candidate adds its own
         W_a a. The candidates then go through the processor `chunk` at a time as one graph
-        of `chunk` disjoint copies (on one CPU core 1 measured fastest, bigger batches fall
-        out of cache; on a GPU pass chunk=len(actions)).
+        of `chunk` disjoint copies. chunk=None: all at once on a GPU, one at a time on the
+        CPU (on one core bigger chunks measured no faster: they fall out of cache).
         """
         c = self.config
         dev, dt = self.x_mean.device, self.x_mean.dtype
         actions = torch.as_tensor(actions, dtype=dt, device=dev)
         if actions.ndim != 2 or actions.shape[1] != ACTION_DIM:
             raise ValueError(f"actions must have shape (B, {ACTION_DIM}), got {actions.shape}")
+        if chunk is None:
+            chunk = len(actions) if dev.type == "cuda" else 1
         n, d, chunk = graph.num_nodes, c.dim, max(1, chunk)
         with torch.inference_mode():
             lin = self.node_encoder.first

@@ -16,6 +16,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 import torch
 from torch import Tensor
+from torch.utils.data import RandomSampler
 from torch_geometric.data import Data
 from torch_geometric.loader import DataLoader
 
@@ -33,7 +34,8 @@ def seed_everything(seed: int) -> None:
 
 
 def resolve_device(device: str) -> torch.device:
-    """ "auto" -> CUDA when available, else CPU; "cuda" without CUDA raises."""
+    """The torch device of a `TrainConfig.device`: "auto" means CUDA when available, else
+    the CPU; "cuda" without CUDA raises."""
     if device not in DEVICES:
         raise ValueError(f"device must be one of {DEVICES}, got {device!r}")
     if device == "auto":
@@ -52,7 +54,8 @@ class TrainConfig:
     device ("cpu", "cuda" or "auto"), threads (torch CPU threads; 0 leaves torch's setting),
     schedule ("constant", or "cosine" from lr down to lr * lr_final_factor over the epochs),
     grad_clip (max global gradient norm; 0 = off), eval_batch_size (graphs per validation
-    batch; speed only).
+    batch; speed only), workers (DataLoader worker processes collating batches; 0 = in the
+    main process; the order is the seed's either way).
     """
 
     epochs: int = 250
@@ -65,6 +68,7 @@ class TrainConfig:
     lr_final_factor: float = 0.1
     grad_clip: float = 0.0
     eval_batch_size: int = 100
+    workers: int = 0
 
     def __post_init__(self) -> None:
         if self.epochs < 1 or self.batch_size < 1 or self.eval_batch_size < 1:
@@ -75,8 +79,10 @@ class TrainConfig:
             raise ValueError(f"device must be one of {DEVICES}, got {self.device!r}")
         if self.schedule not in SCHEDULES:
             raise ValueError(f"schedule must be one of {SCHEDULES}, got {self.schedule!r}")
-        if self.threads < 0 or self.grad_clip < 0 or not (0 < self.lr_final_factor <= 1):
-            raise ValueError("threads and grad_clip must be >= 0, lr_final_factor in (0, 1]")
+        if min(self.threads, self.grad_clip, self.workers) < 0:
+            raise ValueError("threads, grad_clip and workers must be >= 0")
+        if not 0 < self.lr_final_factor <= 1:
+            raise ValueError(f"lr_final_factor must lie in (0, 1], got {self.lr_final_factor}")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -102,9 +108,21 @@ class TrainResult:
     best_val_loss: float = math.inf
 
 
-def _loader(dataset: Sequence[Data], batch_size: int, generator=None) -> DataLoader:
+def _loader(
+    dataset: Sequence[Data],
+    batch_size: int,
+    generator: torch.Generator | None = None,
+    workers: int = 0,
+) -> DataLoader:
+    """Batches of `dataset` in order, or shuffled by `generator` alone (the sampler owns
+    it, so the order does not depend on the number of workers)."""
+    sampler = None if generator is None else RandomSampler(dataset, generator=generator)
     return DataLoader(
-        dataset, batch_size=batch_size, shuffle=generator is not None, generator=generator
+        dataset,
+        batch_size=batch_size,
+        sampler=sampler,
+        num_workers=workers,
+        persistent_workers=workers > 0,
     )
 
 
@@ -137,7 +155,7 @@ def train(
     model.to(device)
     optimiser = torch.optim.Adam(model.parameters(), lr=cfg.lr)
     generator = torch.Generator().manual_seed(cfg.seed)
-    loader = _loader(train_set, cfg.batch_size, generator)
+    loader = _loader(train_set, cfg.batch_size, generator, cfg.workers)
     result = TrainResult(best_state=_cpu_state(model))
     for epoch in range(1, cfg.epochs + 1):
         t0 = time.perf_counter()

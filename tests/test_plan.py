@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -176,3 +177,28 @@ def test_plan_cli(tmp_path, model):
         assert bad.returncode == 2, (args, bad.stderr)
         assert "Traceback" not in bad.stderr
         assert len(bad.stderr.strip().splitlines()) == 1, bad.stderr
+
+
+TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
+
+
+@pytest.mark.slow
+def test_planned_action_uncovers_both_lower_legs_in_simulation():
+    """A small trained model (500 training-distribution samples, tests/data/README.md) plans
+    an easy target on an unseen scene; the simulator then executes the plan."""
+    from robe.evaluate import score_outcome
+    from robe.model import load_model
+    from robe.sim import make_scene
+
+    model = load_model(TRAINED)
+    with make_scene("training", 424242) as scene:
+        result = plan(
+            model, scene.cloth, scene.pose, scene.body, "both_lower_legs", PlanConfig(seed=0)
+        )
+        outcome = scene.apply(result.action)
+        scores = score_outcome(
+            scene.cloth, outcome.cloth, scene.pose, scene.body, "both_lower_legs", result.action
+        )
+    assert outcome.grasp_valid
+    assert scores["tp"] / (scores["tp"] + scores["fn"]) > 0.6  # mostly uncovered
+    assert scores["f1"] > 0.5

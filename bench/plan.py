@@ -26,6 +26,11 @@ from robe.model import ClothDynamics, ModelConfig, load_model
 from robe.plan import PlanConfig, Problem, plan, predict_population
 
 
+def _buffers_of(model) -> dict:
+    """The normalisation buffers only (they do not depend on the network's size)."""
+    return {k: v for k, v in model.state_dict().items() if k.endswith(("_mean", "_std"))}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -69,11 +74,22 @@ def main() -> None:
                 f" objective {res.objective:.1f}",
                 flush=True,
             )
+    # The reference's whole recipe: its network size, one candidate per forward.
+    torch.manual_seed(0)
+    reference = ClothDynamics(ModelConfig.reference())
+    reference.load_state_dict(_buffers_of(model), strict=False)
+    reference.eval()
+    t = time.perf_counter()
+    plan(reference, cloud, pose, body, args.target, cfg, batched=False)
+    reference_s = time.perf_counter() - t
+    print(f"reference-sized model, sequential: {reference_s:.2f} s", flush=True)
     b, s = statistics.median(times["batched"]), statistics.median(times["sequential"])
     result = {
         "plan_s_batched": round(b, 3),
         "plan_s_sequential": round(s, 3),
         "speedup": round(s / b, 2),
+        "plan_s_reference": round(reference_s, 3),
+        "speedup_vs_reference": round(reference_s / b, 2),
         "forward8_ms": round(forward8_ms, 2),
         "evaluations": res.evaluations,
         "nodes": problem.graph.num_nodes,

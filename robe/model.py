@@ -450,6 +450,7 @@ def save_model(model: ClothDynamics, path: str | Path) -> Path:
     try:
         with os.fdopen(fd, "wb") as f:
             torch.save(payload, f)
+        Path(tmp).chmod(0o644)  # mkstemp makes it private; a model file is for sharing
         Path(tmp).replace(path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

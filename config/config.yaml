@@ -60,11 +60,12 @@ models:
   gnn2d_n100: {mode: 2d, train_samples: 100}
 
 # PPO baseline: one policy per target (SPEC 6; paper: 1,000,000 timesteps, [100, 100]).
-# One timestep is one simulated pick-and-place (~2.5 s on one core).
+# One timestep is one simulated pick-and-place (~2.5 s on one core), so the default budget
+# (200 timesteps, ~9 core-minutes per policy) is sized to finish on a laptop, not to converge.
 ppo:
-  timesteps: 1000
-  n_steps: 250
-  batch_size: 50
+  timesteps: 200
+  n_steps: 100
+  batch_size: 25
   n_epochs: 10
   learning_rate: 0.0003
   net_arch: [100, 100]

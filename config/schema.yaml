@@ -135,9 +135,9 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      timesteps: {type: integer, minimum: 1, default: 1000, description: "Environment steps per policy (paper: 1,000,000); each is one simulated pick-and-place."}
-      n_steps: {type: integer, minimum: 1, default: 250, description: Rollout length per update.}
-      batch_size: {type: integer, minimum: 1, default: 50, description: Minibatch size (must divide n_steps).}
+      timesteps: {type: integer, minimum: 1, default: 200, description: "Environment steps per policy (paper: 1,000,000); each is one simulated pick-and-place."}
+      n_steps: {type: integer, minimum: 1, default: 100, description: Rollout length per update.}
+      batch_size: {type: integer, minimum: 1, default: 25, description: Minibatch size (must divide n_steps).}
       n_epochs: {type: integer, minimum: 1, default: 10, description: Optimisation epochs per update.}
       learning_rate: {type: number, exclusiveMinimum: 0, default: 0.0003, description: Adam learning rate.}
       net_arch: {type: array, items: {type: integer, minimum: 1}, default: [100, 100], description: "Hidden layers of policy and value networks (paper: [100, 100])."}

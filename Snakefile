@@ -40,3 +40,4 @@ rule all:
         expand("results/models/{variant}/model.pt", variant=VARIANTS),
         "results/tables/table1.md",
         "results/tables/table2.md",
+        "results/figures/examples.png",

@@ -48,9 +48,10 @@ def rollout_plan(base_seed: int, distribution: str, shard: int,
     # 100 + index keeps evaluation seeds apart from data collection's SeedSequences.
     ss = np.random.SeedSequence([base_seed, 100 + DISTRIBUTIONS.index(distribution), shard])
     rng = np.random.default_rng(ss)
-    seeds = rng.integers(0, 2**31 - 1, size=n)
-    targets = rng.integers(0, len(TARGETS), size=n)
-    return [(int(s), TARGETS[int(t)]) for s, t in zip(seeds, targets, strict=True)]
+    # Drawn rollout by rollout, so that more rollouts per shard extend the list unchanged.
+    draws = [(int(rng.integers(0, 2**31 - 1)), int(rng.integers(0, len(TARGETS))))
+             for _ in range(n)]
+    return [(seed, TARGETS[t]) for seed, t in draws]
 
 
 def score_outcome(cloth_initial: np.ndarray, cloth_final: np.ndarray, pose: np.ndarray,

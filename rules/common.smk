@@ -103,6 +103,13 @@ def evaluation_inputs(wildcards):
     return {}
 
 
+def example_distribution():
+    """The distribution drawn in the example figure: combo (as the paper's Fig. 3), else the
+    last evaluated one."""
+    dists = config["evaluate"]["distributions"]
+    return "combo" if "combo" in dists else dists[-1]
+
+
 def evaluation_outputs():
     ev = config["evaluate"]
     return [f"results/eval/{m}/{d}/shard-{k}.parquet" for m in eval_methods()

@@ -22,3 +22,21 @@ rule tables:
     threads: 1
     script:
         "scripts/tables.py"
+
+
+rule examples:
+    input:
+        evaluation_outputs(),
+    output:
+        report("results/figures/examples.png", caption="../report/examples.rst", category="Figures"),
+    log:
+        "logs/tables/examples.log",
+    params:
+        main_variant=config["evaluate"]["main_variant"],
+        distribution=example_distribution(),
+        sim=config["sim"],
+        code=code_hash("sim", "examples", "render", "evaluate", "cloth", "body", "objective",
+                       "tables"),
+    threads: 1
+    script:
+        "scripts/examples.py"

@@ -1,0 +1,71 @@
+"""The evaluation shard runner and the grid of example rollouts re-simulated from its records."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from robe.evaluate import EvalParams, evaluate_shard, rollout_plan, write_records
+from robe.examples import figure_examples, pick_examples
+from robe.tables import load_records
+
+
+def synthetic(rows: list[tuple[str, str, int, str]]) -> pd.DataFrame:
+    """Records from (method, variant, scene seed, target) with every column filled."""
+    return pd.DataFrame([
+        {"method": m, "variant": v, "distribution": "combo", "shard": 0, "rollout": k,
+         "scene_seed": s, "target": t, "action_gx": 0.0, "action_gy": 0.0, "action_rx": 0.0,
+         "action_ry": 0.0, "grasp_valid": True, "tp": 1, "fn": 0, "fp": 0.0, "f1": 1.0,
+         "objective": 0.0, "predicted_f1": float("nan"), "planning_s": 0.0}
+        for k, (m, v, s, t) in enumerate(rows)
+    ])
+
+
+def test_rollout_plan_is_a_function_of_seed_distribution_and_shard():
+    a = rollout_plan(0, "combo", 0, 5)
+    assert a == rollout_plan(0, "combo", 0, 5)
+    assert a[:3] == rollout_plan(0, "combo", 0, 3)  # more rollouts extend, never reshuffle
+    assert a != rollout_plan(0, "combo", 1, 5)
+    assert a != rollout_plan(0, "pose", 0, 5)
+    assert a != rollout_plan(1, "combo", 0, 5)
+
+
+def test_pick_examples_takes_scenes_every_row_shares_one_per_target_first():
+    rows = []
+    for method, variant in (("robe", "gnn2d"), ("geometric", ""), ("robe", "gnn3d")):
+        rows += [(method, variant, 1, "left_arm"), (method, variant, 2, "left_arm"),
+                 (method, variant, 3, "upper_body")]
+    rows += [("robe", "gnn2d", 4, "entire_body"), ("geometric", "", 5, "entire_body")]
+    labels, scenes = pick_examples(synthetic(rows), "gnn2d", columns=3)
+    assert labels == ["RoBE", "Geometric"]  # other RoBE variants are not drawn
+    # scene 4 and 5 are not shared by both rows; distinct targets first, then in order
+    assert scenes == [(1, "left_arm"), (3, "upper_body"), (2, "left_arm")]
+
+
+def test_pick_examples_without_records_of_the_distribution_is_an_error():
+    df = synthetic([("geometric", "", 1, "left_arm")])
+    with pytest.raises(ValueError, match="no records of distribution 'pose'"):
+        pick_examples(df, "gnn2d", distribution="pose")
+
+
+@pytest.mark.slow
+def test_shard_records_reproduce_when_resimulated(tmp_path):
+    params = EvalParams(method="geometric", distribution="combo", shard=0, rollouts=2)
+    records = evaluate_shard(params)
+    assert [(r["scene_seed"], r["target"]) for r in records] == rollout_plan(0, "combo", 0, 2)
+    for r in records:
+        assert 0.0 <= r["f1"] <= 1.0
+        assert np.isnan(r["predicted_f1"])
+    path = write_records(records, tmp_path / "shard-0.parquet")
+    df = load_records([path])
+    assert len(df) == 2
+    grid = figure_examples(df, "gnn2d", tmp_path / "examples.png", columns=2)
+    assert (tmp_path / "examples.png").stat().st_size > 10_000
+    assert not list(tmp_path.glob(".*tmp*"))
+    assert [p.label for p in grid[0]] == ["Geometric", "Geometric"]
+    # the scene is rebuilt from its seed and the recorded action replayed: same outcome
+    recorded = {(r["scene_seed"], r["target"]): r["f1"] for r in records}
+    for panel in grid[0]:
+        key = (int(panel.record["scene_seed"]), panel.record["target"])
+        assert panel.f1 == pytest.approx(recorded[key], abs=1e-9)

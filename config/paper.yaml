@@ -5,3 +5,22 @@ data:
   # 200 shards x 50 samples = 10,000 training samples; 500 held-out samples per other distribution.
   shards: {training: 200, body: 10, pose: 10, blanket: 10, combo: 10}
   samples_per_shard: 50
+
+# The reference's training recipe (SPEC 4): 250 epochs, batch 100, lr 1e-4.
+train:
+  epochs: 250
+  batch_size: 100
+  lr: 0.0001
+
+# The reference's PPO budget: 1,000,000 one-step episodes per policy (~700 core-hours each
+# at ~2.5 s per simulated pick-and-place), SB3's default rollout and minibatch sizes.
+ppo:
+  timesteps: 1000000
+  n_steps: 2048
+  batch_size: 64
+  pool_size: 64
+
+# 500 rollouts per method x distribution cell: 10 shards x 50.
+evaluate:
+  shards: 10
+  rollouts_per_shard: 50

@@ -110,6 +110,16 @@ def example_distribution():
     return "combo" if "combo" in dists else dists[-1]
 
 
+def example_inputs():
+    """The records the example figure draws from: its distribution, for the main RoBE
+    variant and the baselines (so a change to another variant does not redraw it)."""
+    ev = config["evaluate"]
+    main = f"robe-{ev['main_variant']}"
+    methods = [m for m in eval_methods() if not m.startswith("robe-") or m == main]
+    return [f"results/eval/{m}/{example_distribution()}/shard-{k}.parquet" for m in methods
+            for k in range(ev["shards"])]
+
+
 def evaluation_outputs():
     ev = config["evaluate"]
     return [f"results/eval/{m}/{d}/shard-{k}.parquet" for m in eval_methods()

@@ -26,7 +26,7 @@ rule tables:
 
 rule examples:
     input:
-        evaluation_outputs(),
+        example_inputs(),
     output:
         report("results/figures/examples.png", caption="../report/examples.rst", category="Figures"),
     log:

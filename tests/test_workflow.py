@@ -58,6 +58,8 @@ def test_dry_run_lists_expected_jobs(tmp_path):
     assert counts["train_model"] == 3
     assert counts["train_ppo"] == 10
     assert counts["evaluate"] == 25  # (3 RoBE variants + 2 baselines) x 5 distributions
+    assert counts["tables"] == 1
+    assert counts["examples"] == 1
     assert counts["all"] == 1
 
 
@@ -95,8 +97,13 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
     records = pd.read_parquet(tmp_path / "results/eval/robe-gnn2d/combo/shard-0.parquet")
     assert len(records) == 1
     assert 0.0 <= records["f1"].iloc[0] <= 1.0
+    assert (tmp_path / "results/figures/examples.png").stat().st_size > 10_000
     again = snakemake(tmp_path, "-n")
     assert "Nothing to be done" in again.stdout + again.stderr
+    snakemake(tmp_path, "--report", "results/report.html")
+    report = (tmp_path / "results/report.html").read_text()
+    assert "examples.png" in report
+    assert "table1.md" in report
 
     # A changed model config reruns that model, its evaluations and the tables, nothing else.
     change = tmp_path / "change.yaml"

@@ -1,0 +1,42 @@
+"""bench/workflow.py: per-rule time of a run from Snakemake's benchmark files."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+SCRIPT = Path(__file__).resolve().parents[1] / "bench" / "workflow.py"
+HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(SCRIPT), *args], capture_output=True, text=True,
+                          timeout=60)
+
+
+def test_sums_per_rule_with_threads(tmp_path):
+    for rule, seconds in (("collect_shard", [100.0, 200.0]), ("train_model", [900.0])):
+        (tmp_path / rule).mkdir()
+        for k, s in enumerate(seconds):
+            row = f"{s}\t0:00:00\t1\t1\t1\t1\t0\t0\t90\t{s}\n"
+            (tmp_path / rule / f"{k}.tsv").write_text(HEADER + row)
+    proc = run("--dir", str(tmp_path), "--threads", "train_model=2")
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads(proc.stdout.splitlines()[-1])
+    assert summary["rules"]["collect_shard"] == {"jobs": 2, "wall_s": 300.0, "max_s": 200.0,
+                                                 "threads": 1, "core_s": 300.0}
+    assert summary["rules"]["train_model"]["core_s"] == 1800.0
+    assert summary["core_hours"] == 0.58
+
+
+def test_bad_input_is_one_line(tmp_path):
+    missing = run("--dir", str(tmp_path / "nope"))
+    assert missing.returncode != 0
+    assert missing.stderr.strip().startswith("error:")
+    (tmp_path / "rule").mkdir()
+    (tmp_path / "rule" / "x.tsv").write_text("garbage\n")
+    bad = run("--dir", str(tmp_path))
+    assert "not a Snakemake benchmark file" in bad.stderr
+    assert "Traceback" not in bad.stderr

@@ -263,21 +263,19 @@ def table1_long(df: pd.DataFrame, main_variant: str) -> pd.DataFrame:
     rows = []
     for dist in _distribution_order(df["distribution"].unique()):
         for label in labels:
-            n, mean, std = _stats(groups.get((dist, label), pd.Series([], dtype=float)))
+            f1 = groups.get((dist, label), pd.Series([], dtype=float))
             paper = PAPER_TABLE1.get(dist, {}).get(label, (math.nan, math.nan))
-            rows.append(
-                {
-                    "distribution": dist,
-                    "label": label,
-                    "n": n,
-                    "mean": mean,
-                    "std": std,
-                    "paper_mean": paper[0],
-                    "paper_std": paper[1],
-                    "formatted": format_cell(mean, std, n) if n else _DASH,
-                }
-            )
+            rows.append(_table_row("distribution", dist, label, f1, paper))
     return pd.DataFrame(rows).astype({"n": "int64"})
+
+
+def _table_row(key: str, value: str, label: str, f1: pd.Series,
+               paper: tuple[float, float]) -> dict:
+    """One row of a tidy table: our statistics of ``f1`` beside the paper's (mean, std)."""
+    n, mean, std = _stats(f1)
+    return {key: value, "label": label, "n": n, "mean": mean, "std": std,
+            "paper_mean": paper[0], "paper_std": paper[1],
+            "formatted": format_cell(mean, std, n) if n else _DASH}
 
 
 def _has_paper(long: pd.DataFrame, label: str) -> bool:
@@ -328,22 +326,10 @@ def table2_long(df: pd.DataFrame, main_variant: str, distribution: str = "combo"
     rows = []
     for target in [*TABLE2_ROWS[:-1], *extra, OVERALL]:
         f1 = sub["f1"] if target == OVERALL else groups.get(target, pd.Series([], dtype=float))
-        n, mean, std = _stats(f1)
         paper = (math.nan, math.nan)
         if distribution == "combo":
             paper = PAPER_TABLE2_OVERALL if target == OVERALL else PAPER_TABLE2.get(target, paper)
-        rows.append(
-            {
-                "target": target,
-                "label": "RoBE",
-                "n": n,
-                "mean": mean,
-                "std": std,
-                "paper_mean": paper[0],
-                "paper_std": paper[1],
-                "formatted": format_cell(mean, std, n) if n else _DASH,
-            }
-        )
+        rows.append(_table_row("target", target, "RoBE", f1, paper))
     return pd.DataFrame(rows).astype({"n": "int64"})
 
 

@@ -545,6 +545,7 @@ def _write_atomic(path: Path, write: Callable[[Path], None]) -> Path:
     tmp = Path(tmp_name)
     try:
         write(tmp)
+        tmp.chmod(0o644)  # mkstemp makes it private; tables and figures are for sharing
         tmp.replace(path)
     except BaseException:
         tmp.unlink(missing_ok=True)

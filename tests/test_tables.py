@@ -347,5 +347,6 @@ def test_figure_f1_by_method(tmp_path, records):
     path = figure_f1_by_method(records, MAIN, tmp_path / "f1.png")
     assert path.is_file()
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert path.stat().st_mode & 0o044 == 0o044  # readable by others, not mkstemp's 0600
     again = figure_f1_by_method(records, MAIN, tmp_path / "f1b.png")
     assert again.read_bytes() == path.read_bytes()

@@ -86,6 +86,6 @@ evaluate:
   variants: [gnn2d, gnn3d, gnn2d_n100]
   main_variant: gnn2d
   distributions: [training, body, pose, blanket, combo]
-  shards: 2
+  shards: 4
   rollouts_per_shard: 10
   action_space: sim

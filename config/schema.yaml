@@ -175,6 +175,6 @@ properties:
         type: array
         items: {type: string, enum: [training, body, pose, blanket, combo]}
         default: [training, body, pose, blanket, combo]
-      shards: {type: integer, minimum: 1, default: 2, description: Shards (jobs) per cell.}
+      shards: {type: integer, minimum: 1, default: 4, description: Shards (jobs) per cell.}
       rollouts_per_shard: {type: integer, minimum: 1, default: 10, description: "Rollouts per shard (paper: 500 per cell)."}
       action_space: {type: string, enum: [sim, robot], default: sim, description: Action space of every method.}

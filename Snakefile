@@ -36,7 +36,7 @@ rule all:
     input:
         "results/demo/rollout.npz",
         "results/demo/rollout.png",
-        expand("results/data/{distribution}/manifest.json", distribution=collected_distributions()),
+        expand("results/data/{distribution}/manifest.json", distribution=grid.collected_distributions(config)),
         expand("results/models/{variant}/model.pt", variant=VARIANTS),
         "results/tables/table1.md",
         "results/tables/table2.md",

@@ -2,7 +2,7 @@
 
 Run: .venv/bin/python bench/model.py [--epochs 12] [--train 160] [--lrs 2e-3,3e-3]
 Everything on one thread (about 2.5 minutes on an idle core). Two synthetic tasks built with
-`robe.graph.build_graph` at d = 0.06 m:
+`robe.data.graph.build_graph` at d = 0.06 m:
 
     timing    the whole blanket: a 1.25 x 1.7 m sheet on a jittered 4.5 cm grid centred
               at y = 0.2 (1,064 nodes, ~4,500 directed edges);
@@ -45,10 +45,11 @@ import numpy as np
 import torch
 from torch_geometric.data import Batch, Data
 
-from robe.dataset import normalisation_stats
-from robe.graph import build_graph
-from robe.model import ClothDynamics, ModelConfig
-from robe.train import TrainConfig, displacement_errors, seed_everything, train
+from robe.data.dataset import normalisation_stats
+from robe.data.graph import build_graph
+from robe.model.network import ClothDynamics, ModelConfig
+from robe.model.settings import TrainConfig
+from robe.model.training import displacement_errors, seed_everything, train
 
 FORWARD8_TARGET_MS = 25.0
 SPEEDUP_TARGET = 5.0

@@ -22,8 +22,9 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np
 import torch
 
-from robe.model import ClothDynamics, ModelConfig, load_model
-from robe.plan import PlanConfig, Problem, plan, predict_population
+from robe.model.network import ClothDynamics, ModelConfig, load_model
+from robe.planning.cmaes import Problem, plan, predict_population
+from robe.planning.settings import PlanConfig
 
 
 def _buffers_of(model) -> dict:

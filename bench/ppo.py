@@ -32,7 +32,11 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np
 import torch
 
-from robe.baselines.ppo import BeddingEnv, PaperFoldScene, PPOConfig, train_policy, unscale_action
+from robe.baselines.ppo.config import PPOConfig
+from robe.baselines.ppo.env import BeddingEnv
+from robe.baselines.ppo.standin import PaperFoldScene
+from robe.baselines.ppo.training import train_policy
+from robe.geometry.bed import unscale_action
 
 PAPER_TIMESTEPS = 1_000_000
 

@@ -1,5 +1,7 @@
 # Default configuration: sized for a workstation without a GPU.
 # Every key is documented in config/schema.yaml; config/paper.yaml holds paper scale.
+# The planner, PPO and training settings default to the code's (robe.planning.settings,
+# robe.baselines.ppo.config, robe.model.settings); `robe config` prints every value in effect.
 
 # Base seed: every random draw of the workflow derives from it.
 seed: 0
@@ -13,9 +15,9 @@ demo:
   seed: 0
   action: [0.0, 0.95, 0.0, 0.05]
 
-# Random-interaction data (SPEC 2-3): per distribution, shards x samples_per_shard samples.
-# Training uses the "training" distribution; the small held-out sets of the others measure
-# how the model generalises.
+# Random-interaction data (paper Sec. III-A): per distribution, shards x samples_per_shard
+# samples. Training uses the "training" distribution; the small held-out sets of the others
+# measure how the model generalises.
 data:
   shards:
     training: 24
@@ -31,7 +33,7 @@ data:
     val_fraction: 0.1
     test_fraction: 0.1
 
-# Point cloud -> graph (SPEC 3): voxel size and edge radius, metres.
+# Point cloud -> graph (paper Sec. III-B): voxel size and edge radius, metres.
 graph:
   voxel: 0.05
   radius: 0.06
@@ -42,13 +44,9 @@ mlflow:
   artifact_root: results/mlflow/artifacts
   experiment: robe
 
-# Dynamics-model training, shared by every variant (a variant may override any key).
+# Dynamics-model training, shared by every variant (a variant may override any key);
+# threads = CPU threads of a training job (and its Snakemake threads).
 train:
-  epochs: 60
-  batch_size: 16
-  lr: 0.001
-  seed: 0
-  device: auto
   threads: 2
 
 # Model variants trained side by side (results/models/{variant}/). Keys per variant:
@@ -59,27 +57,15 @@ models:
   gnn3d: {mode: 3d}
   gnn2d_n100: {mode: 2d, train_samples: 100}
 
-# PPO baseline: one policy per target (SPEC 6; paper: 1,000,000 timesteps, [100, 100]).
-# One timestep is one simulated pick-and-place (~2.5 s on one core), so the default budget
-# (200 timesteps, ~9 core-minutes per policy) is sized to finish on a laptop, not to converge.
-ppo:
-  timesteps: 200
-  n_steps: 100
-  batch_size: 25
-  n_epochs: 10
-  learning_rate: 0.0003
-  net_arch: [100, 100]
-  pool_size: 8
+# PPO baseline: one policy per target (paper Sec. IV-B: 1,000,000 timesteps, [100, 100]).
+# One timestep is one simulated pick-and-place, so the default budget (200 timesteps) is
+# sized to finish on a laptop, not to converge.
+ppo: {}
 
-# CMA-ES planner (SPEC 6): 38 iterations x population 8, stop at O >= 95.
-plan:
-  iterations: 38
-  population: 8
-  sigma0: 0.2
-  stop_at: 95.0
-  reading: paper
+# CMA-ES planner (paper Sec. III-D): 38 iterations x population 8, stop at O >= 95.
+plan: {}
 
-# The evaluation grid (SPEC 7): methods x distributions, shards x rollouts_per_shard
+# The evaluation grid (paper Sec. IV): methods x distributions, shards x rollouts_per_shard
 # rollouts per cell on seeds shared by every method.
 evaluate:
   methods: [robe, geometric, ppo]

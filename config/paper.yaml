@@ -1,4 +1,4 @@
-# Paper scale (SPEC 4 and 7): 10,000 training samples. Use on a cluster or a big machine:
+# Paper scale (paper Sec. III-B and IV): 10,000 training samples. Use on a cluster or a big machine:
 #   snakemake --configfile config/paper.yaml --profile profiles/slurm
 # Only what differs from config/config.yaml is listed.
 data:
@@ -6,7 +6,7 @@ data:
   shards: {training: 200, body: 10, pose: 10, blanket: 10, combo: 10}
   samples_per_shard: 50
 
-# The reference's training recipe (SPEC 4): 250 epochs, batch 100, lr 1e-4.
+# The reference's training recipe (paper Sec. III-B): 250 epochs, batch 100, lr 1e-4.
 train:
   epochs: 250
   batch_size: 100

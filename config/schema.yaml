@@ -25,7 +25,7 @@ properties:
       distribution:
         description: Scene distribution of the demo rollout.
         type: string
-        enum: [training, body, pose, blanket, combo]
+        x-robe-names: distributions
         default: training
       seed:
         description: Scene seed of the demo rollout.
@@ -46,16 +46,13 @@ properties:
     default: {}
     properties:
       shards:
-        description: Number of shards to collect per distribution (0 = none).
+        description: >-
+          Shards to collect per distribution (0 or absent = none). The training
+          distribution's shards are the model's data (at least one); the others are held
+          out to measure how the model generalises.
         type: object
-        additionalProperties: false
-        default: {training: 24, body: 1, pose: 1, blanket: 1, combo: 1}
-        properties:
-          training: {type: integer, minimum: 1, default: 24, description: Shards of the training distribution (the model's data).}
-          body: {type: integer, minimum: 0, default: 1, description: Held-out shards of the body distribution.}
-          pose: {type: integer, minimum: 0, default: 1, description: Held-out shards of the pose distribution.}
-          blanket: {type: integer, minimum: 0, default: 1, description: Held-out shards of the blanket distribution.}
-          combo: {type: integer, minimum: 0, default: 1, description: Held-out shards of the combo distribution.}
+        propertyNames: {x-robe-names: distributions}
+        additionalProperties: {type: integer, minimum: 0}
       samples_per_shard:
         description: Pick-and-place samples in each shard.
         type: integer
@@ -83,7 +80,7 @@ properties:
           val_fraction: {type: number, minimum: 0, maximum: 0.5, default: 0.1, description: Fraction of samples for validation.}
           test_fraction: {type: number, minimum: 0, maximum: 0.5, default: 0.1, description: Fraction of samples for test.}
   graph:
-    description: Point cloud to graph processing (SPEC section 3).
+    description: Point cloud to graph processing (paper Sec. III-B).
     type: object
     additionalProperties: false
     default: {}
@@ -100,17 +97,17 @@ properties:
       artifact_root: {type: string, default: results/mlflow/artifacts, description: Artifact root of the experiment (a path or a URI).}
       experiment: {type: string, default: robe, description: Experiment name.}
   train:
-    description: Training settings shared by every model variant.
+    description: Training settings shared by every model variant (robe.model.settings.TrainConfig; defaults from it).
     type: object
     additionalProperties: false
     default: {}
     properties:
-      epochs: {type: integer, minimum: 1, default: 60, description: Training epochs (paper 250).}
-      batch_size: {type: integer, minimum: 1, default: 16, description: Graphs per batch (paper 100).}
-      lr: {type: number, exclusiveMinimum: 0, default: 0.001, description: Adam learning rate (paper 1e-4).}
-      seed: {type: integer, minimum: 0, default: 0, description: Seed of initialisation and batch order.}
-      device: {type: string, enum: [cpu, cuda, auto], default: auto, description: "Where to train; auto = cuda if available."}
-      threads: {type: integer, minimum: 1, default: 2, description: CPU threads (and Snakemake threads) of a training job.}
+      epochs: {type: integer, minimum: 1, description: Training epochs (paper 250).}
+      batch_size: {type: integer, minimum: 1, description: Graphs per batch (paper 100).}
+      lr: {type: number, exclusiveMinimum: 0, description: Adam learning rate (paper 1e-4).}
+      seed: {type: integer, minimum: 0, description: Seed of initialisation and batch order.}
+      device: {type: string, x-robe-names: devices, description: "Where to train; auto = cuda if available."}
+      threads: {type: integer, minimum: 1, description: CPU threads (and Snakemake threads) of a training job.}
   models:
     description: Model variants, by name (the name becomes a wildcard and a run name).
     type: object
@@ -130,29 +127,29 @@ properties:
         lr: {type: number, exclusiveMinimum: 0, description: Overrides train.lr.}
         seed: {type: integer, minimum: 0, description: Overrides train.seed.}
   ppo:
-    description: PPO baseline training, one policy per target (stable-baselines3).
+    description: PPO baseline training, one policy per target (robe.baselines.ppo.config.PPOConfig; defaults from it).
     type: object
     additionalProperties: false
     default: {}
     properties:
-      timesteps: {type: integer, minimum: 1, default: 200, description: "Environment steps per policy (paper: 1,000,000); each is one simulated pick-and-place."}
-      n_steps: {type: integer, minimum: 1, default: 100, description: Rollout length per update.}
-      batch_size: {type: integer, minimum: 1, default: 25, description: Minibatch size (must divide n_steps).}
-      n_epochs: {type: integer, minimum: 1, default: 10, description: Optimisation epochs per update.}
-      learning_rate: {type: number, exclusiveMinimum: 0, default: 0.0003, description: Adam learning rate.}
-      net_arch: {type: array, items: {type: integer, minimum: 1}, default: [100, 100], description: "Hidden layers of policy and value networks (paper: [100, 100])."}
-      pool_size: {type: integer, minimum: 1, default: 8, description: Pre-settled scenes per policy, re-used exactly by forking.}
+      timesteps: {type: integer, minimum: 1, description: "Environment steps per policy (paper: 1,000,000); each is one simulated pick-and-place."}
+      n_steps: {type: integer, minimum: 1, description: Rollout length per update.}
+      batch_size: {type: integer, minimum: 1, description: Minibatch size (must divide n_steps).}
+      n_epochs: {type: integer, minimum: 1, description: Optimisation epochs per update.}
+      learning_rate: {type: number, exclusiveMinimum: 0, description: Adam learning rate.}
+      net_arch: {type: array, items: {type: integer, minimum: 1}, description: "Hidden layers of policy and value networks (paper: [100, 100])."}
+      pool_size: {type: integer, minimum: 1, description: Pre-settled scenes per policy, re-used exactly by forking.}
   plan:
-    description: CMA-ES planner settings (robe.plan.PlanConfig).
+    description: CMA-ES planner settings (robe.planning.settings.PlanConfig; defaults from it).
     type: object
     additionalProperties: false
     default: {}
     properties:
-      iterations: {type: integer, minimum: 1, default: 38, description: CMA-ES iterations.}
-      population: {type: integer, minimum: 2, default: 8, description: CMA-ES population size.}
-      sigma0: {type: number, exclusiveMinimum: 0, default: 0.2, description: "Initial step size in the normalised [-1, 1]^4 space."}
-      stop_at: {type: number, default: 95.0, description: Stop once the best objective reaches this.}
-      reading: {type: string, enum: [paper, reference], default: paper, description: Reading of the objective (robe.objective).}
+      iterations: {type: integer, minimum: 1, description: CMA-ES iterations.}
+      population: {type: integer, minimum: 2, description: CMA-ES population size.}
+      sigma0: {type: number, exclusiveMinimum: 0, description: "Initial step size in the normalised [-1, 1]^4 space."}
+      stop_at: {type: number, description: Stop once the best objective reaches this.}
+      reading: {type: string, x-robe-names: readings, description: Reading of the objective (robe.geometry.objective).}
   evaluate:
     description: The evaluation grid.
     type: object
@@ -162,8 +159,8 @@ properties:
       methods:
         description: Methods to evaluate.
         type: array
-        items: {type: string, enum: [robe, geometric, ppo]}
-        default: [robe, geometric, ppo]
+        items: {type: string, x-robe-names: methods}
+        x-robe-default: methods
       variants:
         description: RoBE model variants to evaluate (names from `models`).
         type: array
@@ -173,8 +170,8 @@ properties:
       distributions:
         description: Distributions of the grid.
         type: array
-        items: {type: string, enum: [training, body, pose, blanket, combo]}
-        default: [training, body, pose, blanket, combo]
+        items: {type: string, x-robe-names: distributions}
+        x-robe-default: distributions
       shards: {type: integer, minimum: 1, default: 4, description: Shards (jobs) per cell.}
       rollouts_per_shard: {type: integer, minimum: 1, default: 10, description: "Rollouts per shard (paper: 500 per cell)."}
       action_space: {type: string, enum: [sim, robot], default: sim, description: Action space of every method.}

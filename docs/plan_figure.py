@@ -13,14 +13,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from robe.body import body_points, head_mask, target_mask
-from robe.cloth import process_cloud
-from robe.evaluate import score_outcome
-from robe.model import load_model
-from robe.objective import covered
-from robe.plan import PlanConfig, plan
-from robe.render import draw_outcome
-from robe.sim import make_scene
+from robe.files import write_figure
+from robe.geometry.objective import covered
+from robe.geometry.outcome import Scorer
+from robe.geometry.picture import draw_outcome
+from robe.model.network import load_model
+from robe.planning.cmaes import plan
+from robe.planning.settings import PlanConfig
+from robe.sim.distributions import make_scene
 
 
 def main() -> None:
@@ -35,23 +35,20 @@ def main() -> None:
     model = load_model(args.model)
     with make_scene(args.distribution, args.seed) as scene:
         res = plan(model, scene.cloth, scene.pose, scene.body, args.target, PlanConfig())
-        outcome = scene.apply(res.action)
-        scores = score_outcome(scene.cloth, outcome.cloth, scene.pose, scene.body,
-                               args.target, res.action)
-        proc = process_cloud(scene.cloth, outcome.cloth)
-        bp = body_points(scene.pose, scene.body)
-        t, h = target_mask(args.target, bp.segments), head_mask(bp.segments)
+        scorer = Scorer(scene.cloth, scene.pose, scene.body, args.target)
+        scores = scorer.score(scene.apply(res.action).cloth, res.action)
+    pts, t, h = scorer.points, scorer.target_mask, scorer.head_mask
     fig, axes = plt.subplots(1, 2, figsize=(6.4, 5.6))
-    draw_outcome(None, bp.points, t, h, covered(bp.points, res.predicted_cloth), proc.initial,
+    draw_outcome(None, pts, t, h, covered(pts, res.predicted_cloth), scorer.nodes_before,
                  res.predicted_cloth, res.action,
                  f"predicted (F1 {res.predicted_f1:.2f})", ax=axes[0])
-    draw_outcome(None, bp.points, t, h, covered(bp.points, proc.final), proc.initial,
-                 proc.final, res.action, f"simulated (F1 {scores['f1']:.2f})", ax=axes[1])
+    draw_outcome(None, pts, t, h, scores.covered_after, scorer.nodes_before,
+                 scores.nodes_after, res.action, f"simulated (F1 {scores.f1:.2f})", ax=axes[1])
     fig.suptitle(f"RoBE: {args.target}, {args.distribution} scene {args.seed}, "
                  f"{res.evaluations} evaluations in {res.seconds:.1f} s", fontsize=8)
     fig.tight_layout()
-    fig.savefig(args.out, dpi=110)
-    print({"predicted_f1": round(res.predicted_f1, 3), "f1": round(scores["f1"], 3),
+    write_figure(args.out, fig, dpi=110)
+    print({"predicted_f1": round(res.predicted_f1, 3), "f1": round(scores.f1, 3),
            "action": res.action.round(3).tolist(), "seconds": round(res.seconds, 2)})
 
 

@@ -13,7 +13,7 @@ class UsageError(Exception):
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from robe.sim.io import RolloutRequest, simulate_to_file
+    from robe.sim.rollout import RolloutRequest, simulate_to_file
 
     print(f"simulating {args.distribution}/{args.seed} ...", file=sys.stderr)
     request = RolloutRequest(args.distribution, args.seed, tuple(args.action))
@@ -31,22 +31,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _load_plan_model(path: str, method: str):
-    """The RoBE dynamics model or a PPO policy from a file; never executes code from it."""
-    if method == "robe":
-        from robe.model import load_model
-
-        return load_model(path)
-    if method == "ppo":
-        from robe.baselines.ppo import load_policy
-
-        return load_policy(path)
-    return None
-
-
 def cmd_plan(args: argparse.Namespace) -> int:
-    from robe.body import TARGETS
-    from robe.inputs import load_cloud, load_person
+    from robe.geometry.body import TARGETS
+    from robe.planning.inputs import load_cloud, load_person
 
     if args.target not in TARGETS:
         raise UsageError(f"unknown target {args.target!r}; choose one of {', '.join(TARGETS)}")
@@ -54,11 +41,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
         raise UsageError(f"--method {args.method} needs --model FILE")
     cloud = load_cloud(args.cloud)
     pose, body = load_person(args.pose)
+    from robe.planning.methods import load_method, plan_with
+
     try:
-        model = _load_plan_model(args.model, args.method)
+        model = load_method(args.method, args.model)
     except FileNotFoundError as err:
         raise UsageError(f"{args.model}: no such file") from err
-    from robe.planning import plan_with
 
     result = plan_with(args.method, model, cloud, pose, body, args.target,
                        action_space=args.action_space, seed=args.seed,

@@ -15,7 +15,7 @@ rule collect_shard:
         max_retries=config["data"]["max_retries"],
         seed=config["seed"],
         sim=config["sim"],
-        code=code_hash("sim", "collect"),
+        code=script_hash("collect_shard"),
     threads: 1
     script:
         "scripts/collect_shard.py"
@@ -23,8 +23,8 @@ rule collect_shard:
 
 rule merge_data:
     input:
-        npz=shard_files("{distribution}", "npz"),
-        meta=shard_files("{distribution}", "json"),
+        npz=shard_files("npz"),
+        meta=shard_files("json"),
     output:
         manifest="results/data/{distribution}/manifest.json",
         stats="results/data/{distribution}/stats.json",
@@ -33,7 +33,7 @@ rule merge_data:
     params:
         split=config["data"]["split"],
         graph=config["graph"],
-        code=code_hash("dataset", "graph", "cloth"),
+        code=script_hash("merge_data"),
     threads: 1
     script:
         "scripts/merge_data.py"

@@ -11,7 +11,7 @@ rule demo_rollout:
         seed=config["demo"]["seed"],
         action=config["demo"]["action"],
         sim=config["sim"],
-        code=code_hash("sim"),
+        code=script_hash("demo_rollout"),
     threads: 1
     script:
         "scripts/demo_rollout.py"

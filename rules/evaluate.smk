@@ -18,8 +18,7 @@ rule evaluate:
         plan=config["plan"],
         sim=config["sim"],
         tracking=config["mlflow"],
-        code=code_hash("sim", "evaluate", "planning", "plan", "objective", "body", "cloth",
-                       "baselines"),
+        code=script_hash("evaluate"),
     threads: 1
     script:
         "scripts/evaluate.py"

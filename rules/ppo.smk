@@ -15,7 +15,7 @@ rule train_ppo:
         ppo=ppo_settings,
         tracking=config["mlflow"],
         sim=config["sim"],
-        code=code_hash("sim", "baselines", "objective", "body", "cloth"),
+        code=script_hash("train_ppo"),
     threads: 1
     resources:
         gpu=0,

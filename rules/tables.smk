@@ -3,7 +3,7 @@
 
 rule tables:
     input:
-        evaluation_outputs(),
+        grid.evaluation_outputs(config),
     output:
         table1=report("results/tables/table1.md", caption="../report/table1.rst", category="Tables"),
         table2=report("results/tables/table2.md", caption="../report/table2.rst", category="Tables"),
@@ -18,7 +18,7 @@ rule tables:
     params:
         main_variant=config["evaluate"]["main_variant"],
         seed=config["seed"],
-        code=code_hash("tables"),
+        code=script_hash("tables"),
     threads: 1
     script:
         "scripts/tables.py"
@@ -26,17 +26,16 @@ rule tables:
 
 rule examples:
     input:
-        example_inputs(),
+        grid.example_inputs(config),
     output:
         report("results/figures/examples.png", caption="../report/examples.rst", category="Figures"),
     log:
         "logs/tables/examples.log",
     params:
         main_variant=config["evaluate"]["main_variant"],
-        distribution=example_distribution(),
+        distribution=grid.example_distribution(config),
         sim=config["sim"],
-        code=code_hash("sim", "examples", "render", "evaluate", "cloth", "body", "objective",
-                       "tables"),
+        code=script_hash("examples"),
     threads: 1
     script:
         "scripts/examples.py"

@@ -17,7 +17,7 @@ rule train_model:
     input:
         manifest="results/data/training/manifest.json",
         stats="results/data/training/stats.json",
-        heldout=heldout_manifests(),
+        heldout=grid.heldout_manifests(config),
         store="results/mlflow/experiment.json",
     output:
         model="results/models/{variant}/model.pt",
@@ -31,7 +31,7 @@ rule train_model:
         variant=variant_config,
         train=config["train"],
         tracking=config["mlflow"],
-        code=code_hash("model", "train", "experiment", "dataset", "graph", "cloth"),
+        code=script_hash("train_model"),
     threads: config["train"]["threads"]
     resources:
         gpu=1,

@@ -6,12 +6,8 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from robe.body import (
-    DEFAULT_BODY,
-    DEFAULT_POSE,
+from robe.geometry.body import (
     FOOT_LENGTH,
-    JOINTS,
-    MEASUREMENTS,
     N_POINTS,
     SEGMENT_COUNTS,
     SEGMENTS,
@@ -20,6 +16,7 @@ from robe.body import (
     head_mask,
     target_mask,
 )
+from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE, JOINTS, MEASUREMENTS
 
 EXPECTED_COUNTS = {
     "hand": 7,
@@ -162,13 +159,9 @@ def test_rigid_motion_moves_points_rigidly() -> None:
 
 
 def test_points_lie_on_the_simulated_body() -> None:
-    """Against robe.sim.human: same joint/measurement order and every point on a capsule."""
-    from robe.sim.human import JOINTS as SIM_JOINTS
-    from robe.sim.human import MEASUREMENTS as SIM_MEASUREMENTS
+    """Against robe.sim.human: the same measurements and every point on a capsule."""
     from robe.sim.human import BodyShape, JointAngles, lay_out
 
-    assert SIM_JOINTS == JOINTS
-    assert SIM_MEASUREMENTS == MEASUREMENTS
     np.testing.assert_array_equal(BodyShape().radii(), DEFAULT_BODY)
     assert BodyShape().foot_length == FOOT_LENGTH
     shape = BodyShape().scaled(1.1, 1.2)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robe.cloth import (
+from robe.data.cloud import (
     BED_X,
     BED_Y,
     BED_Z,

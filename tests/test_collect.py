@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 
-from robe.collect import CollectParams, ShardError, collect_shard, load_shard, shard_seed
-from robe.dataset import ClothGraphDataset, GraphSettings, SplitSettings, merge, split_indices
+from robe.data.collect import CollectParams, ShardError, collect_shard, load_shard, shard_seed
+from robe.data.dataset import ClothGraphDataset, GraphSettings, SplitSettings, merge, split_indices
 
 
 def test_shard_seeds_depend_on_base_distribution_and_shard_only():

@@ -6,9 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from robe.evaluate import EvalParams, evaluate_shard, rollout_plan, write_records
-from robe.examples import figure_examples, pick_examples
-from robe.tables import load_records
+from robe.evaluation.examples import figure_examples, pick_examples
+from robe.evaluation.records import load_records
+from robe.evaluation.rollouts import EvalParams, evaluate_shard, rollout_plan, write_records
 
 
 def synthetic(rows: list[tuple[str, str, int, str]]) -> pd.DataFrame:

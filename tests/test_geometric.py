@@ -12,8 +12,9 @@ from robe.baselines.geometric import (
     GeometricPlan,
     geometric_action,
 )
-from robe.body import DEFAULT_POSE, JOINTS, TARGETS
-from robe.cloth import BED_X, BED_Y
+from robe.data.cloud import BED_X, BED_Y
+from robe.geometry.body import TARGETS
+from robe.geometry.pose import DEFAULT_POSE, JOINTS
 
 J = {name: k for k, name in enumerate(JOINTS)}
 POSE = DEFAULT_POSE.reshape(14, 2)

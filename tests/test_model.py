@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 import torch
 
-from robe.graph import build_graph
-from robe.model import (
+from robe.data.graph import build_graph
+from robe.model.network import (
     FORMAT,
     ClothDynamics,
     ModelConfig,

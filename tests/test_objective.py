@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import torch
 
-from robe.body import DEFAULT_POSE, SEGMENTS, TARGETS, body_points, head_mask, target_mask
-from robe.objective import (
+from robe.geometry.body import SEGMENTS, TARGETS, body_points, head_mask, target_mask
+from robe.geometry.objective import (
     COVER_RADIUS,
     DEFAULT_READING,
     READINGS,
@@ -21,6 +21,7 @@ from robe.objective import (
     objective_terms_batch,
     point_roles,
 )
+from robe.geometry.pose import DEFAULT_POSE
 
 BODY = body_points(DEFAULT_POSE)
 SHORT = np.array([0.0, 0.0, 0.3, 0.4])  # 0.5 m action

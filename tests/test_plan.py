@@ -11,11 +11,12 @@ import numpy as np
 import pytest
 import torch
 
-from robe.bed import ACTION_SPACES
-from robe.body import DEFAULT_BODY, DEFAULT_POSE, JOINTS
-from robe.inputs import InputError, load_cloud, load_person
-from robe.model import ClothDynamics, ModelConfig, save_model
-from robe.plan import PlanConfig, Problem, plan
+from robe.geometry.bed import ACTION_SPACES
+from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE, JOINTS
+from robe.model.network import ClothDynamics, ModelConfig, save_model
+from robe.planning.cmaes import Problem, plan
+from robe.planning.inputs import InputError, load_cloud, load_person
+from robe.planning.settings import PlanConfig
 
 
 def sheet(z: float = 0.75) -> np.ndarray:
@@ -186,8 +187,8 @@ TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
 def test_planned_action_uncovers_both_lower_legs_in_simulation():
     """A small trained model (500 training-distribution samples, tests/data/README.md) plans
     an easy target on an unseen scene; the simulator then executes the plan."""
-    from robe.evaluate import score_outcome
-    from robe.model import load_model
+    from robe.geometry.outcome import score_outcome
+    from robe.model.network import load_model
     from robe.sim import make_scene
 
     model = load_model(TRAINED)
@@ -198,7 +199,7 @@ def test_planned_action_uncovers_both_lower_legs_in_simulation():
         outcome = scene.apply(result.action)
         scores = score_outcome(
             scene.cloth, outcome.cloth, scene.pose, scene.body, "both_lower_legs", result.action
-        )
+        ).record()
     assert outcome.grasp_valid
     assert scores["tp"] / (scores["tp"] + scores["fn"]) > 0.6  # mostly uncovered
     assert scores["f1"] > 0.5

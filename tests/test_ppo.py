@@ -9,23 +9,16 @@ import pytest
 import torch
 from gymnasium.utils.env_checker import check_env
 
-from robe.baselines.ppo import (
-    POLICY_FORMAT,
-    BeddingEnv,
-    PaperFoldScene,
-    PolicyActor,
-    PPOConfig,
-    load_policy,
-    pose_observation,
-    ppo_action,
-    scale_action,
-    train_policy,
-    unscale_action,
-)
-from robe.bed import ACTION_SPACES
-from robe.body import body_points, head_mask, target_mask
-from robe.cloth import process_cloud
-from robe.objective import covered, f_score, objective
+from robe.baselines.ppo.config import PPOConfig
+from robe.baselines.ppo.env import BeddingEnv
+from robe.baselines.ppo.policy import POLICY_FORMAT, PolicyActor, load_policy, ppo_action
+from robe.baselines.ppo.spaces import pose_observation
+from robe.baselines.ppo.standin import PaperFoldScene
+from robe.baselines.ppo.training import train_policy
+from robe.data.cloud import process_cloud
+from robe.geometry.bed import ACTION_SPACES, scale_action, unscale_action
+from robe.geometry.body import body_points, head_mask, target_mask
+from robe.geometry.objective import covered, f_score, objective
 from robe.sim.scene import Outcome
 
 TINY = PPOConfig(timesteps=64, n_steps=32, batch_size=16, n_epochs=2, pool_size=2, seed=3)

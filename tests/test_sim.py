@@ -5,15 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robe.bed import BED_X, BED_Y, BED_Z, check_action
-from robe.sim import (
-    ClothExplodedError,
-    InvalidActionError,
-    UnknownDistributionError,
-    make_scene,
-)
+from robe.geometry.bed import BED_X, BED_Y, BED_Z, InvalidActionError, check_action
+from robe.geometry.pose import JOINTS
+from robe.sim import ClothExplodedError, UnknownDistributionError, make_scene
 from robe.sim.distributions import DISTRIBUTIONS, sample_scene_parameters
-from robe.sim.human import JOINTS, BodyShape, JointAngles, lay_out
+from robe.sim.human import BodyShape, JointAngles, lay_out
 from robe.sim.settings import DEFAULT
 
 

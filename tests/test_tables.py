@@ -8,24 +8,23 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from robe import tables
-from robe.body import TARGETS
-from robe.tables import (
+from robe.evaluation import records as rec
+from robe.evaluation import tables
+from robe.evaluation.bootstrap import all_paired_differences, paired_differences
+from robe.evaluation.figures import figure_f1_by_method
+from robe.evaluation.formats import to_markdown
+from robe.evaluation.records import RECORD_COLUMNS, load_records, method_label, with_labels
+from robe.evaluation.tables import (
     PAPER_TABLE1,
     PAPER_TABLE2,
-    RECORD_COLUMNS,
-    all_paired_differences,
-    figure_f1_by_method,
-    load_records,
-    method_label,
-    paired_differences,
     table1,
     table1_long,
     table2,
     table2_long,
-    with_labels,
     write_tables,
 )
+from robe.geometry.body import TARGETS
+from robe.sim.distributions import DISTRIBUTIONS
 
 MAIN = "gnn2d"
 DISTS = ("training", "combo")
@@ -133,9 +132,7 @@ def test_method_label():
 
 
 def test_paper_constants_match_spec():
-    from robe.sim.distributions import DISTRIBUTIONS
-
-    assert tables.DISTRIBUTIONS == DISTRIBUTIONS == ("training", "body", "pose", "blanket", "combo")
+    assert DISTRIBUTIONS == ("training", "body", "pose", "blanket", "combo")
     assert PAPER_TABLE1["training"]["RoBE"] == (0.77, 0.23)
     assert PAPER_TABLE1["combo"]["PPO"] == (0.33, 0.38)
     assert PAPER_TABLE1["pose"]["Geometric"] == (0.39, 0.26)
@@ -168,11 +165,11 @@ def test_table1_matches_pandas(records):
         assert have.loc[key, "n"] == row["count"] == N_SEEDS
     assert have.loc[("training", "PPO"), "paper_mean"] == 0.25
     # every paper distribution is a row, in the paper's order; missing cells are empty
-    assert list(dict.fromkeys(long["distribution"])) == list(tables.DISTRIBUTIONS)
+    assert list(dict.fromkeys(long["distribution"])) == list(DISTRIBUTIONS)
     assert (long.loc[long["distribution"] == "body", "n"] == 0).all()
 
     wide = table1(records, MAIN)
-    assert list(wide.index) == list(tables.DISTRIBUTIONS)
+    assert list(wide.index) == list(DISTRIBUTIONS)
     assert list(wide.columns) == [
         "RoBE",
         "RoBE (paper)",
@@ -304,7 +301,7 @@ def test_write_tables_deterministic(tmp_path, records):
 
     md1 = first["table1.md"].read_text(encoding="utf-8")
     for dist, cells in PAPER_TABLE1.items():
-        assert tables.DISTRIBUTION_NAMES[dist] in md1
+        assert rec.DISTRIBUTION_NAMES[dist] in md1
         for mean, std in cells.values():
             assert f"{mean:.2f} ± {std:.2f}" in md1
     md2 = first["table2.md"].read_text(encoding="utf-8")
@@ -339,7 +336,7 @@ def test_latex_escapes_variant_names(tmp_path, records):
 
 
 def test_markdown_writer_escapes_pipes():
-    md = tables.to_markdown(["a", "b"], [["x|y", "1"]])
+    md = to_markdown(["a", "b"], [["x|y", "1"]])
     assert md.splitlines()[2] == r"| x\|y |   1 |"
 
 

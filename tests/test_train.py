@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 import torch
 
-from robe.dataset import normalisation_stats
-from robe.graph import build_graph
-from robe.model import ClothDynamics, ModelConfig
-from robe.train import (
-    TrainConfig,
+from robe.data.dataset import normalisation_stats
+from robe.data.graph import build_graph
+from robe.model.network import ClothDynamics, ModelConfig
+from robe.model.settings import TrainConfig
+from robe.model.training import (
     displacement_errors,
     evaluate_loss,
     resolve_device,

@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from robe.collect import CollectParams, collect_shard
+from robe.data.collect import CollectParams, collect_shard
 
 ROOT = Path(__file__).resolve().parents[1]
 CI_CONFIG = ROOT / "tests" / "config" / "ci.yaml"

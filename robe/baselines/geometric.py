@@ -78,8 +78,9 @@ from typing import Literal
 
 import numpy as np
 
-from robe.bed import ACTION_SPACES, BED_X, BED_Y
-from robe.body import JOINTS, TARGETS
+from robe.geometry.bed import ACTION_SPACES, BED_X, BED_Y
+from robe.geometry.body import TARGETS
+from robe.geometry.pose import JOINTS
 
 Strategy = Literal["arm", "lower_body", "upper_body"]
 
@@ -233,10 +234,10 @@ def geometric_action(
     """Plan the geometric baseline's pick-and-place for ``target`` (see the module docstring).
 
     Args:
-        pose: (28,) or (14, 2) joint positions in ``robe.body.JOINTS`` order, bed frame.
+        pose: (28,) or (14, 2) joint positions in ``robe.geometry.body.JOINTS`` order, bed frame.
         cloth_2d: (M, 2) voxelised cloth points (``process_observation(cloud).initial``);
             extra columns (a "3d" cloud's z) are ignored; M may be 0.
-        target: one of ``robe.body.TARGETS``.
+        target: one of ``robe.geometry.body.TARGETS``.
         action_space: a key of ``ACTION_SPACES`` ("sim" or "robot").
 
     Raises:

@@ -1,24 +1,31 @@
-"""The PyBullet bedding simulator: a person in a hospital bed under a blanket."""
+"""The PyBullet bedding simulator: a person in a hospital bed under a blanket.
 
-from robe.bed import ACTION_HIGH, ACTION_LOW, GRASP_RADIUS, InvalidActionError
-from robe.sim.distributions import DISTRIBUTIONS, UnknownDistributionError, make_scene
-from robe.sim.scene import ClothExplodedError, Outcome, Scene, SimulationError
-from robe.sim.settings import DEFAULT, PRESETS, REFERENCE, SimSettings
+Names are loaded on first use, so that ``robe.sim.DISTRIBUTIONS`` and the settings can be
+read without importing pybullet.
+"""
 
-__all__ = [
-    "ACTION_HIGH",
-    "ACTION_LOW",
-    "DEFAULT",
-    "DISTRIBUTIONS",
-    "GRASP_RADIUS",
-    "PRESETS",
-    "REFERENCE",
-    "ClothExplodedError",
-    "InvalidActionError",
-    "Outcome",
-    "Scene",
-    "SimSettings",
-    "SimulationError",
-    "UnknownDistributionError",
-    "make_scene",
-]
+from __future__ import annotations
+
+import importlib
+
+_EXPORTS = {
+    "DISTRIBUTIONS": "robe.sim.distributions",
+    "UnknownDistributionError": "robe.sim.distributions",
+    "make_scene": "robe.sim.distributions",
+    "ClothExplodedError": "robe.sim.scene",
+    "Outcome": "robe.sim.scene",
+    "Scene": "robe.sim.scene",
+    "SimulationError": "robe.sim.scene",
+    "DEFAULT": "robe.sim.settings",
+    "PRESETS": "robe.sim.settings",
+    "REFERENCE": "robe.sim.settings",
+    "SimSettings": "robe.sim.settings",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'robe.sim' has no attribute {name!r}")

@@ -19,12 +19,15 @@ capsule sizes directly, spanning a comparable range of bodies:
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from robe.sim.human import BodyShape, JointAngles, lay_out
-from robe.sim.scene import BlanketPlacement, Scene
 from robe.sim.settings import DEFAULT, SimSettings
+
+if TYPE_CHECKING:
+    from robe.sim.scene import Scene
 
 #: Names in the order of the paper's Table I.
 DISTRIBUTIONS = ("training", "body", "pose", "blanket", "combo")
@@ -39,6 +42,15 @@ KNEE_LIMITS = (-1.0, 2.4)
 BLANKET_DX = (-0.02, 0.02)
 BLANKET_DY = (-0.25, 0.05)
 BLANKET_YAW = (-np.pi / 4, np.pi / 4)
+
+
+@dataclass(frozen=True)
+class BlanketPlacement:
+    """Where the flat blanket starts before the drop (offsets in metres, yaw in radians)."""
+
+    dx: float = 0.0
+    dy: float = 0.0
+    yaw: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -125,6 +137,7 @@ def make_scene(distribution: str, seed: int, config: SimSettings | dict | None =
 
     ``config`` is a ``SimSettings`` or a dict of overrides of the default settings.
     """
+    from robe.sim.scene import Scene  # pybullet, only when a scene is built
     settings = config if isinstance(config, SimSettings) else DEFAULT.with_overrides(config)
     if not isinstance(seed, int | np.integer) or isinstance(seed, bool) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")

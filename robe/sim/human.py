@@ -14,8 +14,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from robe.bed import BED_Z
-from robe.body import JOINTS, MEASUREMENTS  # the observation's orders, defined once
+from robe.geometry.bed import BED_Z
+from robe.geometry.pose import JOINTS, MEASUREMENTS  # the observation's orders, defined once
 
 
 @dataclass(frozen=True)

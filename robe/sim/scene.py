@@ -19,8 +19,10 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from robe.bed import BED_THICKNESS, BED_X, BED_Y, BED_Z, GRASP_RADIUS, check_action
+from robe.files import write_text
+from robe.geometry.bed import BED_THICKNESS, BED_X, BED_Y, BED_Z, GRASP_RADIUS, check_action
 from robe.sim._pybullet import BulletClient, pb, quiet_stdout
+from robe.sim.distributions import BlanketPlacement
 from robe.sim.human import Capsule, Person
 from robe.sim.settings import SimSettings
 
@@ -31,15 +33,6 @@ class SimulationError(RuntimeError):
 
 class ClothExplodedError(SimulationError):
     """The cloth went numerically unstable (NaN, runaway speed, or flew off the world)."""
-
-
-@dataclass(frozen=True)
-class BlanketPlacement:
-    """Where the flat blanket starts before the drop (offsets in metres, yaw in radians)."""
-
-    dx: float = 0.0
-    dy: float = 0.0
-    yaw: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -76,9 +69,7 @@ def _grid_obj(nx: int, ny: int, width: float, length: float) -> Path:
     c, d = idx[1:, :-1].ravel(), idx[1:, 1:].ravel()
     for tri in (np.stack([a, b, d], 1), np.stack([a, d, c], 1)):
         lines += [" ".join(["f"] + [f"{k}/{k}/1" for k in t]) for t in tri]
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text("\n".join(lines) + "\n")
-    tmp.replace(path)  # atomic: a concurrent reader never sees half a mesh
+    write_text(path, "\n".join(lines) + "\n")  # atomic: no reader sees half a mesh
     return path
 
 

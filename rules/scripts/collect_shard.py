@@ -2,7 +2,7 @@
 
 import logging
 
-from robe.collect import CollectParams, collect_shard
+from robe.data.collect import CollectParams, collect_shard
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 params = CollectParams(

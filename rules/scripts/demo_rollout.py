@@ -2,7 +2,7 @@
 
 import logging
 
-from robe.sim.io import RolloutRequest, simulate_to_file
+from robe.sim.rollout import RolloutRequest, simulate_to_file
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 request = RolloutRequest(

@@ -3,9 +3,9 @@
 import logging
 from pathlib import Path
 
-from robe.evaluate import EvalParams, split_method
-from robe.experiment import evaluate_tracked
-from robe.tracking import TrackingConfig
+from robe.evaluation.rollouts import EvalParams, split_method
+from robe.workflow.jobs import evaluate_tracked
+from robe.workflow.tracking import TrackingConfig
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 method, variant = split_method(snakemake.wildcards.method)  # "robe-gnn2d" -> robe, gnn2d

@@ -2,8 +2,8 @@
 
 import logging
 
-from robe.examples import figure_examples
-from robe.tables import load_records
+from robe.evaluation.examples import figure_examples
+from robe.evaluation.records import load_records
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 figure_examples(load_records(list(snakemake.input)), snakemake.params.main_variant,

@@ -2,7 +2,7 @@
 
 import logging
 
-from robe.dataset import GraphSettings, SplitSettings, merge
+from robe.data.dataset import GraphSettings, SplitSettings, merge
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 manifest = merge(

@@ -2,7 +2,7 @@
 
 import logging
 
-from robe.tracking import TrackingConfig, setup_store
+from robe.workflow.tracking import TrackingConfig, setup_store
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 exp_id = setup_store(TrackingConfig(**snakemake.params.tracking), snakemake.output[0])

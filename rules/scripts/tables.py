@@ -3,7 +3,9 @@
 import logging
 from pathlib import Path
 
-from robe.tables import figure_f1_by_method, load_records, write_tables
+from robe.evaluation.figures import figure_f1_by_method
+from robe.evaluation.records import load_records
+from robe.evaluation.tables import write_tables
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 records = load_records(list(snakemake.input))

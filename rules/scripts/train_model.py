@@ -3,8 +3,8 @@
 import logging
 from pathlib import Path
 
-from robe.experiment import VariantParams, train_variant
-from robe.tracking import TrackingConfig
+from robe.workflow.jobs import VariantParams, train_variant
+from robe.workflow.tracking import TrackingConfig
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 params = VariantParams.from_config(

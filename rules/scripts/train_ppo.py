@@ -2,8 +2,8 @@
 
 import logging
 
-from robe.experiment import train_ppo
-from robe.tracking import TrackingConfig
+from robe.workflow.jobs import train_ppo
+from robe.workflow.tracking import TrackingConfig
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 train_ppo(

@@ -1,0 +1,1 @@
+"""The PPO baseline (paper Sec. IV-B)."""

@@ -1,0 +1,205 @@
+"""Training one PPO policy per target with stable-baselines3 (paper Sec. IV-B).
+
+The paper's budget is 1,000,000 timesteps per policy (``config/paper.yaml``); the default is
+sized for a workstation. With one-step episodes the discount and GAE do not matter (every
+step is terminal: the advantage is r - V(s)). Two environments in parallel (``n_envs = 2``,
+one forked subprocess and one pool each) use two cores.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from robe.baselines.ppo.config import PPOConfig
+from robe.baselines.ppo.env import BeddingEnv, SceneFactory, _target_index
+from robe.baselines.ppo.policy import POLICY_FORMAT, activation, save_policy
+
+log = logging.getLogger(__name__)
+
+UpdateHook = Callable[[dict[str, Any]], None]
+
+
+_TRAIN_KEYS = {
+    "train/policy_gradient_loss": "policy_loss",
+    "train/value_loss": "value_loss",
+    "train/entropy_loss": "entropy_loss",
+    "train/approx_kl": "approx_kl",
+    "train/clip_fraction": "clip_fraction",
+    "train/explained_variance": "explained_variance",
+    "train/std": "action_std",
+}
+
+
+def _make_callback(total: int, target: str, on_update: UpdateHook | None, history: list):
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class ReportUpdates(BaseCallback):
+        """Collects each rollout's rewards and F-scores; reports after the update that follows."""
+
+        def _on_training_start(self) -> None:
+            self._t0 = time.perf_counter()
+            self._rewards: list[float] = []
+            self._f1: list[float] = []
+            self._valid: list[bool] = []
+            self._pending: dict[str, Any] | None = None
+
+        def _on_rollout_start(self) -> None:
+            self._flush()
+
+        def _on_step(self) -> bool:
+            for info in self.locals["infos"]:
+                if "f1" in info:
+                    self._f1.append(float(info["f1"]))
+                    self._valid.append(bool(info["grasp_valid"]))
+            self._rewards.extend(float(r) for r in np.asarray(self.locals["rewards"]).ravel())
+            return True
+
+        def _on_rollout_end(self) -> None:
+            self._pending = {
+                "timesteps": int(self.num_timesteps),
+                "episodes": len(self._rewards),
+                "mean_reward": float(np.mean(self._rewards)) if self._rewards else math.nan,
+                "max_reward": float(np.max(self._rewards)) if self._rewards else math.nan,
+                "mean_f1": float(np.mean(self._f1)) if self._f1 else math.nan,
+                "grasp_valid_rate": float(np.mean(self._valid)) if self._valid else math.nan,
+            }
+            self._rewards, self._f1, self._valid = [], [], []
+
+        def _on_training_end(self) -> None:
+            self._flush()
+
+        def _flush(self) -> None:
+            if self._pending is None:
+                return
+            stats, self._pending = self._pending, None
+            logged = self.model.logger.name_to_value
+            stats.update({v: float(logged[k]) for k, v in _TRAIN_KEYS.items() if k in logged})
+            elapsed = time.perf_counter() - self._t0
+            stats["updates"] = len(history) + 1
+            stats["elapsed_s"] = elapsed
+            history.append(stats)
+            done = stats["timesteps"]
+            left = elapsed / max(done, 1) * max(total - done, 0)
+            log.info(
+                "ppo %s: %d/%d timesteps, mean reward %.1f, mean F1 %.3f, valid grasps %.0f%%, "
+                "%.2f s/step, ~%.0f s left",
+                target,
+                done,
+                total,
+                stats["mean_reward"],
+                stats["mean_f1"],
+                100 * stats["grasp_valid_rate"],
+                elapsed / max(done, 1),
+                left,
+            )
+            if on_update is not None:
+                on_update(dict(stats))
+
+    return ReportUpdates()
+
+
+def train_policy(
+    target: str,
+    cfg: PPOConfig,
+    out_path: str | Path,
+    on_update: UpdateHook | None = None,
+    *,
+    scene_factory: SceneFactory | None = None,
+    sim_config: Any = None,
+) -> dict[str, Any]:
+    """Train the PPO policy of ``target``; save it to ``out_path``; return a summary.
+
+    ``on_update(stats)`` is called after every PPO update with the rollout's ``timesteps``
+    (so far), ``mean_reward``, ``max_reward``, ``mean_f1``, ``grasp_valid_rate``,
+    ``episodes`` and the update's losses (``policy_loss``, ``value_loss``, ``approx_kl``,
+    ...). The summary has the path, the config, the history of those stats and the time.
+    ``scene_factory`` / ``sim_config`` go to each ``BeddingEnv``; with ``n_envs`` > 1 each
+    environment runs in its own forked subprocess with its own pool (stream = its index).
+    """
+    import stable_baselines3
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    _target_index(target)
+    out = Path(out_path)
+
+    def env_fn(stream: int) -> Callable[[], BeddingEnv]:
+        def make() -> BeddingEnv:
+            return BeddingEnv(
+                target,
+                distribution=cfg.distribution,
+                action_space_name=cfg.action_space,
+                pool_size=cfg.pool_size,
+                seed=cfg.seed,
+                stream=stream,
+                scene_factory=scene_factory,
+                sim_config=sim_config,
+                reading=cfg.reading,
+            )
+
+        return make
+
+    threads = torch.get_num_threads()
+    if cfg.torch_threads is not None:
+        torch.set_num_threads(cfg.torch_threads)
+    fns = [env_fn(i) for i in range(cfg.n_envs)]
+    venv = SubprocVecEnv(fns, start_method="fork") if cfg.n_envs > 1 else DummyVecEnv(fns)
+    history: list[dict[str, Any]] = []
+    t0 = time.perf_counter()
+    try:
+        model = PPO(
+            "MlpPolicy",
+            venv,
+            learning_rate=cfg.learning_rate,
+            n_steps=cfg.n_steps,
+            batch_size=cfg.batch_size,
+            n_epochs=cfg.n_epochs,
+            ent_coef=cfg.ent_coef,
+            clip_range=cfg.clip_range,
+            policy_kwargs={
+                "net_arch": list(cfg.net_arch),
+                "activation_fn": activation(cfg.activation),
+            },
+            seed=cfg.seed,
+            device=cfg.device,
+            verbose=0,
+        )
+        model.learn(
+            total_timesteps=cfg.timesteps,
+            callback=_make_callback(cfg.timesteps, target, on_update, history),
+        )
+        seconds = time.perf_counter() - t0
+        meta = {
+            "format": POLICY_FORMAT,
+            "target": target,
+            "action_space": cfg.action_space,
+            "config": cfg.as_dict(),
+            "timesteps": int(model.num_timesteps),
+            "seconds": seconds,
+            "history": history,
+            "versions": {
+                "stable_baselines3": stable_baselines3.__version__,
+                "torch": torch.__version__,
+            },
+        }
+        save_policy(out, meta, model.policy.state_dict())
+    finally:
+        venv.close()
+        torch.set_num_threads(threads)
+    log.info("ppo %s: %d timesteps in %.0f s, saved %s", target, meta["timesteps"], seconds, out)
+    return {
+        "path": str(out),
+        "target": target,
+        "timesteps": meta["timesteps"],
+        "seconds": seconds,
+        "config": cfg.as_dict(),
+        "history": history,
+    }

@@ -1,0 +1,99 @@
+"""Paired method comparisons: mean paired F1 difference with a bootstrap 95% interval."""
+
+from __future__ import annotations
+
+import zlib
+
+import numpy as np
+import pandas as pd
+
+from robe.evaluation.records import distribution_order, label_order, labels_of, with_labels
+
+_KEY = ["distribution", "scene_seed"]
+
+def _bootstrap_rng(seed: int, distribution: str) -> np.random.Generator:
+    # One stream per distribution, independent of which other distributions are present.
+    return np.random.default_rng([seed, zlib.crc32(distribution.encode())])
+
+
+def paired_differences(
+    df: pd.DataFrame,
+    a_label: str,
+    b_label: str,
+    n_boot: int = 2000,
+    seed: int = 0,
+    *,
+    main_variant: str | None = None,
+) -> pd.DataFrame:
+    """Per distribution, the mean paired F1 difference a - b over the rollouts both methods ran
+    (joined on distribution + scene_seed), with a percentile bootstrap 95% interval (pairs
+    resampled with replacement, ``n_boot`` times, seeded numpy Generator).
+
+    Labels as in ``method_label``; ``df`` needs a ``label`` column (``with_labels``) unless
+    ``main_variant`` is given. Columns: a, b, distribution, n (pairs), mean_a, mean_b,
+    mean_diff, ci_low, ci_high. Distributions without pairs are left out.
+    """
+    if n_boot < 1:
+        raise ValueError("n_boot must be >= 1")
+    df = labels_of(df, main_variant)
+    sides = []
+    for label in (a_label, b_label):
+        part = df.loc[df["label"] == label, [*_KEY, "target", "f1"]].dropna(subset=["f1"])
+        if part.empty:
+            have = ", ".join(label_order(df["label"].unique())) or "none"
+            raise ValueError(f"no records labelled {label!r} (labels present: {have})")
+        if part.duplicated(_KEY).any():
+            raise ValueError(f"{label}: several records share a (distribution, scene_seed)")
+        sides.append(part)
+    pairs = sides[0].merge(sides[1], on=_KEY, suffixes=("_a", "_b"), validate="one_to_one")
+    clash = pairs["target_a"] != pairs["target_b"]
+    if clash.any():
+        d, s = pairs.loc[clash, _KEY].iloc[0]
+        raise ValueError(
+            f"{a_label} and {b_label} have different targets for paired scene "
+            f"(distribution={d}, scene_seed={s}): the records are not paired"
+        )
+    rows = []
+    for dist in distribution_order(pairs["distribution"].unique()):
+        part = pairs[pairs["distribution"] == dist].sort_values("scene_seed")
+        if part.empty:
+            continue
+        a = part["f1_a"].to_numpy(float)
+        b = part["f1_b"].to_numpy(float)
+        d = a - b
+        idx = _bootstrap_rng(seed, dist).integers(0, len(d), size=(n_boot, len(d)))
+        boot = d[idx].mean(axis=1)
+        lo, hi = np.percentile(boot, [2.5, 97.5])
+        rows.append(
+            {
+                "a": a_label,
+                "b": b_label,
+                "distribution": dist,
+                "n": len(d),
+                "mean_a": float(a.mean()),
+                "mean_b": float(b.mean()),
+                "mean_diff": float(d.mean()),
+                "ci_low": float(lo),
+                "ci_high": float(hi),
+            }
+        )
+    columns = ["a", "b", "distribution", "n", "mean_a", "mean_b", "mean_diff", "ci_low", "ci_high"]
+    return pd.DataFrame(rows, columns=columns).astype({"n": "int64"})
+
+
+def all_paired_differences(
+    df: pd.DataFrame, main_variant: str, n_boot: int = 2000, seed: int = 0
+) -> pd.DataFrame:
+    """RoBE vs PPO, RoBE vs Geometric and RoBE vs each other RoBE variant (those present)."""
+    df = with_labels(df, main_variant)
+    labels = label_order(df["label"].unique())
+    columns = ["a", "b", "distribution", "n", "mean_a", "mean_b", "mean_diff", "ci_low", "ci_high"]
+    if "RoBE" not in labels:
+        return pd.DataFrame(columns=columns)
+    others = [x for x in ("PPO", "Geometric") if x in labels]
+    others += [x for x in labels if x.startswith("RoBE (")]
+    parts = [paired_differences(df, "RoBE", b, n_boot, seed) for b in others]
+    parts = [p for p in parts if len(p)]
+    if not parts:
+        return pd.DataFrame(columns=columns)
+    return pd.concat(parts, ignore_index=True)

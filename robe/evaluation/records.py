@@ -1,0 +1,177 @@
+"""Per-rollout evaluation records: the one schema, loading and checks, method labels.
+
+The evaluation writes one Parquet file of per-rollout records per (method, distribution,
+shard) with the columns ``RECORD_COLUMNS``. Scene seeds are fixed and shared across methods,
+so two methods' rollouts are *paired* by (distribution, scene_seed); the target of a pair is
+the same for both.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from robe.geometry.body import TARGETS
+from robe.sim.distributions import DISTRIBUTIONS
+
+#: Columns of a record file, written by the evaluation and required by the tables.
+RECORD_COLUMNS: tuple[str, ...] = (
+    "method",
+    "variant",
+    "distribution",
+    "shard",
+    "rollout",
+    "scene_seed",
+    "target",
+    "action_gx",
+    "action_gy",
+    "action_rx",
+    "action_ry",
+    "grasp_valid",
+    "tp",
+    "fn",
+    "fp",
+    "f1",
+    "objective",
+    "predicted_f1",
+    "planning_s",
+)
+
+#: Columns the table functions need (a frame may omit the others).
+TABLE_COLUMNS: tuple[str, ...] = ("method", "variant", "distribution", "scene_seed", "target", "f1")
+
+DISTRIBUTION_NAMES: dict[str, str] = {
+    "training": "Training Dist.",
+    "body": "Body Dist.",
+    "pose": "Pose Dist.",
+    "blanket": "Blanket Dist.",
+    "combo": "Combo. Dist.",
+}
+
+METHODS: tuple[str, ...] = ("robe", "ppo", "geometric")
+
+#: Display names of targets (and of Table II's overall row).
+OVERALL = "overall"
+TARGET_NAMES: dict[str, str] = {
+    **{t: t.replace("_", " ").title() for t in TARGETS},
+    OVERALL: "Overall",
+}
+
+
+# --------------------------------------------------------------------------- loading, labels
+
+
+def _require(df: pd.DataFrame, columns: Iterable[str], source: str) -> None:
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        raise ValueError(f"{source}: missing columns {', '.join(missing)}")
+
+
+def _normalise(df: pd.DataFrame) -> pd.DataFrame:
+    df = df.copy()
+    df["variant"] = df["variant"].fillna("").astype(str)
+    for col in ("method", "distribution", "target"):
+        df[col] = df[col].astype(str)
+    return df
+
+
+def _check_unique(df: pd.DataFrame, source: str) -> None:
+    key = ["method", "variant", "distribution", "scene_seed"]
+    dup = df.duplicated(key, keep=False)
+    if dup.any():
+        rows = df.loc[dup]
+        first = rows.iloc[0]
+        where = ""
+        if "_file" in df.columns:
+            same = rows.loc[(rows[key] == first[key]).all(axis=1), "_file"]
+            where = f" (in {', '.join(sorted(set(map(str, same))))})"
+        first = tuple(first[key].tolist())
+        raise ValueError(
+            f"{source}: {int(dup.sum())} records share (method, variant, distribution, "
+            f"scene_seed) with another, e.g. {first}{where}"
+        )
+
+
+def load_records(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> pd.DataFrame:
+    """Concatenate per-rollout record Parquet files (in the order given) into one frame.
+
+    Raises ``ValueError`` naming the file when one lacks a column of ``RECORD_COLUMNS``, holds
+    an unknown method or an F1 outside [0, 1], or when two records share (method, variant,
+    distribution, scene_seed). ``variant`` is "" (never null) for the baselines.
+    """
+    if isinstance(paths, str | os.PathLike):
+        paths = [paths]
+    paths = [Path(p) for p in paths]
+    if not paths:
+        raise ValueError("load_records: no files given")
+    frames = []
+    for path in paths:
+        df = pd.read_parquet(path)
+        _require(df, RECORD_COLUMNS, str(path))
+        df = _normalise(df[list(RECORD_COLUMNS)])
+        bad = sorted(set(df["method"]) - set(METHODS))
+        if bad:
+            raise ValueError(f"{path}: unknown method(s) {', '.join(bad)}")
+        f1 = df["f1"].to_numpy(float)
+        if not np.all((f1 >= 0.0) & (f1 <= 1.0)):  # also catches NaN
+            raise ValueError(f"{path}: f1 must lie in [0, 1] (found NaN or out-of-range values)")
+        df["_file"] = str(path)
+        frames.append(df)
+    nonempty = [f for f in frames if len(f)] or frames[:1]
+    out = pd.concat(nonempty, ignore_index=True) if len(nonempty) > 1 else nonempty[0]
+    _check_unique(out, "load_records")
+    return out.drop(columns="_file").reset_index(drop=True)
+
+
+def method_label(method: str, variant: str, main_variant: str) -> str:
+    """Display label: "RoBE" (main variant), "RoBE (<variant>)", "PPO" or "Geometric"."""
+    if method == "robe":
+        if not variant:
+            raise ValueError("a RoBE record needs a variant name")
+        return "RoBE" if variant == main_variant else f"RoBE ({variant})"
+    if method == "ppo":
+        return "PPO"
+    if method == "geometric":
+        return "Geometric"
+    raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+
+
+def with_labels(df: pd.DataFrame, main_variant: str) -> pd.DataFrame:
+    """A copy of ``df`` with a ``label`` column (see ``method_label``)."""
+    _require(df, TABLE_COLUMNS, "records")
+    df = _normalise(df)
+    pairs = df[["method", "variant"]].drop_duplicates()
+    names = {
+        (m, v): method_label(m, v, main_variant)
+        for m, v in zip(pairs["method"], pairs["variant"], strict=True)
+    }
+    df["label"] = [names[mv] for mv in zip(df["method"], df["variant"], strict=True)]
+    return df
+
+
+def labels_of(df: pd.DataFrame, main_variant: str | None) -> pd.DataFrame:
+    if main_variant is not None:
+        return with_labels(df, main_variant)
+    if "label" in df.columns:
+        _require(df, TABLE_COLUMNS, "records")
+        return _normalise(df)
+    raise ValueError("records have no 'label' column: pass main_variant or use with_labels()")
+
+
+def label_order(labels: Iterable[str]) -> list[str]:
+    """RoBE, the other RoBE variants (sorted), PPO, Geometric."""
+    labels = set(labels)
+    variants = sorted(x for x in labels if x.startswith("RoBE ("))
+    order = ["RoBE", *variants, "PPO", "Geometric"]
+    return [x for x in order if x in labels]
+
+
+def distribution_order(present: Iterable[str]) -> list[str]:
+    extra = sorted(set(present) - set(DISTRIBUTIONS))
+    return [*DISTRIBUTIONS, *extra]
+
+

@@ -1,0 +1,87 @@
+"""Scoring a pick-and-place outcome: coverage before and after, the objective and the F-score.
+
+One scorer for every consumer (the evaluation, the PPO environments, the example figure), so
+a simulated outcome is scored the same way wherever it is scored. Coverage is read on the
+voxelised 2D cloud (``robe.data.cloud.process_cloud``): the voxel points are chosen on the
+initial cloud and the same points are read off the final cloud.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robe.data.cloud import process_cloud, unfold_overhang
+from robe.geometry.body import body_points, head_mask, target_mask
+from robe.geometry.objective import (
+    COVER_RADIUS,
+    DEFAULT_READING,
+    ObjectiveTerms,
+    covered,
+    f_score,
+    objective,
+    point_roles,
+)
+
+
+@dataclass(frozen=True)
+class OutcomeScore:
+    """The scores of one outcome and the coverage behind them.
+
+    ``covered_after`` (P,) per body point; ``nodes_after`` (M, 2) the voxel points after.
+    """
+
+    tp: int
+    fn: int
+    fp: float
+    f1: float
+    objective: float
+    terms: ObjectiveTerms
+    covered_after: np.ndarray
+    nodes_after: np.ndarray
+
+    def record(self) -> dict[str, float]:
+        """The columns an evaluation record keeps."""
+        return {"tp": self.tp, "fn": self.fn, "fp": float(self.fp), "f1": float(self.f1),
+                "objective": float(self.objective)}
+
+
+class Scorer:
+    """Everything about the initial state and the target that no action changes; ``score``
+    then costs one unfolding, one lookup and one coverage query per outcome."""
+
+    def __init__(self, cloth_initial: np.ndarray, pose: np.ndarray, body: np.ndarray,
+                 target: str, *, voxel: float = 0.05, cover_radius: float = COVER_RADIUS,
+                 reading: str = DEFAULT_READING) -> None:
+        self.target = target
+        self.cover_radius = float(cover_radius)
+        self.reading = reading
+        proc = process_cloud(cloth_initial, voxel=voxel)
+        self.indices = proc.indices
+        self.nodes_before = proc.initial
+        bp = body_points(pose, body)
+        self.points = bp.points
+        self.roles = point_roles(bp.points, bp.segments, target)
+        self.target_mask = target_mask(target, bp.segments)
+        self.head_mask = head_mask(bp.segments)
+        self.covered_before = covered(bp.points, self.nodes_before, self.cover_radius)
+
+    def final_nodes(self, cloth_final: np.ndarray) -> np.ndarray:
+        """(M, 2) the initial cloud's voxel points, read off a final cloud."""
+        return unfold_overhang(cloth_final)[self.indices, :2]
+
+    def score(self, cloth_final: np.ndarray, action: np.ndarray) -> OutcomeScore:
+        nodes = self.final_nodes(cloth_final)
+        after = covered(self.points, nodes, self.cover_radius)
+        terms = objective(self.points, self.roles, self.target, self.covered_before, after,
+                          action, reading=self.reading)
+        fs = f_score(self.target_mask, self.covered_before, after, self.head_mask)
+        return OutcomeScore(fs.tp, fs.fn, float(fs.fp), float(fs.f1), float(terms.total),
+                            terms, after, nodes)
+
+
+def score_outcome(cloth_initial: np.ndarray, cloth_final: np.ndarray, pose: np.ndarray,
+                  body: np.ndarray, target: str, action: np.ndarray, **settings) -> OutcomeScore:
+    """Score one outcome (keywords as ``Scorer``)."""
+    return Scorer(cloth_initial, pose, body, target, **settings).score(cloth_final, action)

@@ -1,0 +1,1 @@
+"""The learned cloth dynamics model and its training (paper Sec. III-B)."""

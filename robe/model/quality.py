@@ -1,0 +1,52 @@
+"""How well a trained model predicts outcomes: loss, displacement errors, and agreement of
+the F-score of its predicted outcome with the simulated one (what the planner relies on)."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from robe.data.dataset import ClothGraphDataset
+from robe.geometry.body import TARGETS, body_points, head_mask, target_mask
+from robe.geometry.objective import COVER_RADIUS, covered, f_score
+from robe.model.network import ClothDynamics
+from robe.model.training import displacement_errors, evaluate_loss
+
+
+def f1_agreement(model: ClothDynamics, dataset: ClothGraphDataset,
+                 radius: float = COVER_RADIUS) -> dict[str, float]:
+    """Predicted vs simulated F1 over every sample x every target.
+
+    For each held-out sample the F-score of the model's predicted final cloud is compared
+    with the F-score of the simulated final cloud (same voxel nodes, same body points): the
+    mean absolute difference and their correlation say how far the planner can trust the
+    model's view of an outcome.
+    """
+    pred_f1, sim_f1 = [], []
+    model.eval()
+    with torch.no_grad():
+        for g, pose, body in zip(dataset, dataset.raw["pose"], dataset.raw["body"], strict=True):
+            bp = body_points(pose, body)
+            pos = g.pos.numpy()[:, :2]
+            before = covered(bp.points, pos, radius)
+            pred = pos + model.predict(g).numpy()[:, :2]
+            sim = pos + g.y.numpy()[:, :2]
+            after_pred = covered(bp.points, pred, radius)
+            after_sim = covered(bp.points, sim, radius)
+            head = head_mask(bp.segments)
+            for target in TARGETS:
+                t = target_mask(target, bp.segments)
+                pred_f1.append(f_score(t, before, after_pred, head).f1)
+                sim_f1.append(f_score(t, before, after_sim, head).f1)
+    p, s = np.asarray(pred_f1), np.asarray(sim_f1)
+    corr = float(np.corrcoef(p, s)[0, 1]) if p.std() > 0 and s.std() > 0 else float("nan")
+    return {"f1_abs_error": float(np.mean(np.abs(p - s))), "f1_corr": corr,
+            "f1_predicted_mean": float(p.mean()), "f1_simulated_mean": float(s.mean())}
+
+
+def quality(model: ClothDynamics, dataset: ClothGraphDataset) -> dict[str, float]:
+    """Loss, displacement errors (moved / unmoved nodes) and F1 agreement on one set."""
+    out = {"mse": evaluate_loss(model, dataset), "samples": len(dataset)}
+    out.update({f"disp_{k}": v for k, v in displacement_errors(model, dataset).items()})
+    out.update(f1_agreement(model, dataset))
+    return out

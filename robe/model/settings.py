@@ -1,0 +1,61 @@
+"""Training settings of the dynamics model (no torch import: the workflow reads the defaults)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+DEVICES = ("cpu", "cuda", "auto")
+SCHEDULES = ("constant", "cosine")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """Optimisation settings; the defaults are the default configuration's (a workstation),
+    ``config/paper.yaml`` has the paper's recipe (250 epochs, batch 100, lr 1e-4).
+
+    epochs, batch_size (graphs per step), lr (Adam), seed (order of
+    the graphs and anything else random in training; the caller seeds the initial weights),
+    device ("cpu", "cuda" or "auto"), threads (torch CPU threads; 0 leaves torch's setting),
+    schedule ("constant", or "cosine" from lr down to lr * lr_final_factor over the epochs),
+    grad_clip (max global gradient norm; 0 = off), eval_batch_size (graphs per validation
+    batch; speed only), workers (DataLoader worker processes collating batches; 0 = in the
+    main process; the order is the seed's either way).
+    """
+
+    epochs: int = 60
+    batch_size: int = 16
+    lr: float = 1e-3
+    seed: int = 0
+    device: str = "auto"
+    threads: int = 0
+    schedule: str = "constant"
+    lr_final_factor: float = 0.1
+    grad_clip: float = 0.0
+    eval_batch_size: int = 100
+    workers: int = 0
+
+    def __post_init__(self) -> None:
+        if self.epochs < 1 or self.batch_size < 1 or self.eval_batch_size < 1:
+            raise ValueError("epochs, batch_size and eval_batch_size must be positive")
+        if not (self.lr > 0 and math.isfinite(self.lr)):
+            raise ValueError(f"lr must be positive, got {self.lr}")
+        if self.device not in DEVICES:
+            raise ValueError(f"device must be one of {DEVICES}, got {self.device!r}")
+        if self.schedule not in SCHEDULES:
+            raise ValueError(f"schedule must be one of {SCHEDULES}, got {self.schedule!r}")
+        if min(self.threads, self.grad_clip, self.workers) < 0:
+            raise ValueError("threads, grad_clip and workers must be >= 0")
+        if not 0 < self.lr_final_factor <= 1:
+            raise ValueError(f"lr_final_factor must lie in (0, 1], got {self.lr_final_factor}")
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    def lr_at(self, epoch: int) -> float:
+        """Learning rate of epoch `epoch` (1-based)."""
+        if self.schedule == "constant" or self.epochs == 1:
+            return self.lr
+        frac = (epoch - 1) / (self.epochs - 1)
+        low = self.lr * self.lr_final_factor
+        return low + 0.5 * (self.lr - low) * (1 + math.cos(math.pi * frac))

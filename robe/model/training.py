@@ -1,0 +1,194 @@
+"""Training and evaluation of the cloth dynamics model (SPEC section 4).
+
+Adam on the MSE between normalised prediction and normalised target (paper: batch 100,
+lr 1e-4, 250 epochs), graphs shuffled by a seeded generator so that a seed fixes the order;
+the kept weights are those of the epoch with the lowest validation loss.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+from torch import Tensor
+from torch.utils.data import RandomSampler
+from torch_geometric.data import Data
+from torch_geometric.loader import DataLoader
+
+from robe.model.network import ClothDynamics
+from robe.model.settings import DEVICES, TrainConfig
+
+
+def seed_everything(seed: int) -> None:
+    """Seed Python's `random`, numpy's global generator and torch (CPU and CUDA)."""
+    random.seed(seed)
+    np.random.seed(seed)  # noqa: NPY002 - the legacy global generator is what we seed here
+    torch.manual_seed(seed)
+
+
+def resolve_device(device: str) -> torch.device:
+    """The torch device of a `TrainConfig.device`: "auto" means CUDA when available, else
+    the CPU; "cuda" without CUDA raises."""
+    if device not in DEVICES:
+        raise ValueError(f"device must be one of {DEVICES}, got {device!r}")
+    if device == "auto":
+        device = "cuda" if torch.cuda.is_available() else "cpu"
+    if device == "cuda" and not torch.cuda.is_available():
+        raise RuntimeError("device 'cuda' requested but torch sees no CUDA device")
+    return torch.device(device)
+
+
+@dataclass
+class TrainResult:
+    """best_state: state dict (CPU tensors) of the epoch with the lowest validation loss;
+    history: one record per epoch {epoch (1-based), train_loss, val_loss, lr, seconds};
+    best_epoch, best_val_loss: that epoch and its loss (normalised MSE)."""
+
+    best_state: dict[str, Tensor]
+    history: list[dict[str, float]] = field(default_factory=list)
+    best_epoch: int = 0
+    best_val_loss: float = math.inf
+
+
+def _loader(
+    dataset: Sequence[Data],
+    batch_size: int,
+    generator: torch.Generator | None = None,
+    workers: int = 0,
+) -> DataLoader:
+    """Batches of `dataset` in order, or shuffled by `generator` alone (the sampler owns
+    it, so the order does not depend on the number of workers)."""
+    sampler = None if generator is None else RandomSampler(dataset, generator=generator)
+    return DataLoader(
+        dataset,
+        batch_size=batch_size,
+        sampler=sampler,
+        num_workers=workers,
+        persistent_workers=workers > 0,
+    )
+
+
+def _model_device(model: ClothDynamics) -> torch.device:
+    return model.x_mean.device
+
+
+def train(
+    model: ClothDynamics,
+    train_set: Sequence[Data],
+    val_set: Sequence[Data],
+    cfg: TrainConfig | None = None,
+    on_epoch: Callable[[dict[str, float]], None] | None = None,
+) -> TrainResult:
+    """Train `model` in place and leave it holding the best weights (by validation loss).
+
+    `train_set` / `val_set`: sequences of graphs with `y` (a `ClothGraphDataset` or a list);
+    the model's normalisation must already be set (`set_normalisation`). Every epoch the
+    training graphs are shuffled by a generator seeded from cfg.seed, one Adam step is made
+    per batch, then the validation loss is computed; `on_epoch(record)` gets the epoch's
+    record. Given the same initial weights, data, seed and thread count, two CPU runs give
+    the same history (CUDA's scatter is not deterministic).
+    """
+    cfg = cfg or TrainConfig()
+    if len(train_set) == 0 or len(val_set) == 0:
+        raise ValueError("train_set and val_set must both hold at least one graph")
+    seed_everything(cfg.seed)
+    if cfg.threads:
+        torch.set_num_threads(cfg.threads)
+    device = resolve_device(cfg.device)
+    model.to(device)
+    optimiser = torch.optim.Adam(model.parameters(), lr=cfg.lr)
+    generator = torch.Generator().manual_seed(cfg.seed)
+    loader = _loader(train_set, cfg.batch_size, generator, cfg.workers)
+    result = TrainResult(best_state=_cpu_state(model))
+    for epoch in range(1, cfg.epochs + 1):
+        t0 = time.perf_counter()
+        lr = cfg.lr_at(epoch)
+        for group in optimiser.param_groups:
+            group["lr"] = lr
+        model.train()
+        total, count = 0.0, 0
+        for batch in loader:
+            batch = batch.to(device)
+            optimiser.zero_grad(set_to_none=True)
+            loss = model.loss(batch)
+            loss.backward()
+            if cfg.grad_clip:
+                torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)
+            optimiser.step()
+            n = batch.y.numel()
+            total += loss.item() * n
+            count += n
+        val_loss = evaluate_loss(model, val_set, cfg.eval_batch_size)
+        record = {
+            "epoch": epoch,
+            "train_loss": total / count,
+            "val_loss": val_loss,
+            "lr": lr,
+            "seconds": time.perf_counter() - t0,
+        }
+        result.history.append(record)
+        if val_loss < result.best_val_loss:
+            result.best_val_loss, result.best_epoch = val_loss, epoch
+            result.best_state = _cpu_state(model)
+        if on_epoch is not None:
+            on_epoch(record)
+    model.load_state_dict(result.best_state)
+    return result
+
+
+def _cpu_state(model: ClothDynamics) -> dict[str, Tensor]:
+    return {k: v.detach().to("cpu", copy=True) for k, v in model.state_dict().items()}
+
+
+def evaluate_loss(model: ClothDynamics, dataset: Sequence[Data], batch_size: int = 100) -> float:
+    """Mean squared error between normalised prediction and normalised target over every
+    node coordinate of `dataset` (the training loss, without autograd)."""
+    device = _model_device(model)
+    model.eval()
+    total, count = 0.0, 0
+    with torch.inference_mode():
+        for batch in _loader(dataset, batch_size):
+            batch = batch.to(device)
+            err = model(batch) - model.normalise_target(batch.y)
+            total += float(err.square().sum())
+            count += err.numel()
+    if count == 0:
+        raise ValueError("evaluate_loss needs a non-empty dataset")
+    return total / count
+
+
+def displacement_errors(
+    model: ClothDynamics,
+    dataset: Sequence[Data],
+    moved_threshold: float = 0.02,
+    batch_size: int = 100,
+) -> dict[str, float]:
+    """Mean Euclidean displacement error in metres, |predicted - true| per node.
+
+    Nodes whose true displacement |y| exceeds `moved_threshold` (metres) count as moved.
+    Returns {"moved", "unmoved", "all"} (NaN where a group is empty) and the node counts
+    {"moved_nodes", "unmoved_nodes"}.
+    """
+    device = _model_device(model)
+    model.eval()
+    sums = {"moved": 0.0, "unmoved": 0.0}
+    counts = {"moved": 0, "unmoved": 0}
+    with torch.inference_mode():
+        for batch in _loader(dataset, batch_size):
+            batch = batch.to(device)
+            err = (model.denormalise(model(batch)) - batch.y).norm(dim=1)
+            moved = batch.y.norm(dim=1) > moved_threshold
+            for name, mask in (("moved", moved), ("unmoved", ~moved)):
+                sums[name] += float(err[mask].sum())
+                counts[name] += int(mask.sum())
+    total = counts["moved"] + counts["unmoved"]
+    out = {k: sums[k] / counts[k] if counts[k] else math.nan for k in sums}
+    out["all"] = (sums["moved"] + sums["unmoved"]) / total if total else math.nan
+    out["moved_nodes"] = counts["moved"]
+    out["unmoved_nodes"] = counts["unmoved"]
+    return out

@@ -1,0 +1,199 @@
+"""The RoBE planner: CMA-ES over the learned cloth model against the coverage objective.
+
+Given a blanket point cloud, a person's pose and measurements and a target, find the
+pick-and-place (grasp x, grasp y, release x, release y) that uncovers the target and little
+else. CMA-ES searches a [-1, 1]^4 normalisation of the action space; each population is one
+batched model call (the candidates share one graph) and its coverage is scored vectorised.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+from robe.data.cloud import process_observation
+from robe.data.graph import build_graph
+from robe.geometry.bed import GRASP_RADIUS, scale_action
+from robe.geometry.body import body_points, head_mask, target_mask
+from robe.geometry.objective import (
+    covered,
+    covered_batch,
+    f_score,
+    objective_terms_batch,
+    point_roles,
+)
+from robe.geometry.pose import JOINTS
+from robe.planning.settings import PlanConfig
+
+#: CMA-ES starting means in the normalised space, per target region (the reference's).
+START_MEANS = {
+    "right_arm": (0.5, -0.4, 0.0, 0.0),
+    "right_lower_leg": (0.5, 0.5, 0.0, 0.0),
+    "right_leg": (0.5, 0.5, 0.0, 0.0),
+    "left_arm": (-0.5, -0.4, 0.0, 0.0),
+    "left_lower_leg": (-0.5, 0.5, 0.0, 0.0),
+    "left_leg": (-0.5, 0.5, 0.0, 0.0),
+    "upper_body": (0.0, 0.0, 0.0, 0.5),
+    "entire_body": (0.0, 0.0, 0.0, 0.5),
+    "both_lower_legs": (0.0, 0.0, 0.0, -0.5),
+    "lower_body": (0.0, 0.0, 0.0, -0.5),
+}
+#: Objective given to a candidate whose grasp is forbidden (near the head or neck).
+FORBIDDEN = -1000.0
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    action: np.ndarray
+    objective: float
+    predicted_f1: float
+    predicted_cloth: np.ndarray
+    initial_cloth: np.ndarray
+    evaluations: int
+    iterations: int
+    seconds: float
+    stopped_early: bool
+    target: str
+    terms: dict[str, float] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "action": [round(float(v), 5) for v in self.action],
+            "target": self.target,
+            "objective": round(self.objective, 4),
+            "predicted_f1": round(self.predicted_f1, 4),
+            "terms": {k: round(v, 4) for k, v in self.terms.items()},
+            "evaluations": self.evaluations,
+            "iterations": self.iterations,
+            "seconds": round(self.seconds, 4),
+            "stopped_early": self.stopped_early,
+        }
+
+
+class Problem:
+    """Everything fixed during one plan: the graph, body points, coverage before, limits."""
+
+    def __init__(self, cloud: np.ndarray, pose: np.ndarray, body: np.ndarray, target: str,
+                 cfg: PlanConfig, mode: str = "2d") -> None:
+        self.cfg = cfg
+        self.target = target
+        self.low, self.high = cfg.space()
+        cloud = np.asarray(cloud, dtype=float)
+        proc = process_observation(cloud, cfg.voxel, mode)
+        self.nodes = proc.initial  # (M, D)
+        self.nodes_2d = self.nodes[:, :2]
+        self.graph = build_graph(self.nodes, np.zeros(4), cfg.radius)
+        from scipy.spatial import cKDTree
+
+        self._full_tree = cKDTree(cloud[:, :2])
+        bp = body_points(pose, body)
+        self.points = bp.points
+        self.roles = point_roles(bp.points, bp.segments, target)
+        self.target_mask = target_mask(target, bp.segments)
+        self.head_mask = head_mask(bp.segments)
+        self.before = covered(bp.points, self.nodes_2d, cfg.cover_radius)
+        joints = np.asarray(pose, dtype=float).reshape(14, 2)
+        self.head = joints[JOINTS.index("head")]
+        self.neck = joints[JOINTS.index("upper_chest")]
+        self.head_radius = float(np.asarray(body, dtype=float)[8])
+
+    def to_metric(self, z: np.ndarray) -> np.ndarray:
+        """[-1, 1]^4 -> metres."""
+        return scale_action(z, (self.low, self.high))
+
+    def forbidden(self, actions: np.ndarray) -> np.ndarray:
+        """Grasps within ``head_clearance`` of the head disc or the head-chest segment."""
+        g = actions[:, :2]
+        d_head = np.linalg.norm(g - self.head, axis=1) - self.head_radius
+        seg = self.head - self.neck
+        t = np.clip(((g - self.neck) @ seg) / max(float(seg @ seg), 1e-12), 0.0, 1.0)
+        d_neck = np.linalg.norm(g - (self.neck + t[:, None] * seg), axis=1)
+        # Only the neck part of the segment: above the shoulders, toward the head.
+        near_neck = (d_neck < self.cfg.head_clearance) & (t > 0.5)
+        return (d_head < self.cfg.head_clearance) | near_neck
+
+    def grasp_valid(self, actions: np.ndarray) -> np.ndarray:
+        """A cloth point of the full cloud within 2.8 cm of the grasp: else nothing moves."""
+        dist, _ = self._full_tree.query(actions[:, :2])
+        return dist < GRASP_RADIUS
+
+    def score(self, actions: np.ndarray, displacement: np.ndarray):
+        """Objective terms for (B, 4) metric actions and (B, M, D) predicted displacements."""
+        valid = self.grasp_valid(actions)
+        disp = np.where(valid[:, None, None], displacement, 0.0)
+        final = self.nodes[None] + disp
+        after = covered_batch(self.points, final[..., :2], self.cfg.cover_radius)
+        terms = objective_terms_batch(
+            self.points, self.roles, self.target, self.before, after, actions,
+            alpha=self.cfg.alpha, phi=self.cfg.phi, reading=self.cfg.reading,
+        )
+        total = np.where(self.forbidden(actions), FORBIDDEN, terms.total)
+        return total, terms, final, after
+
+
+def predict_population(model, problem: Problem, actions: np.ndarray, batched: bool = True):
+    """(B, M, D) displacement for B candidate actions on the problem's graph."""
+    import torch
+
+    acts = torch.as_tensor(actions, dtype=torch.float32)
+    with torch.no_grad():
+        if batched:
+            return model.predict_actions(problem.graph, acts).numpy()
+        out = []
+        for a in actions:  # the reference's way: one graph per candidate
+            g = build_graph(problem.nodes, a, problem.cfg.radius)
+            out.append(model.predict(g).numpy())
+        return np.stack(out)
+
+
+def plan(model, cloud, pose, body, target: str, cfg: PlanConfig | None = None, *,
+         batched: bool = True) -> PlanResult:
+    """Optimise the action for ``target``; returns the best action found and its prediction."""
+    import cma
+
+    cfg = cfg or PlanConfig()
+    if target not in START_MEANS:
+        raise ValueError(f"unknown target {target!r}; choose one of {', '.join(START_MEANS)}")
+    t0 = time.perf_counter()
+    mode = "3d" if getattr(model.config, "dim", 2) == 3 else "2d"
+    problem = Problem(cloud, pose, body, target, cfg, mode)
+    opts = {"popsize": cfg.population, "bounds": [-1, 1], "seed": cfg.seed + 1,
+            "maxiter": cfg.iterations, "verbose": -9, "tolfun": 0, "tolx": 0,
+            "tolflatfitness": cfg.iterations + 1}
+    es = cma.CMAEvolutionStrategy(list(START_MEANS[target]), cfg.sigma0, opts)
+    best = (-np.inf, None, None)
+    evaluations = iterations = 0
+    stopped = False
+    while iterations < cfg.iterations:
+        zs = np.asarray(es.ask())
+        actions = problem.to_metric(zs)
+        disp = predict_population(model, problem, actions, batched)
+        total, _, _, _ = problem.score(actions, disp)
+        es.tell(list(zs), list(-total))  # CMA minimises
+        evaluations += len(zs)
+        iterations += 1
+        k = int(np.argmax(total))
+        if total[k] > best[0]:
+            best = (float(total[k]), actions[k], disp[k])
+        if best[0] >= cfg.stop_at:
+            stopped = True
+            break
+    _, action, disp = best
+    total, terms, final, after = problem.score(action[None], disp[None])
+    fs = f_score(problem.target_mask, problem.before, after[0], problem.head_mask)
+    return PlanResult(
+        action=action,
+        objective=float(total[0]),
+        predicted_f1=float(fs.f1),
+        predicted_cloth=final[0],
+        initial_cloth=problem.nodes,
+        evaluations=evaluations,
+        iterations=iterations,
+        seconds=time.perf_counter() - t0,
+        stopped_early=stopped,
+        target=target,
+        terms={k: float(np.asarray(v)[0]) for k, v in asdict(terms).items()},
+    )

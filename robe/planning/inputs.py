@@ -1,0 +1,149 @@
+"""Reading the planner's inputs from files: a blanket cloud and a person description.
+
+Every problem with a file raises ``InputError`` with one readable line naming the file.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from robe.geometry.pose import JOINTS, MEASUREMENTS
+
+
+class InputError(ValueError):
+    """A malformed, missing or inconsistent input file."""
+
+
+def _finite(arr: np.ndarray, path: Path, what: str) -> np.ndarray:
+    if not np.all(np.isfinite(arr)):
+        raise InputError(f"{path}: {what} has NaN or infinite values")
+    return arr
+
+
+def load_cloud(path: str | Path) -> np.ndarray:
+    """An (N, 3) cloud in the bed frame (metres) from .npy, .npz (one array, or ``cloud``)
+    or .ply (x, y, z vertex properties; ASCII or binary)."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: no such file")
+    suffix = path.suffix.lower()
+    try:
+        if suffix == ".npy":
+            with path.open("rb") as f:
+                arr = np.load(f, allow_pickle=False)
+        elif suffix == ".npz":
+            with path.open("rb") as f, np.load(f, allow_pickle=False) as data:
+                keys = list(data.files)
+                key = "cloud" if "cloud" in keys else (keys[0] if len(keys) == 1 else None)
+                if key is None:
+                    raise InputError(f"{path}: expected one array or one named 'cloud', "
+                                     f"found {keys}")
+                arr = data[key]
+        elif suffix == ".ply":
+            arr = _read_ply(path)
+        else:
+            raise InputError(f"{path}: unsupported cloud format {suffix!r} (.npy, .npz, .ply)")
+    except InputError:
+        raise
+    except Exception as err:  # a damaged file: whatever numpy or zipfile raised
+        raise InputError(f"{path}: cannot read it as {suffix}: {err}") from err
+    arr = np.asarray(arr)
+    if arr.ndim != 2 or arr.shape[1] != 3 or len(arr) == 0:
+        raise InputError(f"{path}: the cloud must be an N x 3 array, got shape {arr.shape}")
+    if not np.issubdtype(arr.dtype, np.number):
+        raise InputError(f"{path}: the cloud must be numeric, got {arr.dtype}")
+    return _finite(arr.astype(float), path, "the cloud")
+
+
+_PLY_TYPES = {"char": "i1", "uchar": "u1", "short": "i2", "ushort": "u2", "int": "i4",
+              "uint": "u4", "float": "f4", "double": "f8", "int8": "i1", "uint8": "u1",
+              "int16": "i2", "uint16": "u2", "int32": "i4", "uint32": "u4",
+              "float32": "f4", "float64": "f8"}
+
+
+def _read_ply(path: Path) -> np.ndarray:
+    raw = path.read_bytes()
+    end = raw.find(b"end_header")
+    if not raw.startswith(b"ply") or end < 0:
+        raise InputError(f"{path}: not a PLY file")
+    header = raw[:end].decode("ascii", errors="replace").splitlines()
+    body = raw[raw.index(b"\n", end) + 1:]
+    fmt, count, props, in_vertex = None, 0, [], False
+    for line in header:
+        words = line.split()
+        if not words:
+            continue
+        if words[0] == "format":
+            fmt = words[1]
+        elif words[0] == "element":
+            in_vertex = words[1] == "vertex"
+            if in_vertex:
+                count = int(words[2])
+        elif words[0] == "property" and in_vertex:
+            if words[1] == "list":
+                raise InputError(f"{path}: list properties on vertices are not supported")
+            props.append((words[2], _PLY_TYPES[words[1]]))
+    names = [p[0] for p in props]
+    if not {"x", "y", "z"} <= set(names):
+        raise InputError(f"{path}: vertices need x, y and z properties, found {names}")
+    if fmt == "ascii":
+        rows = body.decode("ascii").split("\n")[:count]
+        table = np.array([[float(v) for v in r.split()[: len(props)]] for r in rows])
+        return table[:, [names.index(c) for c in "xyz"]]
+    if fmt not in ("binary_little_endian", "binary_big_endian"):
+        raise InputError(f"{path}: unknown PLY format {fmt!r}")
+    order = "<" if fmt == "binary_little_endian" else ">"
+    dtype = np.dtype([(n, order + t) for n, t in props])
+    if len(body) < count * dtype.itemsize:
+        raise InputError(f"{path}: truncated PLY ({count} vertices declared)")
+    table = np.frombuffer(body, dtype=dtype, count=count)
+    return np.stack([table[c].astype(float) for c in "xyz"], axis=1)
+
+
+def load_person(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
+    """(pose (28,), body (9,)) from a JSON file ``{"pose": [...28], "body": [...9]}``.
+
+    ``pose`` may also be a mapping joint name -> [x, y] and ``body`` a mapping measurement
+    name -> radius (names as ``robe.geometry.body.JOINTS`` and ``robe.geometry.body.MEASUREMENTS``).
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: no such file")
+    try:
+        doc = json.loads(path.read_text())
+    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise InputError(f"{path}: not valid JSON: {err}") from err
+    if not isinstance(doc, dict) or "pose" not in doc or "body" not in doc:
+        raise InputError(f'{path}: expected an object with "pose" (28 numbers) and "body" '
+                         "(9 numbers)")
+    pose, body = doc["pose"], doc["body"]
+    try:
+        if isinstance(pose, dict):
+            missing = [j for j in JOINTS if j not in pose]
+            if missing:
+                raise InputError(f"{path}: pose lacks joints {missing}")
+            pose = [v for j in JOINTS for v in pose[j]]
+        if isinstance(body, dict):
+            missing = [m for m in MEASUREMENTS if m not in body]
+            if missing:
+                raise InputError(f"{path}: body lacks measurements {missing}")
+            body = [body[m] for m in MEASUREMENTS]
+        pose_arr = np.asarray(pose, dtype=float).reshape(-1)
+        body_arr = np.asarray(body, dtype=float).reshape(-1)
+    except (TypeError, ValueError) as err:
+        if isinstance(err, InputError):
+            raise
+        raise InputError(f"{path}: pose and body must be numbers: {err}") from err
+    if pose_arr.shape != (28,):
+        raise InputError(f"{path}: pose must have 28 values (14 joints x 2), got "
+                         f"{pose_arr.size}")
+    if body_arr.shape != (9,):
+        raise InputError(f"{path}: body must have 9 radii, got {body_arr.size}")
+    _finite(pose_arr, path, "pose")
+    _finite(body_arr, path, "body")
+    if np.any(body_arr <= 0):
+        raise InputError(f"{path}: body radii must be positive")
+    return pose_arr, body_arr

@@ -1,0 +1,40 @@
+"""Settings of the CMA-ES planner (numpy only: the workflow reads the defaults)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robe.geometry.bed import action_space_bounds
+from robe.geometry.objective import ALPHA, COVER_RADIUS, DEFAULT_READING, PHI
+
+
+@dataclass(frozen=True)
+class PlanConfig:
+    """CMA-ES and objective settings (paper: 38 iterations x population 8, stop at 95)."""
+
+    iterations: int = 38
+    population: int = 8
+    sigma0: float = 0.2
+    stop_at: float = 95.0
+    action_space: str = "sim"
+    #: Explicit (low, high) 4-vectors; overrides ``action_space`` when given.
+    bounds: tuple[tuple[float, ...], tuple[float, ...]] | None = None
+    seed: int = 0
+    reading: str = DEFAULT_READING
+    alpha: float = ALPHA
+    phi: float = PHI
+    cover_radius: float = COVER_RADIUS
+    #: Grasps closer than this (m) to the head disc or the neck are never tried.
+    head_clearance: float = 0.05
+    voxel: float = 0.05
+    radius: float = 0.06
+
+    def space(self) -> tuple[np.ndarray, np.ndarray]:
+        if self.bounds is not None:
+            low, high = (np.asarray(b, dtype=float) for b in self.bounds)
+            if low.shape != (4,) or high.shape != (4,) or np.any(low >= high):
+                raise ValueError(f"bounds must be two 4-vectors with low < high: {self.bounds}")
+            return low, high
+        return action_space_bounds(self.action_space)

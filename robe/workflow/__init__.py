@@ -1,0 +1,2 @@
+"""Workflow glue: configuration, experiment tracking, tracked jobs and code hashes for the
+Snakemake rules."""

@@ -1,0 +1,157 @@
+"""The workflow's configuration: schema, defaults and checks, reported as short lines.
+
+``config/schema.yaml`` documents every key (type, description). Two kinds of facts are not
+written there but taken from the code, so that each has one home:
+
+* names: a schema node ``{x-robe-names: distributions}`` becomes ``enum: [...]`` of the
+  simulator's distributions (likewise targets, methods, readings, devices), and
+  ``x-robe-default: distributions`` a default listing them all;
+* defaults of the sections that configure a dataclass (``plan``: ``PlanConfig``, ``ppo``:
+  ``PPOConfig``, ``train``: ``TrainConfig``): each property's default is the dataclass
+  field's default.
+
+``prepare`` validates a config against that schema, fills in the defaults (in place, as
+Snakemake's ``validate`` does) and checks what a schema cannot say (cross-key rules).
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+from robe.baselines.ppo.config import PPOConfig
+from robe.geometry.body import TARGETS
+from robe.geometry.objective import READINGS
+from robe.model.settings import DEVICES, TrainConfig
+from robe.planning.methods import METHODS
+from robe.planning.settings import PlanConfig
+from robe.sim.distributions import DISTRIBUTIONS
+
+NAMES: dict[str, tuple[str, ...]] = {
+    "distributions": DISTRIBUTIONS,
+    "targets": TARGETS,
+    "methods": METHODS,
+    "readings": READINGS,
+    "devices": DEVICES,
+}
+SECTIONS: dict[str, type] = {"plan": PlanConfig, "ppo": PPOConfig, "train": TrainConfig}
+
+
+class ConfigError(ValueError):
+    """A configuration that does not match the schema or the cross-key rules."""
+
+
+def _json_value(value: Any) -> Any:
+    return list(value) if isinstance(value, tuple) else value
+
+
+def _resolve_names(node: Any) -> Any:
+    if isinstance(node, dict):
+        node = {k: _resolve_names(v) for k, v in node.items()}
+        name = node.pop("x-robe-names", None)
+        if name is not None:
+            node["enum"] = list(NAMES[name])
+        name = node.pop("x-robe-default", None)
+        if name is not None:
+            node["default"] = list(NAMES[name])
+        return node
+    if isinstance(node, list):
+        return [_resolve_names(v) for v in node]
+    return node
+
+
+def dataclass_defaults(cls: type) -> dict[str, Any]:
+    """Field name -> default of a dataclass (fields without a plain default are left out)."""
+    return {
+        f.name: _json_value(f.default)
+        for f in dataclasses.fields(cls)
+        if f.default is not dataclasses.MISSING
+    }
+
+
+def load_schema(path: str | Path) -> dict:
+    """The schema with names and dataclass defaults filled in from the code."""
+    schema = _resolve_names(yaml.safe_load(Path(path).read_text()))
+    for section, cls in SECTIONS.items():
+        props = schema["properties"][section]["properties"]
+        for key, default in dataclass_defaults(cls).items():
+            if key in props and "default" not in props[key]:
+                props[key]["default"] = default
+    return schema
+
+
+def _fill_defaults(schema: dict, value: Any) -> Any:
+    """Insert the defaults of missing properties, recursively (objects only)."""
+    if not isinstance(value, dict) or schema.get("type") != "object":
+        return value
+    for key, sub in schema.get("properties", {}).items():
+        if key not in value and "default" in sub:
+            value[key] = copy.deepcopy(sub["default"])
+        if key in value:
+            _fill_defaults(sub, value[key])
+    extra = schema.get("additionalProperties")
+    if isinstance(extra, dict):
+        for key in set(value) - set(schema.get("properties", {})):
+            _fill_defaults(extra, value[key])
+    return value
+
+
+def schema_problems(config: dict, schema: dict) -> list[str]:
+    """Every schema violation of ``config``, one line each, as ``key.path: message``."""
+    validator = jsonschema.Draft202012Validator(schema)
+    problems = []
+    for err in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.path))):
+        where = ".".join(str(p) for p in err.absolute_path) or "(top level)"
+        problems.append(f"{where}: {err.message}")
+    return problems
+
+
+def cross_key_problems(config: dict) -> list[str]:
+    """Rules between keys that a JSON schema cannot express."""
+    problems = []
+    ev, models = config["evaluate"], config["models"]
+    unknown = [v for v in ev["variants"] if v not in models]
+    if unknown:
+        problems.append(f"evaluate.variants: unknown model variants {unknown} (see models)")
+    if "robe" in ev["methods"] and ev["main_variant"] not in ev["variants"]:
+        problems.append(
+            f"evaluate.main_variant: {ev['main_variant']!r} is not in evaluate.variants"
+        )
+    if config["data"]["shards"].get("training", 0) < 1:
+        problems.append("data.shards.training: the model needs at least one training shard")
+    return problems
+
+
+def prepare(config: dict, schema_path: str | Path) -> dict:
+    """Validate ``config``, fill in the defaults in place, check the cross-key rules; raise
+    ``ConfigError`` listing every problem."""
+    schema = load_schema(schema_path)
+    problems = schema_problems(config, schema)
+    if not problems:
+        _fill_defaults(schema, config)
+        problems = schema_problems(config, schema) or cross_key_problems(config)
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+    return config
+
+
+def effective_config(config_files: list[str | Path], schema_path: str | Path) -> dict:
+    """The configuration the workflow runs with: the files merged in order (later keys win,
+    mappings merged recursively, as Snakemake merges ``--configfile``), defaults filled in."""
+    merged: dict = {}
+    for path in config_files:
+        _merge(merged, yaml.safe_load(Path(path).read_text()) or {})
+    return prepare(merged, schema_path)
+
+
+def _merge(into: dict, new: dict) -> None:
+    for key, value in new.items():
+        if isinstance(value, dict) and isinstance(into.get(key), dict):
+            _merge(into[key], value)
+        else:
+            into[key] = copy.deepcopy(value)

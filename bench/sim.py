@@ -42,9 +42,11 @@ def time_rollouts(name: str, settings, todo: list[np.ndarray]) -> dict:
         builds.append(t1 - t0)
         applies.append(t2 - t1)
         valid += out.grasp_valid
-        print(f"{name:9s} rollout {k}: {t2 - t0:6.2f} s (build+settle {t1 - t0:5.2f} s, "
-              f"action {t2 - t1:5.2f} s, {out.steps} steps, grasp valid {out.grasp_valid})",
-              flush=True)
+        print(
+            f"{name:9s} rollout {k}: {t2 - t0:6.2f} s (build+settle {t1 - t0:5.2f} s, "
+            f"action {t2 - t1:5.2f} s, {out.steps} steps, grasp valid {out.grasp_valid})",
+            flush=True,
+        )
     return {
         "rollout_s": statistics.median(totals),
         "build_s": statistics.median(builds),
@@ -76,9 +78,11 @@ def main() -> None:
         "rollouts_reference": ref["n"],
         "machine": f"{platform.machine()} {os.cpu_count()} cores, {platform.python_version()}",
     }
-    print(f"default: {result['rollout_s']} s/rollout at {result['vertices']} vertices; "
-          f"reference: {result['rollout_s_reference']} s at {result['vertices_reference']}; "
-          f"speed-up {result['speedup']}x")
+    print(
+        f"default: {result['rollout_s']} s/rollout at {result['vertices']} vertices; "
+        f"reference: {result['rollout_s_reference']} s at {result['vertices_reference']}; "
+        f"speed-up {result['speedup']}x"
+    )
     print(json.dumps(result))
 
 

@@ -37,9 +37,13 @@ def summarise(root: Path, threads: dict[str, int]) -> dict:
         if not seconds:
             continue
         n = threads.get(rule_dir.name, 1)
-        rules[rule_dir.name] = {"jobs": len(seconds), "wall_s": round(sum(seconds), 1),
-                                "max_s": round(max(seconds), 1), "threads": n,
-                                "core_s": round(n * sum(seconds), 1)}
+        rules[rule_dir.name] = {
+            "jobs": len(seconds),
+            "wall_s": round(sum(seconds), 1),
+            "max_s": round(max(seconds), 1),
+            "threads": n,
+            "core_s": round(n * sum(seconds), 1),
+        }
     total = sum(r["core_s"] for r in rules.values())
     return {"rules": rules, "core_hours": round(total / 3600, 2), "machine": machine()}
 
@@ -49,8 +53,11 @@ def machine() -> str:
     cpu = platform.processor() or platform.machine()
     info = Path("/proc/cpuinfo")
     if info.exists():
-        names = [ln.split(":", 1)[1].strip() for ln in info.read_text().splitlines()
-                 if ln.startswith("model name")]
+        names = [
+            ln.split(":", 1)[1].strip()
+            for ln in info.read_text().splitlines()
+            if ln.startswith("model name")
+        ]
         cpu = names[0] if names else cpu
     return f"{cpu}, {os.cpu_count()} cores"
 
@@ -58,8 +65,12 @@ def machine() -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dir", type=Path, default=Path("benchmarks"))
-    parser.add_argument("--threads", nargs="*", default=["train_model=2"],
-                        help="RULE=N: threads per job of a multi-threaded rule")
+    parser.add_argument(
+        "--threads",
+        nargs="*",
+        default=["train_model=2"],
+        help="RULE=N: threads per job of a multi-threaded rule",
+    )
     args = parser.parse_args()
     if not args.dir.is_dir():
         sys.exit(f"error: {args.dir} does not exist (run the workflow first)")
@@ -72,8 +83,10 @@ def main() -> None:
     except ValueError as err:
         sys.exit(f"error: {err}")
     for rule, r in summary["rules"].items():
-        print(f"{rule:14s} {r['jobs']:4d} jobs  {r['wall_s'] / 60:8.1f} min wall "
-              f"(longest {r['max_s'] / 60:.1f})  {r['core_s'] / 3600:6.2f} core-h")
+        print(
+            f"{rule:14s} {r['jobs']:4d} jobs  {r['wall_s'] / 60:8.1f} min wall "
+            f"(longest {r['max_s'] / 60:.1f})  {r['core_s'] / 3600:6.2f} core-h"
+        )
     print(f"total {summary['core_hours']:.2f} core-hours")
     print(json.dumps(summary))
 

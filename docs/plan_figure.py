@@ -1,7 +1,7 @@
 """Draw one planned rollout for the README: the model's prediction beside the simulation.
 
-    .venv/bin/python docs/plan_figure.py MODEL.pt [--target both_lower_legs] [--seed 424242]
-        [--out docs/img/plan.png]
+.venv/bin/python docs/plan_figure.py MODEL.pt [--target both_lower_legs] [--seed 424242]
+    [--out docs/img/plan.png]
 """
 
 from __future__ import annotations
@@ -39,17 +39,45 @@ def main() -> None:
         scores = scorer.score(scene.apply(res.action).cloth, res.action)
     pts, t, h = scorer.points, scorer.target_mask, scorer.head_mask
     fig, axes = plt.subplots(1, 2, figsize=(6.4, 5.6))
-    draw_outcome(None, pts, t, h, covered(pts, res.predicted_cloth), scorer.nodes_before,
-                 res.predicted_cloth, res.action,
-                 f"predicted (F1 {res.predicted_f1:.2f})", ax=axes[0])
-    draw_outcome(None, pts, t, h, scores.covered_after, scorer.nodes_before,
-                 scores.nodes_after, res.action, f"simulated (F1 {scores.f1:.2f})", ax=axes[1])
-    fig.suptitle(f"RoBE: {args.target}, {args.distribution} scene {args.seed}, "
-                 f"{res.evaluations} evaluations in {res.seconds:.1f} s", fontsize=8)
+    draw_outcome(
+        None,
+        pts,
+        t,
+        h,
+        covered(pts, res.predicted_cloth),
+        scorer.nodes_before,
+        res.predicted_cloth,
+        res.action,
+        f"predicted (F1 {res.predicted_f1:.2f})",
+        ax=axes[0],
+    )
+    draw_outcome(
+        None,
+        pts,
+        t,
+        h,
+        scores.covered_after,
+        scorer.nodes_before,
+        scores.nodes_after,
+        res.action,
+        f"simulated (F1 {scores.f1:.2f})",
+        ax=axes[1],
+    )
+    fig.suptitle(
+        f"RoBE: {args.target}, {args.distribution} scene {args.seed}, "
+        f"{res.evaluations} evaluations in {res.seconds:.1f} s",
+        fontsize=8,
+    )
     fig.tight_layout()
     write_figure(args.out, fig, dpi=110)
-    print({"predicted_f1": round(res.predicted_f1, 3), "f1": round(scores.f1, 3),
-           "action": res.action.round(3).tolist(), "seconds": round(res.seconds, 2)})
+    print(
+        {
+            "predicted_f1": round(res.predicted_f1, 3),
+            "f1": round(scores.f1, 3),
+            "action": res.action.round(3).tolist(),
+            "seconds": round(res.seconds, 2),
+        }
+    )
 
 
 if __name__ == "__main__":

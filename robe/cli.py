@@ -48,9 +48,17 @@ def cmd_plan(args: argparse.Namespace) -> int:
     except FileNotFoundError as err:
         raise UsageError(f"{args.model}: no such file") from err
 
-    result = plan_with(args.method, model, cloud, pose, body, args.target,
-                       action_space=args.action_space, seed=args.seed,
-                       iterations=args.iterations)
+    result = plan_with(
+        args.method,
+        model,
+        cloud,
+        pose,
+        body,
+        args.target,
+        action_space=args.action_space,
+        seed=args.seed,
+        iterations=args.iterations,
+    )
     if args.png:
         result.draw(args.png)
     print(json.dumps(result.to_json()))
@@ -76,19 +84,36 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--png", help="optional top-down picture of the rollout")
     sim.set_defaults(func=cmd_simulate)
 
-    pl = sub.add_parser("plan", help="plan a pick-and-place that uncovers a target",
-                        description="Plan the action for a blanket cloud and a person; prints "
-                        "a JSON result (action in metres, predicted objective and F1, time).")
-    pl.add_argument("--cloud", required=True,
-                    help="blanket point cloud, N x 3 in the bed frame (.npy, .npz or .ply)")
-    pl.add_argument("--pose", required=True,
-                    help='JSON file {"pose": [28 numbers], "body": [9 radii]} (see README)')
+    pl = sub.add_parser(
+        "plan",
+        help="plan a pick-and-place that uncovers a target",
+        description="Plan the action for a blanket cloud and a person; prints "
+        "a JSON result (action in metres, predicted objective and F1, time).",
+    )
+    pl.add_argument(
+        "--cloud",
+        required=True,
+        help="blanket point cloud, N x 3 in the bed frame (.npy, .npz or .ply)",
+    )
+    pl.add_argument(
+        "--pose",
+        required=True,
+        help='JSON file {"pose": [28 numbers], "body": [9 radii]} (see README)',
+    )
     pl.add_argument("--target", required=True, help="body part to uncover, e.g. right_arm")
     pl.add_argument("--model", help="trained model.pt (RoBE) or policy.pt (PPO)")
-    pl.add_argument("--method", choices=["robe", "geometric", "ppo"], default="robe",
-                    help="planner (default: robe)")
-    pl.add_argument("--action-space", choices=["sim", "robot"], default="sim",
-                    help="search bounds: the whole bed (sim) or the robot's reach (robot)")
+    pl.add_argument(
+        "--method",
+        choices=["robe", "geometric", "ppo"],
+        default="robe",
+        help="planner (default: robe)",
+    )
+    pl.add_argument(
+        "--action-space",
+        choices=["sim", "robot"],
+        default="sim",
+        help="search bounds: the whole bed (sim) or the robot's reach (robot)",
+    )
     pl.add_argument("--seed", type=int, default=0, help="CMA-ES seed (default 0)")
     pl.add_argument("--iterations", type=int, default=38, help="CMA-ES iterations (38)")
     pl.add_argument("--png", help="optional picture of the predicted outcome")

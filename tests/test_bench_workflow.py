@@ -12,8 +12,9 @@ HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, str(SCRIPT), *args], capture_output=True, text=True,
-                          timeout=60)
+    return subprocess.run(
+        [sys.executable, str(SCRIPT), *args], capture_output=True, text=True, timeout=60
+    )
 
 
 def test_sums_per_rule_with_threads(tmp_path):
@@ -25,8 +26,13 @@ def test_sums_per_rule_with_threads(tmp_path):
     proc = run("--dir", str(tmp_path), "--threads", "train_model=2")
     assert proc.returncode == 0, proc.stderr
     summary = json.loads(proc.stdout.splitlines()[-1])
-    assert summary["rules"]["collect_shard"] == {"jobs": 2, "wall_s": 300.0, "max_s": 200.0,
-                                                 "threads": 1, "core_s": 300.0}
+    assert summary["rules"]["collect_shard"] == {
+        "jobs": 2,
+        "wall_s": 300.0,
+        "max_s": 200.0,
+        "threads": 1,
+        "core_s": 300.0,
+    }
     assert summary["rules"]["train_model"]["core_s"] == 1800.0
     assert summary["core_hours"] == 0.58
 

@@ -13,13 +13,32 @@ from robe.evaluation.rollouts import EvalParams, evaluate_shard, rollout_plan, w
 
 def synthetic(rows: list[tuple[str, str, int, str]]) -> pd.DataFrame:
     """Records from (method, variant, scene seed, target) with every column filled."""
-    return pd.DataFrame([
-        {"method": m, "variant": v, "distribution": "combo", "shard": 0, "rollout": k,
-         "scene_seed": s, "target": t, "action_gx": 0.0, "action_gy": 0.0, "action_rx": 0.0,
-         "action_ry": 0.0, "grasp_valid": True, "tp": 1, "fn": 0, "fp": 0.0, "f1": 1.0,
-         "objective": 0.0, "predicted_f1": float("nan"), "planning_s": 0.0}
-        for k, (m, v, s, t) in enumerate(rows)
-    ])
+    return pd.DataFrame(
+        [
+            {
+                "method": m,
+                "variant": v,
+                "distribution": "combo",
+                "shard": 0,
+                "rollout": k,
+                "scene_seed": s,
+                "target": t,
+                "action_gx": 0.0,
+                "action_gy": 0.0,
+                "action_rx": 0.0,
+                "action_ry": 0.0,
+                "grasp_valid": True,
+                "tp": 1,
+                "fn": 0,
+                "fp": 0.0,
+                "f1": 1.0,
+                "objective": 0.0,
+                "predicted_f1": float("nan"),
+                "planning_s": 0.0,
+            }
+            for k, (m, v, s, t) in enumerate(rows)
+        ]
+    )
 
 
 def test_rollout_plan_is_a_function_of_seed_distribution_and_shard():
@@ -34,8 +53,11 @@ def test_rollout_plan_is_a_function_of_seed_distribution_and_shard():
 def test_pick_examples_takes_scenes_every_row_shares_one_per_target_first():
     rows = []
     for method, variant in (("robe", "gnn2d"), ("geometric", ""), ("robe", "gnn3d")):
-        rows += [(method, variant, 1, "left_arm"), (method, variant, 2, "left_arm"),
-                 (method, variant, 3, "upper_body")]
+        rows += [
+            (method, variant, 1, "left_arm"),
+            (method, variant, 2, "left_arm"),
+            (method, variant, 3, "upper_body"),
+        ]
     rows += [("robe", "gnn2d", 4, "entire_body"), ("geometric", "", 5, "entire_body")]
     labels, scenes = pick_examples(synthetic(rows), "gnn2d", columns=3)
     assert labels == ["RoBE", "Geometric"]  # other RoBE variants are not drawn

@@ -101,7 +101,7 @@ def test_reward_is_the_objective_of_the_outcome() -> None:
     scene = PaperFoldScene(info["scene_seed"])
     np.testing.assert_array_equal(obs, pose_observation(scene.pose))
     # Fold the sheet's right side over the body: a real, partly uncovering outcome.
-    grasp = scene.cloth[scene.grasp_vertex([0.42, -0.20]), :2]
+    grasp = scene.grasp_point([0.42, -0.20])[:2]
     metric = np.array([*grasp, -0.05, -0.20])
     _, reward, terminated, truncated, info = env.step(unscale_action(metric))
     assert terminated
@@ -125,7 +125,7 @@ def test_an_invalid_grasp_scores_the_unchanged_cloth(factory) -> None:
     _, info = env.reset(seed=0)
     scene = factory(info["scene_seed"])
     metric = np.array([0.0, -1.0, 0.3, 0.8])  # the sheet starts at y = -0.65: no cloth here
-    assert scene.grasp_vertex(metric[:2]) == -1
+    assert scene.grasp_point(metric[:2]) is None
     _, reward, *_, info = env.step(unscale_action(metric))
     assert not info["grasp_valid"]
     want, want_f1 = _expected(scene, "left_leg", info["action"], scene.cloth)

@@ -58,8 +58,9 @@ def collect_shard(params: CollectParams, out: str | Path, sidecar: str | Path) -
     """Simulate ``params.samples`` random pick-and-places; write the shard and its sidecar.
 
     Each settled scene serves ``actions_per_scene`` actions (exactly, by forking the settled
-    world). An action's grasp is re-drawn until it lies within 2.8 cm of the cloth, at most
-    ``max_retries`` times; a scene whose cloth explodes is skipped. Both are counted.
+    world). An action's grasp is re-drawn until there is cloth under it (the rule of
+    ``robe.geometry.blanket``), at most ``max_retries`` times; a scene whose cloth explodes
+    is skipped. Both are counted.
     """
     if params.distribution not in DISTRIBUTIONS:
         raise ValueError(f"unknown distribution {params.distribution!r}")
@@ -154,7 +155,7 @@ def _valid_action(scene, rng: np.random.Generator, max_retries: int):
     """Draw actions until the grasp lands on the cloth; (action or None, re-draws used)."""
     for retries in range(max_retries + 1):
         action = sample_action(rng)
-        if scene.grasp_vertex(action[:2]) >= 0:
+        if scene.grasp_point(action[:2]) is not None:
             return action, retries
     return None, max_retries
 

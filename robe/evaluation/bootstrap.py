@@ -11,6 +11,7 @@ from robe.evaluation.records import distribution_order, label_order, labels_of, 
 
 _KEY = ["distribution", "scene_seed"]
 
+
 def _bootstrap_rng(seed: int, distribution: str) -> np.random.Generator:
     # One stream per distribution, independent of which other distributions are present.
     return np.random.default_rng([seed, zlib.crc32(distribution.encode())])

@@ -31,14 +31,17 @@ class Panel:
     drawing: dict  # keyword arguments of robe.geometry.picture.draw_outcome
 
 
-def pick_examples(df: pd.DataFrame, main_variant: str, distribution: str = "combo",
-                  columns: int = 4) -> tuple[list[str], list[tuple[int, str]]]:
+def pick_examples(
+    df: pd.DataFrame, main_variant: str, distribution: str = "combo", columns: int = 4
+) -> tuple[list[str], list[tuple[int, str]]]:
     """(row labels, [(scene seed, target)] columns): the first ``columns`` scenes of
     ``distribution`` in (shard, rollout) order that every row method was evaluated on, one per
     target while distinct targets last."""
     df = with_labels(df, main_variant)
-    df = df[(df["distribution"] == distribution)
-            & ((df["method"] != "robe") | (df["variant"] == main_variant))]
+    df = df[
+        (df["distribution"] == distribution)
+        & ((df["method"] != "robe") | (df["variant"] == main_variant))
+    ]
     labels = label_order(df["label"].unique())
     if not labels:
         raise ValueError(f"no records of distribution {distribution!r} to draw")
@@ -65,14 +68,25 @@ def resimulate(record: pd.Series, sim: dict | None = None) -> tuple[float, dict]
         scorer = Scorer(scene.cloth, scene.pose, scene.body, target)
         outcome = scene.apply(action, fork=False)
         scores = scorer.score(outcome.cloth, action)
-    drawing = {"points": scorer.points, "target": scorer.target_mask, "head": scorer.head_mask,
-               "covered_after": scores.covered_after, "cloth_before": scorer.nodes_before,
-               "cloth_after": scores.nodes_after, "action": action}
+    drawing = {
+        "points": scorer.points,
+        "target": scorer.target_mask,
+        "head": scorer.head_mask,
+        "covered_after": scores.covered_after,
+        "cloth_before": scorer.nodes_before,
+        "cloth_after": scores.nodes_after,
+        "action": action,
+    }
     return scores.f1, drawing
 
 
-def build_panels(df: pd.DataFrame, main_variant: str, distribution: str = "combo",
-                 columns: int = 4, sim: dict | None = None) -> list[list[Panel]]:
+def build_panels(
+    df: pd.DataFrame,
+    main_variant: str,
+    distribution: str = "combo",
+    columns: int = 4,
+    sim: dict | None = None,
+) -> list[list[Panel]]:
     """Re-simulate the chosen rollouts: rows of panels (see ``pick_examples``)."""
     labels, scenes = pick_examples(df, main_variant, distribution, columns)
     df = with_labels(df, main_variant)
@@ -81,23 +95,35 @@ def build_panels(df: pd.DataFrame, main_variant: str, distribution: str = "combo
     for label in labels:
         row = []
         for seed, target in scenes:
-            match = df[(df["label"] == label) & (df["scene_seed"] == seed)
-                       & (df["target"] == target)]
+            match = df[
+                (df["label"] == label) & (df["scene_seed"] == seed) & (df["target"] == target)
+            ]
             record = match.iloc[0]
             f1, drawing = resimulate(record, sim)
             if not np.isclose(f1, record["f1"], atol=1e-6):
-                log.warning("%s scene %d: re-simulated F1 %.4f differs from the record's %.4f",
-                            label, seed, f1, record["f1"])
-            log.info("%s scene %d %s: F1 %.2f (recorded %.2f)", label, seed, target, f1,
-                     record["f1"])
+                log.warning(
+                    "%s scene %d: re-simulated F1 %.4f differs from the record's %.4f",
+                    label,
+                    seed,
+                    f1,
+                    record["f1"],
+                )
+            log.info(
+                "%s scene %d %s: F1 %.2f (recorded %.2f)", label, seed, target, f1, record["f1"]
+            )
             row.append(Panel(label, record, f1, drawing))
         grid.append(row)
     return grid
 
 
-def figure_examples(df: pd.DataFrame, main_variant: str, path: str | os.PathLike,
-                    distribution: str = "combo", columns: int = 4,
-                    sim: dict | None = None) -> list[list[Panel]]:
+def figure_examples(
+    df: pd.DataFrame,
+    main_variant: str,
+    path: str | os.PathLike,
+    distribution: str = "combo",
+    columns: int = 4,
+    sim: dict | None = None,
+) -> list[list[Panel]]:
     """Draw the grid of example rollouts to ``path`` (written atomically); return it."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -112,11 +138,16 @@ def figure_examples(df: pd.DataFrame, main_variant: str, path: str | os.PathLike
     for r, row in enumerate(grid):
         for c, panel in enumerate(row):
             rec = panel.record
-            title = (f"{panel.label}: {TARGET_NAMES.get(rec['target'], rec['target'])}\n"
-                     f"scene {rec['scene_seed']}, F1 {panel.f1:.2f}")
+            title = (
+                f"{panel.label}: {TARGET_NAMES.get(rec['target'], rec['target'])}\n"
+                f"scene {rec['scene_seed']}, F1 {panel.f1:.2f}"
+            )
             draw_outcome(None, title=title, ax=axes[r][c], **panel.drawing)
-    fig.suptitle(f"Example rollouts, {distribution} distribution (green: uncovered target, "
-                 "orange: covered target, red: uncovered non-target)", fontsize=8)
+    fig.suptitle(
+        f"Example rollouts, {distribution} distribution (green: uncovered target, "
+        "orange: covered target, red: uncovered non-target)",
+        fontsize=8,
+    )
     fig.tight_layout()
     write_figure(path, fig, dpi=100)
     return grid

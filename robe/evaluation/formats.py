@@ -69,9 +69,5 @@ def tex_cell(mean: float, std: float) -> str:
     return f"${mean:.2f} \\pm {std:.2f}$"
 
 
-
-
 def to_csv(df: pd.DataFrame) -> str:
     return df.to_csv(index=False, lineterminator="\n", float_format="%.6f")
-
-

@@ -173,5 +173,3 @@ def label_order(labels: Iterable[str]) -> list[str]:
 def distribution_order(present: Iterable[str]) -> list[str]:
     extra = sorted(set(present) - set(DISTRIBUTIONS))
     return [*DISTRIBUTIONS, *extra]
-
-

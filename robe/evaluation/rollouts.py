@@ -40,15 +40,15 @@ class EvalParams:
     sim: dict = field(default_factory=dict)
 
 
-def rollout_plan(base_seed: int, distribution: str, shard: int,
-                 n: int) -> list[tuple[int, str]]:
+def rollout_plan(base_seed: int, distribution: str, shard: int, n: int) -> list[tuple[int, str]]:
     """(scene seed, target) of each rollout of a shard: the same for every method."""
     # 100 + index keeps evaluation seeds apart from data collection's SeedSequences.
     ss = np.random.SeedSequence([base_seed, 100 + DISTRIBUTIONS.index(distribution), shard])
     rng = np.random.default_rng(ss)
     # Drawn rollout by rollout, so that more rollouts per shard extend the list unchanged.
-    draws = [(int(rng.integers(0, 2**31 - 1)), int(rng.integers(0, len(TARGETS))))
-             for _ in range(n)]
+    draws = [
+        (int(rng.integers(0, 2**31 - 1)), int(rng.integers(0, len(TARGETS)))) for _ in range(n)
+    ]
     return [(seed, TARGETS[t]) for seed, t in draws]
 
 
@@ -62,8 +62,9 @@ def method_models(method: str, model_path: str | None, policies: dict[str, str])
     return lambda target: model
 
 
-def evaluate_shard(params: EvalParams, model_path: str | None = None,
-                   policies: dict[str, str] | None = None) -> list[dict]:
+def evaluate_shard(
+    params: EvalParams, model_path: str | None = None, policies: dict[str, str] | None = None
+) -> list[dict]:
     """Run the shard's rollouts; one record (``RECORD_COLUMNS``) per rollout."""
     from robe.planning.settings import PlanConfig
 
@@ -76,37 +77,63 @@ def evaluate_shard(params: EvalParams, model_path: str | None = None,
         try:
             scene = make_scene(params.distribution, seed, params.sim)
         except ClothExplodedError as err:
-            log.warning("rollout %d: scene %d exploded while settling, skipped: %s", k, seed,
-                        err)
+            log.warning("rollout %d: scene %d exploded while settling, skipped: %s", k, seed, err)
             continue
         with scene:
-            result = plan_with(params.method, models(target), scene.cloth, scene.pose,
-                               scene.body, target, action_space=params.action_space,
-                               seed=seed % 2**31, iterations=plan_cfg.iterations,
-                               plan_config=plan_cfg)
+            result = plan_with(
+                params.method,
+                models(target),
+                scene.cloth,
+                scene.pose,
+                scene.body,
+                target,
+                action_space=params.action_space,
+                seed=seed % 2**31,
+                iterations=plan_cfg.iterations,
+                plan_config=plan_cfg,
+            )
             try:
                 outcome = scene.apply(result.action, fork=False)
             except ClothExplodedError as err:
                 log.warning("rollout %d: cloth exploded during the action: %s", k, err)
                 continue
-            scores = score_outcome(scene.cloth, outcome.cloth, scene.pose, scene.body, target,
-                                   result.action).record()
+            scores = score_outcome(
+                scene.cloth, outcome.cloth, scene.pose, scene.body, target, result.action
+            ).record()
         a = result.action
-        records.append({
-            "method": params.method, "variant": params.variant,
-            "distribution": params.distribution, "shard": params.shard, "rollout": k,
-            "scene_seed": seed, "target": target, "action_gx": float(a[0]),
-            "action_gy": float(a[1]), "action_rx": float(a[2]), "action_ry": float(a[3]),
-            "grasp_valid": bool(outcome.grasp_valid), **scores,
-            "predicted_f1": (float("nan") if result.predicted_f1 is None
-                             else float(result.predicted_f1)),
-            "planning_s": float(result.seconds),
-        })
+        records.append(
+            {
+                "method": params.method,
+                "variant": params.variant,
+                "distribution": params.distribution,
+                "shard": params.shard,
+                "rollout": k,
+                "scene_seed": seed,
+                "target": target,
+                "action_gx": float(a[0]),
+                "action_gy": float(a[1]),
+                "action_rx": float(a[2]),
+                "action_ry": float(a[3]),
+                "grasp_valid": bool(outcome.grasp_valid),
+                **scores,
+                "predicted_f1": (
+                    float("nan") if result.predicted_f1 is None else float(result.predicted_f1)
+                ),
+                "planning_s": float(result.seconds),
+            }
+        )
         elapsed = time.perf_counter() - t0
-        log.info("rollout %d/%d %s: %s F1 %.2f (predicted %s), plan %.2f s; %.0f s elapsed",
-                 k + 1, len(todo), target, params.method, scores["f1"],
-                 "-" if result.predicted_f1 is None else f"{result.predicted_f1:.2f}",
-                 result.seconds, elapsed)
+        log.info(
+            "rollout %d/%d %s: %s F1 %.2f (predicted %s), plan %.2f s; %.0f s elapsed",
+            k + 1,
+            len(todo),
+            target,
+            params.method,
+            scores["f1"],
+            "-" if result.predicted_f1 is None else f"{result.predicted_f1:.2f}",
+            result.seconds,
+            elapsed,
+        )
     return records
 
 

@@ -110,13 +110,19 @@ def table1_long(df: pd.DataFrame, main_variant: str) -> pd.DataFrame:
     return pd.DataFrame(rows).astype({"n": "int64"})
 
 
-def _table_row(key: str, value: str, label: str, f1: pd.Series,
-               paper: tuple[float, float]) -> dict:
+def _table_row(key: str, value: str, label: str, f1: pd.Series, paper: tuple[float, float]) -> dict:
     """One row of a tidy table: our statistics of ``f1`` beside the paper's (mean, std)."""
     n, mean, std = _stats(f1)
-    return {key: value, "label": label, "n": n, "mean": mean, "std": std,
-            "paper_mean": paper[0], "paper_std": paper[1],
-            "formatted": format_cell(mean, std, n) if n else _DASH}
+    return {
+        key: value,
+        "label": label,
+        "n": n,
+        "mean": mean,
+        "std": std,
+        "paper_mean": paper[0],
+        "paper_std": paper[1],
+        "formatted": format_cell(mean, std, n) if n else _DASH,
+    }
 
 
 def _has_paper(long: pd.DataFrame, label: str) -> bool:
@@ -260,5 +266,3 @@ def write_tables(
     put("differences.md", f"{note}\n\n" + to_markdown(header, md_rows, left=2))
     put("differences.tex", to_latex([tex_escape(h) for h in header], tex_rows, note + "."))
     return written
-
-

@@ -30,7 +30,8 @@ for _low, _high in ACTION_SPACES.values():
     _low.setflags(write=False)
     _high.setflags(write=False)
 
-#: A grasp is valid when a cloth vertex lies within this 2D distance of it (paper: lambda).
+#: A grasp is valid when the cloth's surface lies within this 2D distance of it (paper:
+#: lambda; the test itself is ``robe.geometry.blanket.on_cloth``).
 GRASP_RADIUS = 0.028
 
 

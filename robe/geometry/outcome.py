@@ -43,17 +43,30 @@ class OutcomeScore:
 
     def record(self) -> dict[str, float]:
         """The columns an evaluation record keeps."""
-        return {"tp": self.tp, "fn": self.fn, "fp": float(self.fp), "f1": float(self.f1),
-                "objective": float(self.objective)}
+        return {
+            "tp": self.tp,
+            "fn": self.fn,
+            "fp": float(self.fp),
+            "f1": float(self.f1),
+            "objective": float(self.objective),
+        }
 
 
 class Scorer:
     """Everything about the initial state and the target that no action changes; ``score``
     then costs one unfolding, one lookup and one coverage query per outcome."""
 
-    def __init__(self, cloth_initial: np.ndarray, pose: np.ndarray, body: np.ndarray,
-                 target: str, *, voxel: float = 0.05, cover_radius: float = COVER_RADIUS,
-                 reading: str = DEFAULT_READING) -> None:
+    def __init__(
+        self,
+        cloth_initial: np.ndarray,
+        pose: np.ndarray,
+        body: np.ndarray,
+        target: str,
+        *,
+        voxel: float = 0.05,
+        cover_radius: float = COVER_RADIUS,
+        reading: str = DEFAULT_READING,
+    ) -> None:
         self.target = target
         self.cover_radius = float(cover_radius)
         self.reading = reading
@@ -74,14 +87,29 @@ class Scorer:
     def score(self, cloth_final: np.ndarray, action: np.ndarray) -> OutcomeScore:
         nodes = self.final_nodes(cloth_final)
         after = covered(self.points, nodes, self.cover_radius)
-        terms = objective(self.points, self.roles, self.target, self.covered_before, after,
-                          action, reading=self.reading)
+        terms = objective(
+            self.points,
+            self.roles,
+            self.target,
+            self.covered_before,
+            after,
+            action,
+            reading=self.reading,
+        )
         fs = f_score(self.target_mask, self.covered_before, after, self.head_mask)
-        return OutcomeScore(fs.tp, fs.fn, float(fs.fp), float(fs.f1), float(terms.total),
-                            terms, after, nodes)
+        return OutcomeScore(
+            fs.tp, fs.fn, float(fs.fp), float(fs.f1), float(terms.total), terms, after, nodes
+        )
 
 
-def score_outcome(cloth_initial: np.ndarray, cloth_final: np.ndarray, pose: np.ndarray,
-                  body: np.ndarray, target: str, action: np.ndarray, **settings) -> OutcomeScore:
+def score_outcome(
+    cloth_initial: np.ndarray,
+    cloth_final: np.ndarray,
+    pose: np.ndarray,
+    body: np.ndarray,
+    target: str,
+    action: np.ndarray,
+    **settings,
+) -> OutcomeScore:
     """Score one outcome (keywords as ``Scorer``)."""
     return Scorer(cloth_initial, pose, body, target, **settings).score(cloth_final, action)

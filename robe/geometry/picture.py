@@ -33,18 +33,28 @@ def draw_outcome(
     own = ax is None
     if own:
         fig, ax = plt.subplots(figsize=(3.4, 5.6))
-    ax.add_patch(plt.Rectangle((-BED_X, -BED_Y), 2 * BED_X, 2 * BED_Y, fill=False, lw=1.0,
-                               ec="0.3"))
+    ax.add_patch(
+        plt.Rectangle((-BED_X, -BED_Y), 2 * BED_X, 2 * BED_Y, fill=False, lw=1.0, ec="0.3")
+    )
     ax.scatter(cloth_before[:, 0], cloth_before[:, 1], s=2, color="0.75", lw=0, zorder=1)
-    ax.scatter(cloth_after[:, 0], cloth_after[:, 1], s=3, color="#1f5fa8", alpha=0.35, lw=0,
-               zorder=2)
+    ax.scatter(
+        cloth_after[:, 0], cloth_after[:, 1], s=3, color="#1f5fa8", alpha=0.35, lw=0, zorder=2
+    )
     bare = ~covered_after
-    colours = np.where(head, "black", np.where(target, np.where(bare, "#1a9850", "#f08c00"),
-                                               np.where(bare, "#d7301f", "0.55")))
+    colours = np.where(
+        head,
+        "black",
+        np.where(target, np.where(bare, "#1a9850", "#f08c00"), np.where(bare, "#d7301f", "0.55")),
+    )
     ax.scatter(points[:, 0], points[:, 1], s=5, c=colours, lw=0, zorder=3)
     a = np.asarray(action, dtype=float)
-    ax.annotate("", xy=a[2:], xytext=a[:2], zorder=4,
-                arrowprops={"arrowstyle": "->", "color": "crimson", "lw": 1.8})
+    ax.annotate(
+        "",
+        xy=a[2:],
+        xytext=a[:2],
+        zorder=4,
+        arrowprops={"arrowstyle": "->", "color": "crimson", "lw": 1.8},
+    )
     ax.plot(*a[:2], "o", color="crimson", ms=3.5, zorder=4)
     ax.set_xlim(-0.75, 0.75)
     ax.set_ylim(1.2, -1.2)

@@ -13,8 +13,9 @@ from robe.model.network import ClothDynamics
 from robe.model.training import displacement_errors, evaluate_loss
 
 
-def f1_agreement(model: ClothDynamics, dataset: ClothGraphDataset,
-                 radius: float = COVER_RADIUS) -> dict[str, float]:
+def f1_agreement(
+    model: ClothDynamics, dataset: ClothGraphDataset, radius: float = COVER_RADIUS
+) -> dict[str, float]:
     """Predicted vs simulated F1 over every sample x every target.
 
     For each held-out sample the F-score of the model's predicted final cloud is compared
@@ -40,8 +41,12 @@ def f1_agreement(model: ClothDynamics, dataset: ClothGraphDataset,
                 sim_f1.append(f_score(t, before, after_sim, head).f1)
     p, s = np.asarray(pred_f1), np.asarray(sim_f1)
     corr = float(np.corrcoef(p, s)[0, 1]) if p.std() > 0 and s.std() > 0 else float("nan")
-    return {"f1_abs_error": float(np.mean(np.abs(p - s))), "f1_corr": corr,
-            "f1_predicted_mean": float(p.mean()), "f1_simulated_mean": float(s.mean())}
+    return {
+        "f1_abs_error": float(np.mean(np.abs(p - s))),
+        "f1_corr": corr,
+        "f1_predicted_mean": float(p.mean()),
+        "f1_simulated_mean": float(s.mean()),
+    }
 
 
 def quality(model: ClothDynamics, dataset: ClothGraphDataset) -> dict[str, float]:

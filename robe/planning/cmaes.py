@@ -76,8 +76,15 @@ class PlanResult:
 class Problem:
     """Everything fixed during one plan: the graph, body points, coverage before, limits."""
 
-    def __init__(self, cloud: np.ndarray, pose: np.ndarray, body: np.ndarray, target: str,
-                 cfg: PlanConfig, mode: str = "2d") -> None:
+    def __init__(
+        self,
+        cloud: np.ndarray,
+        pose: np.ndarray,
+        body: np.ndarray,
+        target: str,
+        cfg: PlanConfig,
+        mode: str = "2d",
+    ) -> None:
         self.cfg = cfg
         self.target = target
         self.low, self.high = cfg.space()
@@ -127,8 +134,15 @@ class Problem:
         final = self.nodes[None] + disp
         after = covered_batch(self.points, final[..., :2], self.cfg.cover_radius)
         terms = objective_terms_batch(
-            self.points, self.roles, self.target, self.before, after, actions,
-            alpha=self.cfg.alpha, phi=self.cfg.phi, reading=self.cfg.reading,
+            self.points,
+            self.roles,
+            self.target,
+            self.before,
+            after,
+            actions,
+            alpha=self.cfg.alpha,
+            phi=self.cfg.phi,
+            reading=self.cfg.reading,
         )
         total = np.where(self.forbidden(actions), FORBIDDEN, terms.total)
         return total, terms, final, after
@@ -149,8 +163,9 @@ def predict_population(model, problem: Problem, actions: np.ndarray, batched: bo
         return np.stack(out)
 
 
-def plan(model, cloud, pose, body, target: str, cfg: PlanConfig | None = None, *,
-         batched: bool = True) -> PlanResult:
+def plan(
+    model, cloud, pose, body, target: str, cfg: PlanConfig | None = None, *, batched: bool = True
+) -> PlanResult:
     """Optimise the action for ``target``; returns the best action found and its prediction."""
     import cma
 
@@ -160,9 +175,16 @@ def plan(model, cloud, pose, body, target: str, cfg: PlanConfig | None = None, *
     t0 = time.perf_counter()
     mode = "3d" if getattr(model.config, "dim", 2) == 3 else "2d"
     problem = Problem(cloud, pose, body, target, cfg, mode)
-    opts = {"popsize": cfg.population, "bounds": [-1, 1], "seed": cfg.seed + 1,
-            "maxiter": cfg.iterations, "verbose": -9, "tolfun": 0, "tolx": 0,
-            "tolflatfitness": cfg.iterations + 1}
+    opts = {
+        "popsize": cfg.population,
+        "bounds": [-1, 1],
+        "seed": cfg.seed + 1,
+        "maxiter": cfg.iterations,
+        "verbose": -9,
+        "tolfun": 0,
+        "tolx": 0,
+        "tolflatfitness": cfg.iterations + 1,
+    }
     es = cma.CMAEvolutionStrategy(list(START_MEANS[target]), cfg.sigma0, opts)
     best = (-np.inf, None, None)
     evaluations = iterations = 0

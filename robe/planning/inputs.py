@@ -39,8 +39,9 @@ def load_cloud(path: str | Path) -> np.ndarray:
                 keys = list(data.files)
                 key = "cloud" if "cloud" in keys else (keys[0] if len(keys) == 1 else None)
                 if key is None:
-                    raise InputError(f"{path}: expected one array or one named 'cloud', "
-                                     f"found {keys}")
+                    raise InputError(
+                        f"{path}: expected one array or one named 'cloud', found {keys}"
+                    )
                 arr = data[key]
         elif suffix == ".ply":
             arr = _read_ply(path)
@@ -58,10 +59,24 @@ def load_cloud(path: str | Path) -> np.ndarray:
     return _finite(arr.astype(float), path, "the cloud")
 
 
-_PLY_TYPES = {"char": "i1", "uchar": "u1", "short": "i2", "ushort": "u2", "int": "i4",
-              "uint": "u4", "float": "f4", "double": "f8", "int8": "i1", "uint8": "u1",
-              "int16": "i2", "uint16": "u2", "int32": "i4", "uint32": "u4",
-              "float32": "f4", "float64": "f8"}
+_PLY_TYPES = {
+    "char": "i1",
+    "uchar": "u1",
+    "short": "i2",
+    "ushort": "u2",
+    "int": "i4",
+    "uint": "u4",
+    "float": "f4",
+    "double": "f8",
+    "int8": "i1",
+    "uint8": "u1",
+    "int16": "i2",
+    "uint16": "u2",
+    "int32": "i4",
+    "uint32": "u4",
+    "float32": "f4",
+    "float64": "f8",
+}
 
 
 def _read_ply(path: Path) -> np.ndarray:
@@ -70,7 +85,7 @@ def _read_ply(path: Path) -> np.ndarray:
     if not raw.startswith(b"ply") or end < 0:
         raise InputError(f"{path}: not a PLY file")
     header = raw[:end].decode("ascii", errors="replace").splitlines()
-    body = raw[raw.index(b"\n", end) + 1:]
+    body = raw[raw.index(b"\n", end) + 1 :]
     fmt, count, props, in_vertex = None, 0, [], False
     for line in header:
         words = line.split()
@@ -117,8 +132,9 @@ def load_person(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     except (UnicodeDecodeError, json.JSONDecodeError) as err:
         raise InputError(f"{path}: not valid JSON: {err}") from err
     if not isinstance(doc, dict) or "pose" not in doc or "body" not in doc:
-        raise InputError(f'{path}: expected an object with "pose" (28 numbers) and "body" '
-                         "(9 numbers)")
+        raise InputError(
+            f'{path}: expected an object with "pose" (28 numbers) and "body" (9 numbers)'
+        )
     pose, body = doc["pose"], doc["body"]
     try:
         if isinstance(pose, dict):
@@ -138,8 +154,7 @@ def load_person(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
             raise
         raise InputError(f"{path}: pose and body must be numbers: {err}") from err
     if pose_arr.shape != (28,):
-        raise InputError(f"{path}: pose must have 28 values (14 joints x 2), got "
-                         f"{pose_arr.size}")
+        raise InputError(f"{path}: pose must have 28 values (14 joints x 2), got {pose_arr.size}")
     if body_arr.shape != (9,):
         raise InputError(f"{path}: body must have 9 radii, got {body_arr.size}")
     _finite(pose_arr, path, "pose")

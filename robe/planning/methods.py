@@ -36,9 +36,12 @@ class MethodResult:
     extra: dict[str, Any] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
-        out = {"method": self.method, "target": self.target,
-               "action": [round(float(v), 5) for v in self.action],
-               "seconds": round(self.seconds, 4)}
+        out = {
+            "method": self.method,
+            "target": self.target,
+            "action": [round(float(v), 5) for v in self.action],
+            "seconds": round(self.seconds, 4),
+        }
         if self.predicted_objective is not None:
             out["predicted_objective"] = round(self.predicted_objective, 4)
             out["predicted_f1"] = round(float(self.predicted_f1), 4)
@@ -55,9 +58,17 @@ class MethodResult:
         title = f"{self.method}: {self.target}"
         if self.predicted_f1 is not None:
             title += f" (predicted F1 {self.predicted_f1:.2f})"
-        return draw_outcome(path, bp.points, target_mask(self.target, bp.segments),
-                            head_mask(bp.segments), after, self.cloth_2d[:, :2],
-                            after_cloth[:, :2], self.action, title)
+        return draw_outcome(
+            path,
+            bp.points,
+            target_mask(self.target, bp.segments),
+            head_mask(bp.segments),
+            after,
+            self.cloth_2d[:, :2],
+            after_cloth[:, :2],
+            self.action,
+            title,
+        )
 
 
 def load_method(method: str, path: str | Path | None):
@@ -78,9 +89,19 @@ def load_method(method: str, path: str | Path | None):
     return load_policy(path)
 
 
-def plan_with(method: str, model, cloud: np.ndarray, pose: np.ndarray, body: np.ndarray,
-              target: str, *, action_space: str = "sim", seed: int = 0,
-              iterations: int = 38, plan_config=None) -> MethodResult:
+def plan_with(
+    method: str,
+    model,
+    cloud: np.ndarray,
+    pose: np.ndarray,
+    body: np.ndarray,
+    target: str,
+    *,
+    action_space: str = "sim",
+    seed: int = 0,
+    iterations: int = 38,
+    plan_config=None,
+) -> MethodResult:
     """The action of ``method`` for a raw (N, 3) cloud and a person (pose 28, body 9).
 
     ``model`` is the dynamics model (robe), a loaded PPO policy (ppo) or None (geometric).
@@ -95,25 +116,44 @@ def plan_with(method: str, model, cloud: np.ndarray, pose: np.ndarray, body: np.
         cfg = plan_config or PlanConfig()
         cfg = replace(cfg, action_space=action_space, seed=seed, iterations=iterations)
         res = plan(model, cloud, pose, body, target, cfg)
-        return MethodResult("robe", target, res.action, time.perf_counter() - t0, pose, body,
-                            res.initial_cloth, res.predicted_cloth, res.objective,
-                            res.predicted_f1,
-                            {"evaluations": res.evaluations, "iterations": res.iterations,
-                             "stopped_early": res.stopped_early,
-                             "terms": {k: round(v, 4) for k, v in res.terms.items()}})
+        return MethodResult(
+            "robe",
+            target,
+            res.action,
+            time.perf_counter() - t0,
+            pose,
+            body,
+            res.initial_cloth,
+            res.predicted_cloth,
+            res.objective,
+            res.predicted_f1,
+            {
+                "evaluations": res.evaluations,
+                "iterations": res.iterations,
+                "stopped_early": res.stopped_early,
+                "terms": {k: round(v, 4) for k, v in res.terms.items()},
+            },
+        )
     cloth_2d = process_observation(np.asarray(cloud, dtype=float)).initial
     if method == "geometric":
         from robe.baselines.geometric import geometric_action
 
         geo = geometric_action(pose, cloth_2d, target, action_space)
-        return MethodResult("geometric", target, geo.action, time.perf_counter() - t0, pose,
-                            body, cloth_2d, extra={"strategy": geo.strategy})
+        return MethodResult(
+            "geometric",
+            target,
+            geo.action,
+            time.perf_counter() - t0,
+            pose,
+            body,
+            cloth_2d,
+            extra={"strategy": geo.strategy},
+        )
     if method == "ppo":
         from robe.baselines.ppo.policy import ppo_action
 
         if model.target != target:
             raise ValueError(f"this PPO policy was trained for {model.target!r}, not {target!r}")
         action = ppo_action(model, pose, action_space)
-        return MethodResult("ppo", target, action, time.perf_counter() - t0, pose, body,
-                            cloth_2d)
+        return MethodResult("ppo", target, action, time.perf_counter() - t0, pose, body, cloth_2d)
     raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")

@@ -138,6 +138,7 @@ def make_scene(distribution: str, seed: int, config: SimSettings | dict | None =
     ``config`` is a ``SimSettings`` or a dict of overrides of the default settings.
     """
     from robe.sim.scene import Scene  # pybullet, only when a scene is built
+
     settings = config if isinstance(config, SimSettings) else DEFAULT.with_overrides(config)
     if not isinstance(seed, int | np.integer) or isinstance(seed, bool) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")

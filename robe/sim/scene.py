@@ -1,9 +1,14 @@
 """One simulated bedding scene: a bed, a capsulized person, a settled blanket.
 
-``Scene.apply`` executes a pick-and-place on the settled blanket. By default it runs in a
-forked child process that holds a bit-exact copy of the settled world, so a scene can be
-asked any number of actions and each outcome is the one a freshly settled scene would give
-(pybullet's saveState/restoreState do not restore soft bodies; a fork does).
+``Scene.apply`` executes a pick-and-place on the blanket. By default it runs in a forked
+child process that holds a bit-exact copy of the world, so a scene can be asked any number
+of actions and each outcome is the one a freshly settled scene would give (pybullet's
+saveState/restoreState do not restore soft bodies; a fork does). ``fork=False`` applies the
+action to this world itself, so actions can follow one another on the same blanket;
+``run_forked`` runs any such sequence in a child and leaves this world as it was.
+
+What the planner sees of the blanket is ``Scene.surface``: fixed points on the mesh's
+triangles (``robe.geometry.blanket``), the same points in every state of the cloth.
 """
 
 from __future__ import annotations
@@ -17,10 +22,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from robe.files import write_text
-from robe.geometry.bed import BED_THICKNESS, BED_X, BED_Y, BED_Z, GRASP_RADIUS, check_action
+from robe.geometry.bed import BED_THICKNESS, BED_X, BED_Y, BED_Z, check_action
+from robe.geometry.blanket import SurfaceSamples, grasp_point, grid_faces, grid_surface
 from robe.sim._pybullet import BulletClient, pb, quiet_stdout
 from robe.sim.distributions import BlanketPlacement
 from robe.sim.human import Capsule, Person
@@ -37,12 +42,14 @@ class ClothExplodedError(SimulationError):
 
 @dataclass(frozen=True)
 class Outcome:
-    """Result of one pick-and-place: the final full-resolution cloth and what happened."""
+    """Result of one pick-and-place: the final mesh vertices and what happened.
+
+    ``grasp_point`` is the 3D cloth point the gripper took (None when the grasp missed)."""
 
     cloth: np.ndarray
     grasp_valid: bool
     action: np.ndarray
-    grasp_vertex: int = -1
+    grasp_point: np.ndarray | None = None
     steps: int = 0
     settled: bool = True
     info: dict = field(default_factory=dict)
@@ -64,11 +71,8 @@ def _grid_obj(nx: int, ny: int, width: float, length: float) -> Path:
         )
     ]
     lines.append("vn 0 0 1")
-    idx = np.arange(nx * ny).reshape(ny, nx) + 1  # obj indices are 1-based
-    a, b = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel()
-    c, d = idx[1:, :-1].ravel(), idx[1:, 1:].ravel()
-    for tri in (np.stack([a, b, d], 1), np.stack([a, d, c], 1)):
-        lines += [" ".join(["f"] + [f"{k}/{k}/1" for k in t]) for t in tri]
+    for tri in grid_faces(nx, ny) + 1:  # obj indices are 1-based
+        lines.append(" ".join(["f"] + [f"{k}/{k}/1" for k in tri]))
     write_text(path, "\n".join(lines) + "\n")  # atomic: no reader sees half a mesh
     return path
 
@@ -91,7 +95,13 @@ class Scene:
         self.distribution = distribution
         self.seed = seed
         self._client: BulletClient | None = None
-        self._consumed = False
+        self._samples = grid_surface(
+            settings.cloth_nx,
+            settings.cloth_ny,
+            settings.cloth_width,
+            settings.cloth_length,
+            settings.surface_spacing,
+        )
         t0 = time.perf_counter()
         self._build()
         self.settle_steps, self.settled = self._settle(settings.settle_min_s, settings.settle_max_s)
@@ -101,12 +111,23 @@ class Scene:
     # -- public view -------------------------------------------------------------------
     @property
     def cloth(self) -> np.ndarray:
-        """The settled blanket: (N, 3) vertex positions in the bed frame, metres."""
+        """The blanket's mesh: (N, 3) vertex positions in the bed frame, metres (settled, or
+        after the in-place actions applied so far)."""
         return self._cloth.copy()
 
     @property
+    def samples(self) -> SurfaceSamples:
+        """The fixed surface points of this blanket's mesh."""
+        return self._samples
+
+    @property
+    def surface(self) -> np.ndarray:
+        """What a depth camera sees: (K, 3) fixed points on the blanket's surface."""
+        return self._samples.points(self._cloth)
+
+    @property
     def pose(self) -> np.ndarray:
-        """28 floats: 2D positions of the 14 joints of ``robe.sim.human.JOINTS``."""
+        """28 floats: 2D positions of the 14 joints of ``robe.geometry.pose.JOINTS``."""
         return self.person.pose
 
     @property
@@ -134,49 +155,65 @@ class Scene:
         self.close()
 
     # -- the action ----------------------------------------------------------------------
-    def grasp_vertex(self, grasp_xy) -> int:
-        """Index of the cloth vertex nearest the grasp in 2D, or -1 if none is within 2.8 cm."""
-        dist, idx = cKDTree(self._cloth[:, :2]).query(np.asarray(grasp_xy, dtype=float))
-        return int(idx) if dist < GRASP_RADIUS else -1
+    def grasp_point(self, grasp_xy) -> np.ndarray | None:
+        """The 3D cloth point the gripper takes at ``grasp_xy`` (top layer, within 2.8 cm in
+        2D of the surface), or None when there is no cloth there."""
+        surface = self.surface
+        k = grasp_point(surface, grasp_xy)
+        return None if k < 0 else surface[k]
 
     def apply(self, action, *, fork: bool | None = None) -> Outcome:
         """Pick at (gx, gy), lift to 0.40 m above the mattress, move to (rx, ry), release.
 
-        With ``fork`` (default where the OS has it) the scene is left untouched and can be
-        asked again; without, the scene is used up by the call.
+        With ``fork`` (default where the OS has it) this world is left untouched and can be
+        asked again; without, the action changes this world and the next one starts from
+        its outcome. A grasp with no cloth under it moves nothing.
         """
         a = check_action(action)
-        vertex = self.grasp_vertex(a[:2])
-        if vertex < 0:
-            return Outcome(self.cloth, False, a, info={"reason": "no cloth within 2.8 cm"})
+        point = self.grasp_point(a[:2])
+        if point is None:
+            return Outcome(self.cloth, False, a, info={"reason": "no cloth under the grasp"})
         if fork is None:
             fork = hasattr(os, "fork")
         if not fork:
-            if self._consumed:
-                raise SimulationError("this scene was already used by an in-place apply()")
-            self._consumed = True
-            return self._execute(a, vertex)
-        return self._execute_forked(a, vertex)
+            return self._execute(a, point)
 
-    def _execute_forked(self, a: np.ndarray, vertex: int) -> Outcome:
+        def execute(scene: Scene) -> dict[str, np.ndarray]:
+            out = scene._execute(a, point)
+            return {
+                "cloth": out.cloth,
+                "steps": np.array(out.steps),
+                "settled": np.array(out.settled),
+                "below": np.array(out.info["below_mattress"]),
+            }
+
+        out = self.run_forked(execute)
+        return Outcome(
+            out["cloth"],
+            True,
+            a,
+            point,
+            int(out["steps"]),
+            bool(out["settled"]),
+            {"below_mattress": int(out["below"])},
+        )
+
+    def run_forked(self, fn) -> dict[str, np.ndarray]:
+        """Run ``fn(scene)`` in a forked child on a bit-exact copy of this world; return the
+        dict of numpy arrays it returns. This world is left as it was. A cloth explosion in
+        the child is raised here as ``ClothExplodedError``, anything else as
+        ``SimulationError``."""
         read_fd, write_fd = os.pipe()
         pid = os.fork()
-        if pid == 0:  # child: run the action on the copied world, send the result, vanish
+        if pid == 0:  # child: run on the copied world, send the result, vanish
             os.close(read_fd)
             buf = io.BytesIO()
             try:
-                out = self._execute(a, vertex)
-                np.savez(
-                    buf,
-                    cloth=out.cloth,
-                    steps=out.steps,
-                    settled=out.settled,
-                    below=out.info["below_mattress"],
-                )
+                np.savez(buf, **fn(self))
             except ClothExplodedError as err:
-                np.savez(buf, error=np.array(str(err)))
+                np.savez(buf, _error=np.array(str(err)))
             except BaseException as err:
-                np.savez(buf, fatal=np.array(f"{type(err).__name__}: {err}"))
+                np.savez(buf, _fatal=np.array(f"{type(err).__name__}: {err}"))
             with os.fdopen(write_fd, "wb") as w:
                 w.write(buf.getvalue())
             os._exit(0)
@@ -187,25 +224,17 @@ class Scene:
         if not payload:
             raise SimulationError("the simulation child process died without a result")
         with np.load(io.BytesIO(payload), allow_pickle=False) as data:
-            if "error" in data:
-                raise ClothExplodedError(str(data["error"]))
-            if "fatal" in data:
-                raise SimulationError(str(data["fatal"]))
-            return Outcome(
-                data["cloth"],
-                True,
-                a,
-                vertex,
-                int(data["steps"]),
-                bool(data["settled"]),
-                {"below_mattress": int(data["below"])},
-            )
+            if "_error" in data:
+                raise ClothExplodedError(str(data["_error"]))
+            if "_fatal" in data:
+                raise SimulationError(str(data["_fatal"]))
+            return {k: data[k] for k in data.files}
 
-    def _execute(self, a: np.ndarray, vertex: int) -> Outcome:
+    def _execute(self, a: np.ndarray, start: np.ndarray) -> Outcome:
+        """Grasp the cloth at the 3D point ``start`` and carry out action ``a`` in place."""
         s, c = self.settings, self._client
         dt = s.timestep
         cloth = self._read_cloth()
-        start = cloth[vertex]
         near = np.argsort(np.linalg.norm(cloth - start, axis=1))[: s.anchor_count]
         gripper = c.createMultiBody(baseMass=0, basePosition=start.tolist())
         anchors = [c.createSoftBodyAnchor(self._cloth_id, int(k), gripper, -1) for k in near]
@@ -232,11 +261,12 @@ class Scene:
             c.removeConstraint(anchor)
         settle_steps, settled = self._settle(s.release_settle_min_s, s.release_settle_max_s)
         final = self._read_cloth()
+        self._cloth = final
         return Outcome(
-            final,
+            final.copy(),
             True,
             a,
-            vertex,
+            start,
             steps + settle_steps,
             settled,
             {"below_mattress": below_mattress(final)},

@@ -11,7 +11,7 @@ class SimSettings:
     """Everything that decides how a rollout is simulated (metres, seconds, kilograms).
 
     ``DEFAULT`` is tuned for speed at >= 1000 vertices with the behaviour tests holding;
-    ``REFERENCE`` reproduces the authors' settings (SPEC section 2) for comparison.
+    ``REFERENCE`` reproduces the authors' reference code's settings for comparison.
     """
 
     # Blanket: a regular grid mesh of nx x ny vertices over width (x) x length (y).
@@ -25,6 +25,8 @@ class SimSettings:
     bending_stiffness: float = 0.0
     bending_springs: bool = True
     friction: float = 0.5
+    # Largest spacing (m) of the fixed surface points the planner observes.
+    surface_spacing: float = 0.02
     collision_margin: float = 0.006
     self_collision: bool = False
     # Drop: the blanket starts flat, centred at (0, center_y), drop_clearance above the
@@ -80,7 +82,7 @@ class SimSettings:
 
 DEFAULT = SimSettings()
 
-#: The reference code's settings (SPEC section 2): ~2072 vertices, dt 0.01 s in 4 substeps,
+#: The reference code's settings: ~2072 vertices, dt 0.01 s in 4 substeps,
 #: 4 solver iterations, damping 0.0005, self-collision on, dropped from z = 1.5 for 1 s,
 #: moved 5 mm per 0.01 s step, 20 steps of hold and 50 of settle after release.
 REFERENCE = SimSettings(

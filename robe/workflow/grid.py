@@ -36,8 +36,10 @@ def evaluation_inputs(method_label: str) -> dict[str, object]:
     """What one evaluated method needs: a model and its run (RoBE), or the ten policies."""
     method, _, variant = method_label.partition("-")
     if method == "robe":
-        return {"model": f"results/models/{variant}/model.pt",
-                "run": f"results/models/{variant}/run.json"}
+        return {
+            "model": f"results/models/{variant}/model.pt",
+            "run": f"results/models/{variant}/run.json",
+        }
     if method == "ppo":
         return {"policies": [f"results/ppo/{t}/policy.pt" for t in TARGETS]}
     return {}
@@ -46,8 +48,12 @@ def evaluation_inputs(method_label: str) -> dict[str, object]:
 def evaluation_outputs(config: dict) -> list[str]:
     """Every record file of the grid."""
     ev = config["evaluate"]
-    return [f"results/eval/{m}/{d}/shard-{k}.parquet" for m in eval_methods(config)
-            for d in ev["distributions"] for k in range(ev["shards"])]
+    return [
+        f"results/eval/{m}/{d}/shard-{k}.parquet"
+        for m in eval_methods(config)
+        for d in ev["distributions"]
+        for k in range(ev["shards"])
+    ]
 
 
 def example_distribution(config: dict) -> str:
@@ -63,5 +69,8 @@ def example_inputs(config: dict) -> list[str]:
     ev = config["evaluate"]
     main = f"robe-{ev['main_variant']}"
     methods = [m for m in eval_methods(config) if not m.startswith("robe-") or m == main]
-    return [f"results/eval/{m}/{example_distribution(config)}/shard-{k}.parquet"
-            for m in methods for k in range(ev["shards"])]
+    return [
+        f"results/eval/{m}/{example_distribution(config)}/shard-{k}.parquet"
+        for m in methods
+        for k in range(ev["shards"])
+    ]

@@ -32,7 +32,7 @@ class TrackingConfig:
         uri = self.uri
         prefix = "sqlite:///"
         if uri.startswith(prefix) and not uri.startswith(prefix + "/"):
-            uri = prefix + str(workdir / uri[len(prefix):])  # sqlite:////abs/path.db
+            uri = prefix + str(workdir / uri[len(prefix) :])  # sqlite:////abs/path.db
         root = self.artifact_root
         if "://" not in root:
             root = (workdir / root).resolve().as_uri()
@@ -50,13 +50,16 @@ def setup_store(cfg: TrackingConfig, out: str | Path) -> str:
     mlflow = _mlflow()
     cfg = cfg.resolved()
     if cfg.uri.startswith("sqlite:///"):
-        Path(cfg.uri[len("sqlite:///"):]).parent.mkdir(parents=True, exist_ok=True)
+        Path(cfg.uri[len("sqlite:///") :]).parent.mkdir(parents=True, exist_ok=True)
     if cfg.artifact_root.startswith("file://"):
-        Path(cfg.artifact_root[len("file://"):]).mkdir(parents=True, exist_ok=True)
+        Path(cfg.artifact_root[len("file://") :]).mkdir(parents=True, exist_ok=True)
     client = mlflow.MlflowClient(tracking_uri=cfg.uri)
     exp = client.get_experiment_by_name(cfg.experiment)
-    exp_id = exp.experiment_id if exp else client.create_experiment(
-        cfg.experiment, artifact_location=cfg.artifact_root)
+    exp_id = (
+        exp.experiment_id
+        if exp
+        else client.create_experiment(cfg.experiment, artifact_location=cfg.artifact_root)
+    )
     write_json(out, {"uri": cfg.uri, "experiment": cfg.experiment, "experiment_id": exp_id})
     return exp_id
 
@@ -64,24 +67,37 @@ def setup_store(cfg: TrackingConfig, out: str | Path) -> str:
 def git_commit() -> str:
     """The commit of the code running, or "unknown" outside a git checkout."""
     try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                             timeout=10, cwd=Path(__file__).resolve().parent, check=True)
+        out = subprocess.run(
+            ["git", "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+            cwd=Path(__file__).resolve().parent,
+            check=True,
+        )
         return out.stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return "unknown"
 
 
 @contextlib.contextmanager
-def run(cfg: TrackingConfig, name: str, *, tags: dict[str, str] | None = None,
-        parent_run_id: str | None = None):
+def run(
+    cfg: TrackingConfig,
+    name: str,
+    *,
+    tags: dict[str, str] | None = None,
+    parent_run_id: str | None = None,
+):
     """Start a run named ``name`` (deterministic, from wildcards) and yield it."""
     mlflow = _mlflow()
     cfg = cfg.resolved()
     mlflow.set_tracking_uri(cfg.uri)
     exp = mlflow.get_experiment_by_name(cfg.experiment)
     if exp is None:
-        raise RuntimeError(f"MLflow experiment {cfg.experiment!r} is missing at {cfg.uri}; "
-                           "the mlflow_setup rule creates it")
+        raise RuntimeError(
+            f"MLflow experiment {cfg.experiment!r} is missing at {cfg.uri}; "
+            "the mlflow_setup rule creates it"
+        )
     all_tags = {"robe.git_commit": git_commit(), **(tags or {})}
     if parent_run_id:
         all_tags["mlflow.parentRunId"] = parent_run_id

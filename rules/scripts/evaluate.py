@@ -4,7 +4,7 @@ import logging
 from pathlib import Path
 
 from robe.evaluation.rollouts import EvalParams, split_method
-from robe.workflow.jobs import evaluate_tracked
+from robe.workflow.evaluate import evaluate_tracked
 from robe.workflow.tracking import TrackingConfig
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")

@@ -6,6 +6,10 @@ from robe.evaluation.examples import figure_examples
 from robe.evaluation.records import load_records
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
-figure_examples(load_records(list(snakemake.input)), snakemake.params.main_variant,
-                snakemake.output[0], distribution=snakemake.params.distribution,
-                sim=dict(snakemake.params.sim))
+figure_examples(
+    load_records(list(snakemake.input)),
+    snakemake.params.main_variant,
+    snakemake.output[0],
+    distribution=snakemake.params.distribution,
+    sim=dict(snakemake.params.sim),
+)

@@ -9,7 +9,11 @@ from robe.evaluation.tables import write_tables
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 records = load_records(list(snakemake.input))
-written = write_tables(records, snakemake.params.main_variant, Path(snakemake.output.table1).parent,
-                       seed=int(snakemake.params.seed))
+written = write_tables(
+    records,
+    snakemake.params.main_variant,
+    Path(snakemake.output.table1).parent,
+    seed=int(snakemake.params.seed),
+)
 figure_f1_by_method(records, snakemake.params.main_variant, snakemake.output.figure)
 logging.info("%d rollouts -> %s", len(records), ", ".join(sorted(written)))

@@ -3,8 +3,8 @@
 import logging
 from pathlib import Path
 
-from robe.workflow.jobs import VariantParams, train_variant
 from robe.workflow.tracking import TrackingConfig
+from robe.workflow.train_model import VariantParams, train_variant
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 params = VariantParams.from_config(

@@ -2,8 +2,8 @@
 
 import logging
 
-from robe.workflow.jobs import train_ppo
 from robe.workflow.tracking import TrackingConfig
+from robe.workflow.train_ppo import train_ppo
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 train_ppo(

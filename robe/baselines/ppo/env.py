@@ -65,7 +65,7 @@ class BeddingEnv(gym.Env):
 
     Observation: the pose as float32, joints' (x, y) within the mattress top (clipped there).
     Action: 4 values in [-1, 1], mapped linearly onto ``action_space_name``'s bounds (grasp
-    x, grasp y, release x, release y). Reward: O (``robe.geometry.objective.objective``, ``reading``)
+    x, grasp y, release x, release y). Reward: O (``robe.geometry.objective``, ``reading``)
     with coverage on the voxelised 2D cloud before and after. ``terminated`` is True after
     the single step; another step needs a ``reset``.
 
@@ -177,10 +177,18 @@ class BeddingEnv(gym.Env):
     def _describe(self, scene_seed: int, scene: Any) -> _Pooled:
         pose = np.asarray(scene.pose, dtype=np.float64)
         cloth = np.asarray(scene.cloth, dtype=np.float64)
-        scorer = Scorer(cloth, pose, np.asarray(scene.body, dtype=np.float64), self.target,
-                        voxel=self.voxel, cover_radius=self.cover_radius, reading=self.reading)
-        return _Pooled(seed=scene_seed, scene=scene, obs=pose_observation(pose), cloth=cloth,
-                       scorer=scorer)
+        scorer = Scorer(
+            cloth,
+            pose,
+            np.asarray(scene.body, dtype=np.float64),
+            self.target,
+            voxel=self.voxel,
+            cover_radius=self.cover_radius,
+            reading=self.reading,
+        )
+        return _Pooled(
+            seed=scene_seed, scene=scene, obs=pose_observation(pose), cloth=cloth, scorer=scorer
+        )
 
     # -- gymnasium API ----------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):

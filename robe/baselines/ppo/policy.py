@@ -21,6 +21,7 @@ from robe.geometry.bed import action_space_bounds, scale_action
 #: File format tag of a saved policy.
 POLICY_FORMAT = "robe-ppo-policy/1"
 
+
 def activation(name: str):
     """The torch activation class of a config name."""
     import torch.nn as nn
@@ -31,7 +32,9 @@ def activation(name: str):
 def save_policy(path: str | Path, meta: dict[str, Any], state_dict: dict[str, Any]) -> Path:
     """Write a policy file: its description (JSON) and the network's CPU tensors."""
     state = {k: v.detach().cpu().clone() for k, v in state_dict.items()}
-    return write_torch(path, {"format": POLICY_FORMAT, "meta": json.dumps(meta), "state_dict": state})
+    return write_torch(
+        path, {"format": POLICY_FORMAT, "meta": json.dumps(meta), "state_dict": state}
+    )
 
 
 class PolicyActor:

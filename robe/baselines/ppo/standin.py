@@ -6,7 +6,8 @@ from typing import Any
 
 import numpy as np
 
-from robe.geometry.bed import BED_Z, GRASP_RADIUS, check_action
+from robe.geometry.bed import BED_Z, check_action
+from robe.geometry.blanket import grasp_point, grid_surface
 from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
 
 
@@ -19,8 +20,8 @@ class PaperFoldScene:
     ``DEFAULT_POSE`` plus N(0, 1 cm) noise drawn from ``seed``. A pick at g and place at r
     folds the sheet along the perpendicular bisector of g -> r: every vertex on g's side is
     mirrored across it (so the grasped vertex lands on r). Same attributes as a ``Scene``
-    where the env needs them: ``pose``, ``body``, ``cloth``, ``apply``, ``grasp_vertex``,
-    ``close`` and the context manager.
+    where the env needs them: ``pose``, ``body``, ``cloth``, ``surface``, ``apply``,
+    ``grasp_point``, ``close`` and the context manager.
     """
 
     def __init__(self, seed: int = 0, *, nx: int = 28, ny: int = 38, noise: float = 0.01):
@@ -31,6 +32,7 @@ class PaperFoldScene:
         ys = np.linspace(0.2 - 0.85, 0.2 + 0.85, ny)
         gx, gy = np.meshgrid(xs, ys)
         self._cloth = np.stack([gx.ravel(), gy.ravel(), np.full(gx.size, BED_Z + 0.1)], axis=1)
+        self._samples = grid_surface(nx, ny, 1.25, 1.70)
         self.closed = False
 
     @property
@@ -45,19 +47,23 @@ class PaperFoldScene:
     def cloth(self) -> np.ndarray:
         return self._cloth.copy()
 
-    def grasp_vertex(self, grasp_xy: Any) -> int:
-        d = np.linalg.norm(self._cloth[:, :2] - np.asarray(grasp_xy, dtype=float), axis=1)
-        k = int(np.argmin(d))
-        return k if d[k] < GRASP_RADIUS else -1
+    @property
+    def surface(self) -> np.ndarray:
+        return self._samples.points(self._cloth)
+
+    def grasp_point(self, grasp_xy: Any) -> np.ndarray | None:
+        surface = self.surface
+        k = grasp_point(surface, grasp_xy)
+        return None if k < 0 else surface[k]
 
     def apply(self, action: Any):
-        from robe.sim.scene import Outcome  # the simulator's result type, without pybullet
+        from robe.sim.scene import Outcome  # the simulator's result type
 
         a = check_action(action)
-        vertex = self.grasp_vertex(a[:2])
-        if vertex < 0:
-            return Outcome(self.cloth, False, a, info={"reason": "no cloth within 2.8 cm"})
-        g, r = self._cloth[vertex, :2], a[2:]
+        point = self.grasp_point(a[:2])
+        if point is None:
+            return Outcome(self.cloth, False, a, info={"reason": "no cloth under the grasp"})
+        g, r = point[:2], a[2:]
         final = self.cloth
         length = float(np.linalg.norm(g - r))
         if length > 1e-9:
@@ -66,7 +72,7 @@ class PaperFoldScene:
             fold = side > 0
             final[fold, :2] -= 2 * side[fold, None] * u
             final[fold, 2] += 0.01  # the folded layer lies on top
-        return Outcome(final, True, a, vertex)
+        return Outcome(final, True, a, point)
 
     def close(self) -> None:
         self.closed = True

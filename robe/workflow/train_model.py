@@ -1,0 +1,147 @@
+"""The tracked job of one model variant: data, model, training, quality metrics, MLflow.
+
+Outputs (Snakemake owns them; MLflow indexes them): ``model.pt`` (the checkpoint with the
+best validation loss), ``run.json`` (the MLflow run id, for evaluation runs to link to) and
+``metrics.json`` (final metrics, including model quality beyond MSE).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from robe.data.dataset import ClothGraphDataset, GraphSettings
+from robe.files import write_json
+from robe.model.network import ClothDynamics, ModelConfig, save_model
+from robe.model.quality import quality
+from robe.model.settings import TrainConfig
+from robe.model.training import train
+from robe.workflow.tracking import TrackingConfig, run
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class VariantParams:
+    """A model variant (config key ``models.<name>``) merged with the ``train`` defaults."""
+
+    name: str
+    mode: str = "2d"
+    train_samples: int | None = None
+    hidden: int | None = None
+    steps: int | None = None
+    train: TrainConfig = field(default_factory=TrainConfig)
+
+    @classmethod
+    def from_config(cls, name: str, variant: dict, train_defaults: dict) -> VariantParams:
+        keys = {"mode", "train_samples", "hidden", "steps"}
+        train_cfg = {**train_defaults, **{k: v for k, v in variant.items() if k not in keys}}
+        return cls(
+            name=name,
+            train=TrainConfig(**train_cfg),
+            **{k: v for k, v in variant.items() if k in keys},
+        )
+
+    def model_config(self) -> ModelConfig:
+        cfg = ModelConfig(dim=3 if self.mode == "3d" else 2)
+        over = {k: v for k, v in (("hidden", self.hidden), ("steps", self.steps)) if v}
+        return ModelConfig.from_dict({**cfg.to_dict(), **over})
+
+
+def train_variant(
+    params: VariantParams,
+    manifest: str | Path,
+    stats: str | Path,
+    heldout: dict[str, str | Path],
+    tracking: TrackingConfig,
+    out_model: str | Path,
+    out_run: str | Path,
+    out_metrics: str | Path,
+) -> dict:
+    """Train one variant, log it to MLflow, write the three outputs."""
+    t0 = time.perf_counter()
+    graph = GraphSettings(mode=params.mode)
+    train_set = ClothGraphDataset(manifest, "train", graph, limit=params.train_samples)
+    val_set = ClothGraphDataset(manifest, "val", graph)
+    test_set = ClothGraphDataset(manifest, "test", graph)
+    log.info(
+        "%s: %d train / %d val / %d test graphs (%s)",
+        params.name,
+        len(train_set),
+        len(val_set),
+        len(test_set),
+        params.mode,
+    )
+    model = ClothDynamics(params.model_config())
+    model.set_normalisation(json.loads(Path(stats).read_text())[params.mode])
+
+    tags = {"variant": params.name, "rule": "train_model", "mode": params.mode}
+    with run(tracking, f"train-{params.name}", tags=tags) as active:
+        import mlflow
+
+        mlflow.log_params(
+            {
+                "variant": params.name,
+                "mode": params.mode,
+                "train_graphs": len(train_set),
+                **params.model_config().to_dict(),
+                **{f"train.{k}": v for k, v in asdict(params.train).items()},
+            }
+        )
+
+        def on_epoch(record: dict) -> None:
+            mlflow.log_metrics(
+                {"train_loss": record["train_loss"], "val_loss": record["val_loss"]},
+                step=int(record["epoch"]),
+            )
+            log.info(
+                "epoch %d/%d train %.5f val %.5f (%.1f s)",
+                record["epoch"],
+                params.train.epochs,
+                record["train_loss"],
+                record["val_loss"],
+                record["seconds"],
+            )
+
+        result = train(model, train_set, val_set, params.train, on_epoch=on_epoch)
+        model.load_state_dict(result.best_state)
+        model.cpu()
+        save_model(model, out_model)
+        metrics = {
+            "best_epoch": result.best_epoch,
+            "best_val_loss": result.best_val_loss,
+            "train_seconds": round(time.perf_counter() - t0, 1),
+            "test": quality(model, test_set),
+        }
+        for dist, path in heldout.items():
+            if dist != "training":  # its test split is "test" above; the others: every sample
+                metrics[dist] = quality(model, ClothGraphDataset(path, "all", graph))
+        flat = {"best_val_loss": result.best_val_loss, "best_epoch": result.best_epoch}
+        for section in [k for k in metrics if isinstance(metrics[k], dict)]:
+            flat.update(
+                {
+                    f"{section}.{k}": v
+                    for k, v in metrics[section].items()
+                    if isinstance(v, float | int) and np.isfinite(v)
+                }
+            )
+        mlflow.log_metrics(flat)
+        mlflow.log_artifact(str(out_model))
+        run_id = active.info.run_id
+    write_json(out_metrics, metrics)
+    write_json(
+        out_run, {"run_id": run_id, "variant": params.name, "run_name": f"train-{params.name}"}
+    )
+    log.info(
+        "%s done: best epoch %d, val %.5f, run %s",
+        params.name,
+        result.best_epoch,
+        result.best_val_loss,
+        run_id,
+    )
+    return metrics

@@ -5,7 +5,7 @@ VENV ?= .venv
 CORES ?= all
 BIN := $(VENV)/bin
 
-.PHONY: env run test lint clean
+.PHONY: env run test test-fast lint format clean
 
 env: $(VENV)/.installed
 
@@ -19,10 +19,21 @@ $(VENV)/.installed: environment.txt pyproject.toml
 run: env
 	$(BIN)/snakemake --cores $(CORES) --printshellcmds
 
-# Lint, unit tests, the workflow's dry run and lint, and a small end-to-end run.
-test: env
-	$(BIN)/ruff check .
+# Lint and format check, unit tests, the workflow's dry run and lint, a small end-to-end run.
+test: env lint
 	$(BIN)/pytest
+
+# The unit tests only (no simulator rollouts, no workflow run): about a minute.
+test-fast: env lint
+	$(BIN)/pytest -m "not slow"
+
+lint: env
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+format: env
+	$(BIN)/ruff format .
+	$(BIN)/ruff check --fix .
 
 clean:
 	rm -rf results logs benchmarks .snakemake

@@ -119,6 +119,8 @@ properties:
       additionalProperties: false
       properties:
         mode: {type: string, enum: [2d, 3d], default: 2d, description: 2D graphs (the paper's main model) or 3D.}
+        observation: {type: string, enum: [surface, vertices], default: surface, description: "What the model observes of the blanket: its surface points (as a depth camera) or the simulator's mesh vertices (the reference's way)."}
+        features: {type: string, enum: [absolute, relative], default: absolute, description: "Node inputs: positions in the bed frame (the paper's) or seen from the grasp (robe.model.features)."}
         train_samples: {type: [integer, "null"], minimum: 1, default: null, description: Training graphs used (a prefix of the training split; null = all).}
         hidden: {type: integer, minimum: 4, description: Latent width (default the model's).}
         steps: {type: integer, minimum: 1, description: Message-passing steps (default 4).}

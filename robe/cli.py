@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 
 class UsageError(Exception):
@@ -65,6 +66,23 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_config(args: argparse.Namespace) -> int:
+    import yaml
+
+    from robe.workflow.config import effective_config
+
+    root = Path(__file__).resolve().parents[1]
+    schema = root / "config" / "schema.yaml"
+    if not schema.is_file():
+        raise UsageError(f"{schema} not found: run from a checkout of the repository")
+    files = [root / "config" / "config.yaml", *args.configfile]
+    for path in files:
+        if not Path(path).is_file():
+            raise UsageError(f"{path}: no such file")
+    print(yaml.safe_dump(effective_config(files, schema), sort_keys=False), end="")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="robe", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -118,6 +136,21 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--iterations", type=int, default=38, help="CMA-ES iterations (38)")
     pl.add_argument("--png", help="optional picture of the predicted outcome")
     pl.set_defaults(func=cmd_plan)
+
+    cf = sub.add_parser(
+        "config",
+        help="print the workflow configuration in effect",
+        description="Print config/config.yaml merged with the given files and "
+        "every default filled in (what `snakemake --configfile ...` runs with).",
+    )
+    cf.add_argument(
+        "--configfile",
+        nargs="*",
+        default=[],
+        metavar="FILE",
+        help="files merged on top of config/config.yaml, in order",
+    )
+    cf.set_defaults(func=cmd_config)
     return parser
 
 
@@ -125,8 +158,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     func: Callable[[argparse.Namespace], int] = args.func
+    from robe.workflow.config import ConfigError
+
     try:
         return func(args)
+    except ConfigError as err:  # every problem, one per line
+        print(f"robe {args.command}: error: {err}", file=sys.stderr)
+        return 2
     except (UsageError, ValueError, OSError) as err:
         print(f"robe {args.command}: error: {_one_line(err)}", file=sys.stderr)
         return 2

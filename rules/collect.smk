@@ -27,12 +27,10 @@ rule merge_data:
         meta=shard_files("json"),
     output:
         manifest="results/data/{distribution}/manifest.json",
-        stats="results/data/{distribution}/stats.json",
     log:
         "logs/merge_data/{distribution}.log",
     params:
         split=config["data"]["split"],
-        graph=config["graph"],
         code=script_hash("merge_data"),
     threads: 1
     script:

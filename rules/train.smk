@@ -16,7 +16,6 @@ rule mlflow_setup:
 rule train_model:
     input:
         manifest="results/data/training/manifest.json",
-        stats="results/data/training/stats.json",
         heldout=grid.heldout_manifests(config),
         store="results/mlflow/experiment.json",
     output:
@@ -30,6 +29,7 @@ rule train_model:
     params:
         variant=variant_config,
         train=config["train"],
+        graph=config["graph"],
         tracking=config["mlflow"],
         code=script_hash("train_model"),
     threads: config["train"]["threads"]

@@ -89,7 +89,7 @@ def test_deterministic_and_pose_shapes() -> None:
 
 @pytest.mark.parametrize("pose", [DEFAULT_POSE, bent_pose()], ids=["supine", "bent"])
 def test_points_lie_in_their_segment(pose: np.ndarray) -> None:
-    pts, seg = body_points(pose)
+    pts, seg = body_points(pose, layout="uniform")
     j = dict(zip(JOINTS, pose.reshape(14, 2), strict=True))
     for side in ("right", "left"):
         w, e, s = (j[f"{side}_{n}"] for n in ("wrist", "elbow", "shoulder"))
@@ -116,7 +116,7 @@ def test_points_lie_in_their_segment(pose: np.ndarray) -> None:
 
 def test_points_spread_over_the_segment() -> None:
     """Every spot of a segment has a body point nearby (no bare strips, no clumps)."""
-    pts, seg = body_points(DEFAULT_POSE)
+    pts, seg = body_points(DEFAULT_POSE, layout="uniform")
     rng = np.random.default_rng(0)
     s = rng.uniform(size=(2000, 1))
     t = rng.uniform(-1, 1, size=(2000, 1))
@@ -138,8 +138,8 @@ def mirrored(pose: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize("pose", [DEFAULT_POSE, bent_pose()], ids=["supine", "bent"])
 def test_mirror_symmetry(pose: np.ndarray) -> None:
-    pts, seg = body_points(pose)
-    mpts, mseg = body_points(mirrored(pose))
+    pts, seg = body_points(pose, layout="uniform")
+    mpts, mseg = body_points(mirrored(pose), layout="uniform")
     for name in SEGMENTS:
         other = name.replace("right", "LEFT").replace("left", "right").replace("LEFT", "left")
         want = by_segment(pts, seg, name) * np.array([-1.0, 1.0])
@@ -154,7 +154,9 @@ def test_rigid_motion_moves_points_rigidly() -> None:
     shift = np.array([0.05, -0.1])
     moved = (DEFAULT_POSE.reshape(14, 2) @ rot.T + shift).ravel()
     np.testing.assert_allclose(
-        body_points(moved).points, body_points(DEFAULT_POSE).points @ rot.T + shift, atol=1e-12
+        body_points(moved, layout="uniform").points,
+        body_points(DEFAULT_POSE, layout="uniform").points @ rot.T + shift,
+        atol=1e-12,
     )
 
 
@@ -166,7 +168,7 @@ def test_points_lie_on_the_simulated_body() -> None:
     assert BodyShape().foot_length == FOOT_LENGTH
     shape = BodyShape().scaled(1.1, 1.2)
     person = lay_out(shape, JointAngles(right_elbow=1.0, left_knee=0.8, neck=0.3))
-    pts, _ = body_points(person.pose, person.body, foot_length=shape.foot_length)
+    pts, _ = body_points(person.pose, person.body, foot_length=shape.foot_length, layout="uniform")
     gap = np.full(len(pts), np.inf)
     for cap in person.capsules:
         a, b = cap.a[:2], cap.b[:2]
@@ -231,3 +233,56 @@ def test_degenerate_segment_stays_finite() -> None:
     p[0] = p[1]  # wrist on the elbow: zero-length forearm
     pts, _ = body_points(p.ravel())
     assert np.isfinite(pts).all()
+
+
+def test_reference_layout_by_hand() -> None:
+    """The reference layout on the default pose, point by point where it can be computed by
+    hand: discs at the joints, limb grids from the proximal joint, the two torso discs."""
+    pts, seg = body_points(DEFAULT_POSE, DEFAULT_BODY)
+    assert np.bincount(seg, minlength=len(SEGMENTS)).tolist() == list(SEGMENT_COUNTS)
+
+    def of(name: str) -> np.ndarray:
+        return pts[seg == SEGMENTS.index(name)]
+
+    # Right hand: the wrist, then 6 points at the hand radius from +x.
+    hand = of("right_hand")
+    np.testing.assert_allclose(hand[0], J["right_wrist"])
+    angles = np.arange(6) * np.pi / 3
+    np.testing.assert_allclose(
+        hand[1:], J["right_wrist"] + R["hand"] * np.stack([np.cos(angles), np.sin(angles)], 1)
+    )
+    # Left foot: a disc at the ankle (not beyond it).
+    np.testing.assert_allclose(of("left_foot")[0], J["left_ankle"])
+    assert (
+        np.abs(np.linalg.norm(of("left_foot")[1:] - J["left_ankle"], axis=1) - R["foot"]).max()
+        < 1e-12
+    )
+    # Right forearm: rows at elbow + k/6 (wrist - elbow), k = 0..5, 5 across from -r to r.
+    fore = of("right_forearm").reshape(6, 5, 2)
+    axis = J["right_wrist"] - J["right_elbow"]
+    for k in range(6):
+        np.testing.assert_allclose(fore[k].mean(axis=0), J["right_elbow"] + k / 6 * axis)
+    np.testing.assert_allclose(np.linalg.norm(fore[0, 0] - fore[0, 4]), 2 * R["forearm"])
+    # Left thigh: the first row on the hip, the last 1/7 short of the knee.
+    thigh = of("left_thigh").reshape(7, 5, 2)
+    np.testing.assert_allclose(thigh[0, 2], J["left_hip"])
+    np.testing.assert_allclose(
+        thigh[6, 2], J["left_hip"] + 6 / 7 * (J["left_knee"] - J["left_hip"])
+    )
+    # Torso: two discs of 1 + 6 + 11 + 16 points.
+    torso = of("torso")
+    shoulders = (J["right_shoulder"] + J["left_shoulder"]) / 2
+    hips = (J["right_hip"] + J["left_hip"]) / 2
+    np.testing.assert_allclose(torso[0], (J["upper_chest"] + shoulders) / 2)
+    np.testing.assert_allclose(torso[34], (J["upper_chest"] + hips) / 2)
+    outer = torso[18:34] - torso[0]
+    np.testing.assert_allclose(np.linalg.norm(outer, axis=1), R["upper_chest"] - 0.005)
+    # Head: 1 + 6 + 11 points, rings at 0, r/2, r.
+    head = of("head") - J["head"]
+    radii = np.linalg.norm(head, axis=1)
+    np.testing.assert_allclose(radii, [0] + [R["head"] / 2] * 6 + [R["head"]] * 11, atol=1e-12)
+
+
+def test_unknown_layout_is_refused() -> None:
+    with pytest.raises(ValueError, match="layout"):
+        body_points(DEFAULT_POSE, layout="smpl")

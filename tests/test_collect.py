@@ -74,23 +74,26 @@ def test_merge_and_dataset_give_pyg_graphs(collected):
         [root / "shard-0.npz"],
         [root / "shard-0.json"],
         root / "manifest.json",
-        root / "stats.json",
         split=SplitSettings(val_fraction=0.34),
-        graph=GraphSettings(),
     )
     assert manifest["samples"] == 3
-    stats = json.loads((root / "stats.json").read_text())
-    assert len(stats["2d"]["x"]["mean"]) == 6
-    assert len(stats["3d"]["y"]["std"]) == 3
+    on_disk = json.loads((root / "manifest.json").read_text())
+    assert on_disk["mesh"] == {"nx": 28, "ny": 38, "width": 1.25, "length": 1.7, "spacing": 0.02}
     train = ClothGraphDataset(root / "manifest.json", "train")
     val = ClothGraphDataset(root / "manifest.json", "val", GraphSettings(mode="3d"))
-    assert (len(train), len(val)) == (2, 1)
+    vertices = ClothGraphDataset(
+        root / "manifest.json", "train", GraphSettings(observation="vertices")
+    )
+    assert (len(train), len(val), len(vertices)) == (2, 1, 2)
     g = train[0]
     assert g.x.shape[1] == 6
     assert g.pos.shape == g.y.shape
     assert g.edge_attr.shape == (g.num_edges, 3)
     assert 500 < g.num_nodes < 1500
     assert val[0].x.shape[1] == 7
+    # The same sample seen as surface points or as mesh vertices: about as many 5 cm nodes,
+    # but the surface's nodes sit where the cloth is, not where the mesh's vertices happen to.
+    assert abs(vertices[0].num_nodes - g.num_nodes) < 0.25 * g.num_nodes
 
 
 @pytest.mark.slow
@@ -103,7 +106,5 @@ def test_tampered_shard_fails_merge_by_name(collected, tmp_path):
             [tampered],
             [root / "shard-0.json"],
             tmp_path / "m.json",
-            tmp_path / "s.json",
             split=SplitSettings(),
-            graph=GraphSettings(),
         )

@@ -12,7 +12,7 @@ from robe.baselines.geometric import (
     GeometricPlan,
     geometric_action,
 )
-from robe.data.cloud import BED_X, BED_Y
+from robe.geometry.bed import BED_X, BED_Y, BED_Z
 from robe.geometry.body import TARGETS
 from robe.geometry.pose import DEFAULT_POSE, JOINTS
 
@@ -261,11 +261,78 @@ def _degenerate() -> np.ndarray:
         (np.where(np.arange(28) == 3, np.nan, DEFAULT_POSE), SHEET, "right_arm", "sim", "NaN"),
         (DEFAULT_POSE, SHEET, "head", "sim", "unknown target"),
         (DEFAULT_POSE, SHEET, "right_arm", "real", "unknown action space"),
-        (DEFAULT_POSE, SHEET[:, :1], "right_arm", "sim", "cloth_2d"),
-        (DEFAULT_POSE, np.full((3, 2), np.nan), "right_arm", "sim", "cloth_2d"),
+        (DEFAULT_POSE, SHEET[:, :1], "right_arm", "sim", "cloud"),
+        (DEFAULT_POSE, np.full((3, 2), np.nan), "right_arm", "sim", "cloud"),
         (_degenerate(), SHEET, "right_arm", "sim", "degenerate"),
     ],
 )
 def test_bad_inputs_raise(pose, cloth, target: str, space: str, match: str) -> None:
     with pytest.raises(ValueError, match=match):
         geometric_action(pose, cloth, target, action_space=space)
+
+
+def _draped(y0: float = -0.65) -> np.ndarray:
+    """A 3D blanket over the bed whose sides hang down past the mattress edges."""
+    flat = _sheet(-0.44, 0.44, y0, 1.05)
+    top = np.column_stack([flat, np.full(len(flat), BED_Z + 0.01)])
+    z = np.arange(BED_Z - 0.02, BED_Z - 0.2, -0.05)
+    y = np.arange(y0, 1.05 + 1e-9, 0.05)
+    gy, gz = np.meshgrid(y, z)
+    sides = [
+        np.column_stack([np.full(gy.size, sx), gy.ravel(), gz.ravel()]) for sx in (-0.45, 0.45)
+    ]
+    return np.concatenate([top, *sides])
+
+
+@pytest.mark.parametrize(("target", "sign"), [("right_arm", 1.0), ("left_arm", -1.0)])
+def test_arm_edge_is_on_the_top_surface_not_the_hanging_flap(target: str, sign: float) -> None:
+    plan = geometric_action(DEFAULT_POSE, _draped(), target)
+    assert sign * plan.edge[0] == pytest.approx(0.44, abs=0.04)  # the mattress edge
+    midline = _mid("right_shoulder", "left_shoulder")[0]
+    assert sign * (plan.release[0] - midline) > -0.05  # toward the midline, not far past it
+
+
+def test_a_grasp_with_no_cloth_under_it_moves_along_the_pull_to_the_cloth() -> None:
+    low = _draped(y0=-0.52)  # the blanket's top edge 8 cm below the shoulder line
+    for target in ("upper_body", "entire_body"):
+        plan = geometric_action(DEFAULT_POSE, low, target)
+        assert plan.snapped
+        assert plan.grasp[1] == pytest.approx(-0.52, abs=0.01)  # the blanket's edge
+        np.testing.assert_allclose(plan.p1, _mid("right_shoulder", "left_shoulder"))
+    covered = geometric_action(DEFAULT_POSE, _draped(), "upper_body")
+    assert not covered.snapped
+    np.testing.assert_allclose(covered.grasp, covered.p1)
+    # A leg target whose ankle the blanket leaves bare: the grasp moves up the leg.
+    short = _sheet(-0.62, 0.62, -0.65, 0.60)
+    leg = geometric_action(DEFAULT_POSE, short, "right_leg")
+    assert leg.snapped
+    assert leg.grasp[1] == pytest.approx(0.60, abs=0.01)
+    assert leg.grasp[1] < leg.p1[1]
+
+
+@pytest.mark.slow
+def test_geometric_grasps_hold_cloth_on_every_distribution() -> None:
+    """20 settled scenes x 10 targets on each of the five distributions: the simulator finds
+    cloth under >= 99% of the geometric grasps, and arm pulls stop near the body's midline."""
+    from robe.sim.distributions import DISTRIBUTIONS, make_scene
+
+    valid, total, arm_overshoot = 0, 0, []
+    for dist in DISTRIBUTIONS:
+        for seed in range(20):
+            with make_scene(dist, 1000 + seed) as scene:
+                cloud, joints = scene.surface, scene.pose.reshape(14, 2)
+                for target in TARGETS:
+                    plan = geometric_action(scene.pose, cloud, target)
+                    total += 1
+                    valid += scene.grasp_point(plan.grasp) is not None
+                    if plan.strategy == "arm":
+                        sign = 1.0 if target.startswith("right") else -1.0
+                        top = (joints[J["right_shoulder"]] + joints[J["left_shoulder"]]) / 2
+                        bottom = (joints[J["right_hip"]] + joints[J["left_hip"]]) / 2
+                        axis = (bottom - top) / np.linalg.norm(bottom - top)
+                        side = np.array([axis[1], -axis[0]])  # the person's right
+                        arm_overshoot.append(-sign * float((plan.release - top) @ side))
+    assert valid / total >= 0.99, f"{valid}/{total} grasps on the cloth"
+    assert max(arm_overshoot) < 0.08, (
+        f"arm releases up to {max(arm_overshoot):.3f} m past the midline"
+    )

@@ -35,20 +35,20 @@ def sheet(dim: int = 2, n: int = 6, seed: int = 0):
     return build_graph(pos, action, radius=0.06, target=rng.normal(scale=0.05, size=pos.shape))
 
 
-def random_stats(dim: int, seed: int = 0) -> dict:
+def random_stats(dim: int, seed: int = 0, features: int | None = None) -> dict:
     rng = np.random.default_rng(seed)
 
     def moments(k: int) -> dict:
         return {"mean": rng.normal(size=k).tolist(), "std": rng.uniform(0.5, 2, size=k).tolist()}
 
-    return {"x": moments(dim + 4), "edge_attr": moments(dim + 1), "y": moments(dim)}
+    return {"x": moments(features or dim + 4), "edge_attr": moments(dim + 1), "y": moments(dim)}
 
 
 def make_model(seed: int = 0, **kw) -> ClothDynamics:
     torch.manual_seed(seed)
     cfg = ModelConfig(**(SMALL | kw))
     model = ClothDynamics(cfg)
-    model.set_normalisation(random_stats(cfg.dim, seed))
+    model.set_normalisation(random_stats(cfg.dim, seed, cfg.node_in))
     return model
 
 
@@ -109,6 +109,8 @@ def test_training_and_inference_paths_agree():
         {"factorised": False},
         {"edge_hidden": None, "mlp_layers": 3},
         {"dim": 3},
+        {"features": "relative"},
+        {"features": "relative", "dim": 3},
         ModelConfig().to_dict(),
     ],
 )
@@ -162,7 +164,8 @@ def test_normalisation_buffers_are_state():
             )
     assert {n for n, _ in model.named_buffers()} == {
         f"{n}_{m}" for n in "xey" for m in ("mean", "std")
-    }
+    } | {"feature_map"}
+    assert "feature_map" not in state  # derived from the config, not saved
     model.to(torch.float64)
     assert model.x_mean.dtype == torch.float64
 
@@ -254,3 +257,20 @@ def test_load_rejects_garbage_and_pickles(tmp_path):
     assert issubclass(ModelFileError, ValueError)
     with pytest.raises(FileNotFoundError):
         load_model(tmp_path / "missing.pt")
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_relative_features_do_not_see_where_on_the_bed(dim):
+    """Moving the cloth and the action together changes nothing for the relative model (its
+    edges were relative already) and changes the absolute model's prediction."""
+    graph = sheet(dim=dim)
+    shift = np.zeros(dim)
+    shift[:2] = (0.31, -0.27)
+    moved_pos = graph.pos.numpy() + shift
+    moved_action = graph.action.numpy()[0] + np.tile(shift[:2], 2)
+    moved = build_graph(moved_pos, moved_action, radius=0.06)
+    relative = make_model(features="relative", dim=dim)
+    torch.testing.assert_close(relative.predict(moved), relative.predict(graph), atol=1e-5, rtol=0)
+    absolute = make_model(dim=dim)
+    assert not torch.allclose(absolute.predict(moved), absolute.predict(graph), atol=1e-3)
+    assert relative.config.node_in == dim + 2

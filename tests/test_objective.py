@@ -301,35 +301,52 @@ def test_f_score_perfect_and_empty() -> None:
 
 
 def test_f_score_by_hand() -> None:
-    # 38-point target of 384; 20 target points bared, 3 non-target newly bared.
+    # A 38-point target of 384 with 18 head points; before the action everything but the head
+    # is covered except two non-target points; 20 target points and 3 non-target points are
+    # bared by the action.
     t = np.zeros(384, bool)
     t[:38] = True
     h = np.zeros(384, bool)
     h[-18:] = True
     before = ~h
+    before[200:202] = False
     after = before.copy()
     after[:20] = False
     after[100:103] = False
+    # Reference: 3 newly bared non-target points, w = 38 / (38 + 326) (326 = 384 - 38 - 18 - 2
+    # non-target points covered before): gamma(3) = w (1 + 2 + 3).
     fs = f_score(t, before, after, h)
-    fp = 38 / 384 * 6
+    w = 38 / (38 + 326)
     assert (fs.tp, fs.fn) == (20, 18)
-    assert fs.fp == pytest.approx(fp)
-    assert fs.f1 == pytest.approx(20 / (20 + 0.5 * (fp + 18)))
-    # Two more non-target points bare before and after: only the paper count sees them.
-    before[200:202] = False
-    after[200:202] = False
-    assert f_score(t, before, after, h).fp == pytest.approx(fp)
-    assert f_score(t, before, after, h, count="paper").fp == pytest.approx(38 / 384 * 15)
-    assert f_score(t, None, after, h, count="paper").fp == pytest.approx(38 / 384 * 15)
+    assert fs.fp == pytest.approx(6 * w)
+    assert fs.f1 == pytest.approx(20 / (20 + 0.5 * (6 * w + 18)))
+    # Paper text: all 5 bare non-target points, w = 38 / 384: gamma(5) = w * 15.
+    paper = f_score(t, before, after, h, reading="paper")
+    assert paper.fp == pytest.approx(38 / 384 * 15)
+    assert paper.f1 == pytest.approx(20 / (20 + 0.5 * (38 / 384 * 15 + 18)))
+    assert f_score(t, None, after, h, reading="paper") == paper
     # Head points never count, whatever they do.
-    after[-18:] = True
-    assert f_score(t, before, after, h, count="paper").fp == pytest.approx(38 / 384 * 15)
+    after[-18:] = False
+    assert f_score(t, before, after, h) == fs
+    assert f_score(t, before, after, h, reading="paper") == paper
+
+
+def test_reference_weight_saturates_for_a_small_covered_body() -> None:
+    # 10 target points, 10 non-target covered before: w = 0.5, gamma(4) = 0.5 + 1 + 1 + 1.
+    t = np.zeros(30, bool)
+    t[:10] = True
+    before = np.zeros(30, bool)
+    before[:20] = True
+    after = before.copy()
+    after[:10] = False
+    after[10:14] = False
+    assert f_score(t, before, after).fp == pytest.approx(3.5)
 
 
 def test_f_score_validation() -> None:
     t, before, after = outcome()
-    with pytest.raises(ValueError, match="unknown count"):
-        f_score(t, before, after, count="all")
+    with pytest.raises(ValueError, match="unknown F-score reading"):
+        f_score(t, before, after, reading="all")
     with pytest.raises(ValueError, match="covered_after must have shape"):
         f_score(t, before, after[:10])
     with pytest.raises(ValueError, match="target_mask must be a bool"):

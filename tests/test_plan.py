@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import json
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
 
+from robe.cli import main
 from robe.geometry.bed import ACTION_SPACES
 from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE, JOINTS
 from robe.model.network import ClothDynamics, ModelConfig, save_model
@@ -132,16 +132,13 @@ def test_person_file(tmp_path):
             load_person(good)
 
 
-def _cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "robe.cli", "plan", *args],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+def test_plan_cli(tmp_path, model, capsys):
+    def _cli(*args: str) -> subprocess.CompletedProcess:
+        """``robe plan`` in this process (seven subprocesses would cost ~25 s of imports)."""
+        code = main(["plan", *args])
+        out = capsys.readouterr()
+        return subprocess.CompletedProcess(args, code, out.out, out.err)
 
-
-def test_plan_cli(tmp_path, model):
     np.save(tmp_path / "c.npy", sheet())
     (tmp_path / "p.json").write_text(
         json.dumps({"pose": DEFAULT_POSE.tolist(), "body": DEFAULT_BODY.tolist()})

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -22,11 +23,13 @@ CI_CONFIG = ROOT / "tests" / "config" / "ci.yaml"
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 
 
-def snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+def snakemake(
+    workdir: Path, *args: str, check: bool = True, root: Path = ROOT
+) -> subprocess.CompletedProcess:
     cmd = [
         SNAKEMAKE,
         "-s",
-        str(ROOT / "Snakefile"),
+        str(root / "Snakefile"),
         "--directory",
         str(workdir),
         "--configfile",
@@ -81,6 +84,27 @@ def test_bad_config_is_rejected(tmp_path):
     assert "'not_a_key' was unexpected" in text
 
 
+def copy_workflow(dest: Path) -> Path:
+    """The workflow's files (Snakefile, rules, config, the robe package) in a folder of their
+    own, so that a test can edit code without touching the checkout."""
+    for name in ("Snakefile", "rules", "config", "robe", "report", "profiles"):
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy2(src, dest / name)
+    return dest
+
+
+def planned(proc: subprocess.CompletedProcess) -> str:
+    return proc.stdout + proc.stderr
+
+
+def edit(path: Path) -> None:
+    with path.open("a") as f:
+        f.write("\n# an edit\n")
+
+
 @pytest.mark.slow
 def test_end_to_end_then_nothing_to_do(tmp_path):
     snakemake(tmp_path)
@@ -111,6 +135,41 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
     proc = snakemake(tmp_path, "-n", "--configfile", str(CI_CONFIG), str(change))
     counts = job_counts(proc.stdout + proc.stderr)
     assert counts == {"train_model": 1, "evaluate": 5, "tables": 1, "all": 1, "total": 8}
+
+    # Changed code reruns exactly what runs it: the hashes follow each script's imports. The
+    # finished run is read through a copy of the workflow whose code the test edits.
+    wf = copy_workflow(tmp_path / "workflow")
+    bed, tables = wf / "robe/geometry/bed.py", wf / "robe/evaluation/tables.py"
+    original = {p: p.read_text() for p in (bed, tables)}
+    assert "Nothing to be done" in planned(snakemake(tmp_path, "-n", root=wf))
+    edit(bed)  # the bed reaches the simulator: every simulated step reruns
+    counts = job_counts(planned(snakemake(tmp_path, "-n", root=wf)))
+    assert {
+        k: counts.get(k, 0)
+        for k in (
+            "demo_rollout",
+            "collect_shard",
+            "merge_data",
+            "train_model",
+            "train_ppo",
+            "evaluate",
+            "tables",
+            "examples",
+        )
+    } == {
+        "demo_rollout": 1,
+        "collect_shard": 6,
+        "merge_data": 5,
+        "train_model": 3,
+        "train_ppo": 10,
+        "evaluate": 25,
+        "tables": 1,
+        "examples": 1,
+    }
+    bed.write_text(original[bed])
+    edit(tables)  # only the tables (and their figure) read it
+    counts = job_counts(planned(snakemake(tmp_path, "-n", root=wf)))
+    assert counts == {"tables": 1, "all": 1, "total": 2}
 
 
 @pytest.mark.slow

@@ -10,7 +10,7 @@ the cloth off a target. Three strategies, by target:
 * ``upper_body`` (upper_body, entire_body): grasp between the shoulders and pull toward the
   feet along the body's bisector.
 
-Construction (the reference code's, SPEC Sec. 6). Endpoints p1 -> p2 from the pose:
+Construction (the authors' reference code's). Endpoints p1 -> p2 from the pose:
 
 ===============  ==============  ==========
 target           p1              p2
@@ -26,9 +26,12 @@ entire_body      mid-shoulders   mid-ankles
 
 m = (p1 + p2) / 2. The direction t is p1 - p2 for legs and combined targets (toward the feet
 for leg targets, toward the head for upper_body), and for arms the perpendicular of the arm
-that points away from the body's midline. The edge point e is the cloth point farthest from m
-among those within ``EDGE_WIDTH`` (4 cm) of the line through m along t and strictly in front
-of m (positive projection on t): the blanket's far edge in that direction.
+that points away from the body's midline. The edge point e is the top-surface cloth point
+farthest from m among those within ``EDGE_WIDTH`` (4 cm) of the line through m along t and
+strictly in front of m (positive projection on t): the blanket's far edge in that direction.
+Top surface: cloth at or above the mattress top (z >= ``BED_Z`` - ``TOP_TOLERANCE``), as the
+reference's edge search filters; cloth hanging over the bed's sides is not an edge a robot
+sees from above.
 
 ============  ============  ==========================================================
 strategy      grasp         release
@@ -45,6 +48,14 @@ alternative reading ``m + (m - p1)`` is algebraically just p2 (the knee for a lo
 pull that would stop on the target instead of folding the cloth past it. Mirroring the edge
 sends the blanket's edge at the feet to as far past p2 as it lay beyond p1, the paper-fold
 assumption.
+
+What a robot running it does: the grasp must hold cloth. Where the strategy's grasp point
+has no cloth under it (``robe.geometry.blanket.on_cloth``), the grasp moves along the
+strategy's pull direction (p1 -> p2) to the first top-surface cloth point within
+``EDGE_WIDTH`` of that line (``GeometricPlan.snapped``). This is our reading of "grasp between
+the shoulders" when the blanket's top edge lies below the shoulder line (the blanket settles
+with its edge near the shoulders), and of "grasp at the target's end" when a shifted blanket
+leaves the ankle bare: the robot takes the blanket where it first meets it on the way.
 
 Deviations, all documented here:
 
@@ -78,7 +89,8 @@ from typing import Literal
 
 import numpy as np
 
-from robe.geometry.bed import ACTION_SPACES, BED_X, BED_Y
+from robe.geometry.bed import ACTION_SPACES, BED_X, BED_Y, BED_Z
+from robe.geometry.blanket import on_cloth
 from robe.geometry.body import TARGETS
 from robe.geometry.pose import JOINTS
 
@@ -88,6 +100,9 @@ Strategy = Literal["arm", "lower_body", "upper_body"]
 ACTION_INSET = 1e-3
 #: Half-width (m) of the band around the pull line in which the edge point is searched.
 EDGE_WIDTH = 0.04
+#: Cloth this far (m) below the mattress top still counts as top surface (resting cloth sits
+#: a collision margin above it; hanging cloth is far below).
+TOP_TOLERANCE = 0.01
 
 _J = {name: k for k, name in enumerate(JOINTS)}
 
@@ -141,6 +156,8 @@ class GeometricPlan:
         direction: (2,) unit t along which the edge point is searched.
         edge: (2,) the edge point e before clipping, or None for entire_body (not used).
         edge_fallback: True when no cloth point qualified and e is on the mattress boundary.
+        snapped: True when the strategy's grasp point had no cloth under it and the grasp
+            moved along the pull direction to the first cloth point.
     """
 
     action: np.ndarray
@@ -152,6 +169,7 @@ class GeometricPlan:
     direction: np.ndarray
     edge: np.ndarray | None
     edge_fallback: bool = False
+    snapped: bool = False
 
     @property
     def grasp(self) -> np.ndarray:
@@ -173,15 +191,34 @@ def _check_pose(pose: np.ndarray) -> np.ndarray:
     return arr.reshape(14, 2)
 
 
-def _check_cloth(cloth_2d: np.ndarray) -> np.ndarray:
-    arr = np.asarray(cloth_2d, dtype=float)
+def _top_surface(cloud: np.ndarray) -> np.ndarray:
+    """(K, 2) the cloud's top-surface points; a 2D cloud is taken to be all top surface."""
+    arr = np.asarray(cloud, dtype=float)
     if arr.size == 0:
         return np.empty((0, 2))
-    if arr.ndim != 2 or arr.shape[1] < 2:
-        raise ValueError(f"cloth_2d must have shape (M, 2) (or (M, 3)), got {arr.shape}")
+    if arr.ndim != 2 or arr.shape[1] not in (2, 3):
+        raise ValueError(f"cloud must have shape (M, 3) (or (M, 2)), got {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise ValueError("cloth_2d contains NaN or inf")
+        raise ValueError("cloud contains NaN or inf")
+    if arr.shape[1] == 3:
+        arr = arr[arr[:, 2] >= BED_Z - TOP_TOLERANCE]
     return arr[:, :2]
+
+
+def _snap_to_cloth(top: np.ndarray, grasp: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, bool]:
+    """``grasp`` if there is cloth under it, else the first top point along the ray
+    grasp + s u (s > 0) within EDGE_WIDTH of it; (point, whether it moved)."""
+    if len(top) == 0 or on_cloth(top, grasp[None])[0]:
+        return grasp, False
+    rel = top - grasp
+    along = rel @ u
+    across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
+    ok = (along > 0) & (across < EDGE_WIDTH)
+    if not ok.any():
+        return grasp, False
+    cand, s, off = top[ok], along[ok], across[ok]
+    best = np.lexsort((cand[:, 1], cand[:, 0], off, s))[0]  # nearest along the ray first
+    return cand[best].copy(), True
 
 
 def _unit(v: np.ndarray, what: str) -> np.ndarray:
@@ -227,7 +264,7 @@ def _edge_point(cloth: np.ndarray, m: np.ndarray, t: np.ndarray) -> tuple[np.nda
 
 def geometric_action(
     pose: np.ndarray,
-    cloth_2d: np.ndarray,
+    cloud: np.ndarray,
     target: str,
     action_space: str = "sim",
 ) -> GeometricPlan:
@@ -235,8 +272,8 @@ def geometric_action(
 
     Args:
         pose: (28,) or (14, 2) joint positions in ``robe.geometry.body.JOINTS`` order, bed frame.
-        cloth_2d: (M, 2) voxelised cloth points (``process_observation(cloud).initial``);
-            extra columns (a "3d" cloud's z) are ignored; M may be 0.
+        cloud: (M, 3) the observed blanket in the bed frame (the simulator's surface points,
+            or a depth camera's); (M, 2) is taken to be all top surface; M may be 0.
         target: one of ``robe.geometry.body.TARGETS``.
         action_space: a key of ``ACTION_SPACES`` ("sim" or "robot").
 
@@ -251,7 +288,7 @@ def geometric_action(
             f"unknown action space {action_space!r}; valid: {', '.join(ACTION_SPACES)}"
         )
     joints = _check_pose(pose)
-    cloth = _check_cloth(cloth_2d)
+    cloth = _top_surface(cloud)
     strategy, i1, i2 = _PLANS[target]
     p1 = joints[list(i1)].mean(axis=0)
     p2 = joints[list(i2)].mean(axis=0)
@@ -262,7 +299,7 @@ def geometric_action(
         t = _unit(p1 - p2, f"{target}'s p1 - p2")
 
     edge: np.ndarray | None = None
-    fallback = False
+    fallback = snapped = False
     if target == "entire_body":
         grasp = p1
         rx = m[0] + (BED_Y - m[1]) * t[0] / t[1] if abs(t[1]) > 1e-9 else m[0]
@@ -271,6 +308,8 @@ def geometric_action(
         edge, fallback = _edge_point(cloth, m, t)
         grasp = edge if strategy == "arm" else p1
         release = 2 * m - edge
+    if strategy != "arm":  # the arm's grasp is the edge: on the cloth by construction
+        grasp, snapped = _snap_to_cloth(cloth, grasp, _unit(p2 - p1, "the pull"))
 
     low, high = ACTION_SPACES[action_space]
     action = np.clip(np.concatenate([grasp, release]), low + ACTION_INSET, high - ACTION_INSET)
@@ -287,4 +326,5 @@ def geometric_action(
         direction=t,
         edge=edge,
         edge_fallback=fallback,
+        snapped=snapped,
     )

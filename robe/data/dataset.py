@@ -1,5 +1,10 @@
-"""Datasets of cloth graphs: the merge step (manifest, split, normalisation statistics) and
-a PyTorch Geometric dataset over the shards.
+"""Datasets of cloth graphs: the merge step (manifest and split) and a PyTorch Geometric
+dataset over the shards.
+
+Observation: the shards hold the simulator's mesh vertices; a graph is built from what a depth
+camera would see, the blanket's fixed surface points (``robe.geometry.blanket``), computed
+from the vertices with the mesh recorded in the manifest (``observation="surface"``), or from
+the vertices themselves (``observation="vertices"``, the reference's way).
 
 Split: by sample, deterministic. The samples of a distribution are numbered in manifest
 order (shard 0 first); a permutation drawn from ``split_seed`` assigns the first
@@ -9,7 +14,7 @@ order (shard 0 first); a permutation drawn from ``split_seed`` assigns the first
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -17,21 +22,57 @@ import torch
 from torch_geometric.data import Data
 from torch_geometric.data import Dataset as PygDataset
 
+from robe.data.cloud import MODES
 from robe.data.collect import ShardError, load_shard
 from robe.data.graph import graph_from_sample
 from robe.files import sha256, write_json
+from robe.geometry.blanket import SurfaceSamples, grid_surface
 
 SPLITS = ("train", "val", "test")
-MODES = ("2d", "3d")
+
+
+OBSERVATIONS = ("surface", "vertices")
 
 
 @dataclass(frozen=True)
 class GraphSettings:
-    """How raw clouds become graphs (SPEC section 3)."""
+    """How raw clouds become graphs (paper Sec. III-B): voxel size and edge radius (m), 2D or
+    3D, and what is observed (surface points or mesh vertices)."""
 
     voxel: float = 0.05
     radius: float = 0.06
     mode: str = "2d"
+    observation: str = "surface"
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
+        if self.observation not in OBSERVATIONS:
+            raise ValueError(f"observation must be one of {OBSERVATIONS}, got {self.observation!r}")
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """The simulated blanket's grid mesh (``robe.sim.SimSettings``' cloth_* fields)."""
+
+    nx: int
+    ny: int
+    width: float
+    length: float
+    spacing: float
+
+    @classmethod
+    def of_settings(cls, settings: dict) -> Mesh:
+        return cls(
+            int(settings["cloth_nx"]),
+            int(settings["cloth_ny"]),
+            float(settings["cloth_width"]),
+            float(settings["cloth_length"]),
+            float(settings["surface_spacing"]),
+        )
+
+    def samples(self) -> SurfaceSamples:
+        return grid_surface(self.nx, self.ny, self.width, self.length, self.spacing)
 
 
 @dataclass(frozen=True)
@@ -58,29 +99,48 @@ def split_indices(n: int, split: SplitSettings) -> dict[str, np.ndarray]:
     return {k: np.sort(v) for k, v in parts.items()}
 
 
-def _graphs(arrays: dict, settings: GraphSettings, rows=None) -> list[Data]:
+def observed(cloth: np.ndarray, settings: GraphSettings, mesh: Mesh | None) -> np.ndarray:
+    """The cloud a graph is built from: surface points of the mesh state, or the vertices."""
+    if settings.observation == "vertices":
+        return cloth
+    if mesh is None:
+        raise ValueError("the surface observation needs the blanket's mesh")
+    return mesh.samples().points(cloth)
+
+
+def _graphs(arrays: dict, settings: GraphSettings, rows=None, mesh: Mesh | None = None):
     rows = range(len(arrays["action"])) if rows is None else rows
-    return [
-        graph_from_sample(
-            arrays["cloth_initial"][i],
-            arrays["cloth_final"][i],
-            arrays["action"][i],
-            voxel=settings.voxel,
-            radius=settings.radius,
-            mode=settings.mode,
+    samples = mesh.samples() if settings.observation == "surface" else None
+    out = []
+    for i in rows:
+        initial, final = arrays["cloth_initial"][i], arrays["cloth_final"][i]
+        if samples is not None:
+            initial, final = samples.points(initial), samples.points(final)
+        out.append(
+            graph_from_sample(
+                initial,
+                final,
+                arrays["action"][i],
+                voxel=settings.voxel,
+                radius=settings.radius,
+                mode=settings.mode,
+            )
         )
-        for i in rows
-    ]
+    return out
 
 
 def _moments(x: torch.Tensor) -> dict[str, list[float]]:
     return {"mean": x.mean(0).tolist(), "std": x.std(0).clamp_min(1e-6).tolist()}
 
 
-def normalisation_stats(graphs: list[Data]) -> dict[str, dict[str, list[float]]]:
-    """Per-feature mean and std of node features, edge features and targets."""
+def normalisation_stats(
+    graphs: list[Data], feature_map: torch.Tensor | None = None
+) -> dict[str, dict[str, list[float]]]:
+    """Per-feature mean and std of node inputs (``x @ feature_map.T``; ``robe.model.features``),
+    edge features and targets."""
+    x = torch.cat([g.x for g in graphs])
     return {
-        "x": _moments(torch.cat([g.x for g in graphs])),
+        "x": _moments(x if feature_map is None else x @ feature_map.T),
         "edge_attr": _moments(torch.cat([g.edge_attr for g in graphs])),
         "y": _moments(torch.cat([g.y for g in graphs])),
         "nodes_per_graph": float(np.mean([g.num_nodes for g in graphs])),
@@ -92,20 +152,19 @@ def merge(
     shards: list[str | Path],
     sidecars: list[str | Path],
     manifest_out: str | Path,
-    stats_out: str | Path,
     *,
     split: SplitSettings,
-    graph: GraphSettings,
 ) -> dict:
-    """Check every shard against its sidecar; write the manifest and the statistics of the
-    training split for both graph modes. A damaged shard raises ``ShardError`` by name."""
-    entries, arrays = [], []
+    """Check every shard against its sidecar and write the manifest: the shards with their
+    checksums, the split and the blanket's mesh. A damaged shard raises ``ShardError``."""
+    entries, meshes = [], set()
     for shard, sidecar in zip(shards, sidecars, strict=True):
         meta = json.loads(Path(sidecar).read_text())
         digest = sha256(shard)
         if digest != meta["sha256"]:
             raise ShardError(f"shard {shard} does not match its sidecar's checksum")
         data = load_shard(shard)
+        meshes.add(Mesh.of_settings(meta["settings"]))
         entries.append(
             {
                 "file": Path(shard).name,
@@ -114,12 +173,14 @@ def merge(
                 "distribution": meta["distribution"],
             }
         )
-        arrays.append(data)
+    if len(meshes) != 1:
+        raise ShardError(f"the shards were simulated with different blanket meshes: {meshes}")
     total = sum(e["samples"] for e in entries)
     parts = split_indices(total, split)
     manifest = {
         "shards": entries,
         "samples": total,
+        "mesh": asdict(meshes.pop()),
         "split": {
             "seed": split.seed,
             "val_fraction": split.val_fraction,
@@ -127,13 +188,6 @@ def merge(
             "counts": {k: len(v) for k, v in parts.items()},
         },
     }
-    joined = {k: np.concatenate([a[k] for a in arrays]) for k in arrays[0]}
-    stats = {}
-    for mode in MODES:
-        settings = GraphSettings(graph.voxel, graph.radius, mode)
-        stats[mode] = normalisation_stats(_graphs(joined, settings, parts["train"]))
-    stats["graph"] = {"voxel": graph.voxel, "radius": graph.radius}
-    write_json(stats_out, stats)
     write_json(manifest_out, manifest)
     return manifest
 
@@ -151,10 +205,11 @@ class ClothGraphDataset(PygDataset):
         self,
         manifest: str | Path,
         split: str = "train",
-        graph: GraphSettings = GraphSettings(),
+        graph: GraphSettings | None = None,
         limit: int | None = None,
     ) -> None:
         super().__init__(root=None)
+        graph = graph or GraphSettings()
         if split not in (*SPLITS, "all"):
             raise ValueError(f"split must be one of {SPLITS} or 'all', got {split!r}")
         manifest = Path(manifest)
@@ -178,8 +233,9 @@ class ClothGraphDataset(PygDataset):
             rows = rows[:limit]
         self.rows = rows
         self.settings = graph
+        self.mesh = Mesh(**meta["mesh"])
         self.raw = {k: v[rows] for k, v in joined.items()}
-        self._graphs = _graphs(joined, graph, rows)
+        self._graphs = _graphs(joined, graph, rows, self.mesh)
 
     def len(self) -> int:
         return len(self._graphs)

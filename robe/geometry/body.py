@@ -4,7 +4,20 @@ Bed frame, metres: x across the bed (the person's right side at +x when supine),
 (head toward -y). ``pose[2k:2k + 2]`` is the (x, y) of joint ``JOINTS[k]``; ``body`` holds the
 radii of ``MEASUREMENTS``.
 
-Layout (paper Sec. III-C; counts of the reference code), per side then torso and head:
+Two layouts, the same 384 points per segment and target (paper Sec. III-C):
+
+``"reference"`` (``DEFAULT_LAYOUT``; the geometry of the authors' code, behind the paper's
+numbers): hands and feet are discs at the wrist and ankle joints, rings at radii
+linspace(0, r, 2) with 1 + 5j points on ring j (7 points); the head a disc of 3 such rings at
+the head joint (18); forearm, upper arm, shin and thigh are grids of linspace(-r, r, 5) across
+the segment by rows at linspace(0, 1, rows + 1) along it from the proximal joint, the last row
+(at the distal joint) dropped: forearm 6 rows (30), the others 7 rows (35); the torso is two
+4-ring discs (34 each), the chest disc centred midway between the upper-chest joint and the
+shoulder midpoint with radius upper-chest radius - 0.005, the waist disc midway between the
+upper-chest joint and the hip midpoint with radius waist radius - 0.005. Ring angles start
+at +x.
+
+``"uniform"`` (ours, per side then torso and head):
 
 ==============  ======  ==========================================================
 segment         points  region
@@ -174,15 +187,68 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return np.where(n > 1e-12, v / np.maximum(n, 1e-12), np.array([0.0, 1.0]))
 
 
+LAYOUTS = ("reference", "uniform")
+DEFAULT_LAYOUT = "reference"
+
+
+def _disc(centre: np.ndarray, radius: float, rings: int) -> np.ndarray:
+    """Rings at radii linspace(0, radius, rings), 1 + 5j points on ring j, angles from +x."""
+    pts = []
+    for j, rho in enumerate(np.linspace(0.0, radius, rings)):
+        theta = 2 * np.pi * np.arange(1 + 5 * j) / (1 + 5 * j)
+        pts.append(centre + rho * np.stack([np.cos(theta), np.sin(theta)], axis=1))
+    return np.concatenate(pts)
+
+
+def _limb(proximal: np.ndarray, distal: np.ndarray, radius: float, rows: int) -> np.ndarray:
+    """rows x 5 grid: rows from the proximal joint toward (not at) the distal one, 5 across."""
+    axis = distal - proximal
+    perp = _unit(np.array([-axis[1], axis[0]]))
+    along = np.linspace(0.0, 1.0, rows + 1)[:-1]
+    across = np.linspace(-radius, radius, 5)
+    return (proximal + along[:, None, None] * axis + across[None, :, None] * perp).reshape(-1, 2)
+
+
+def _reference_points(j: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """The reference code's layout (module docstring), in ``SEGMENTS`` order."""
+    rh, rfa, rua, rf, rsh, rth, rch, rwa, rhd = r
+    parts = []
+    for base in (0, 6):
+        wrist, elbow, shoulder, ankle, knee, hip = j[base : base + 6]
+        parts += [
+            _disc(wrist, rh, 2),
+            _limb(elbow, wrist, rfa, 6),
+            _limb(shoulder, elbow, rua, 7),
+            _disc(ankle, rf, 2),
+            _limb(knee, ankle, rsh, 7),
+            _limb(hip, knee, rth, 7),
+        ]
+    chest = j[12]
+    shoulders, hips = (j[2] + j[8]) / 2, (j[5] + j[11]) / 2
+    parts.append(_disc((chest + shoulders) / 2, rch - 0.005, 4))
+    parts.append(_disc((chest + hips) / 2, rwa - 0.005, 4))
+    parts.append(_disc(j[13], rhd, 3))
+    return np.concatenate(parts)
+
+
 def body_points(
-    pose: np.ndarray, body: np.ndarray = DEFAULT_BODY, *, foot_length: float = FOOT_LENGTH
+    pose: np.ndarray,
+    body: np.ndarray = DEFAULT_BODY,
+    *,
+    foot_length: float = FOOT_LENGTH,
+    layout: str = DEFAULT_LAYOUT,
 ) -> BodyPoints:
     """The 384 body points of a person with 28-D ``pose`` and 9 radii ``body``.
 
-    Each segment is a frame (origin o, axis e, half-width w0 at o and w1 at o + e); a layout
-    point (s, t) maps to ``o + s e + t (w0 + s (w1 - w0)) perp(e) / |e|``.
+    ``layout`` "reference" or "uniform" (module docstring). In the uniform layout each
+    segment is a frame (origin o, axis e, half-width w0 at o and w1 at o + e); a layout point
+    (s, t) maps to ``o + s e + t (w0 + s (w1 - w0)) perp(e) / |e|``.
     """
+    if layout not in LAYOUTS:
+        raise ValueError(f"unknown body-point layout {layout!r}; choose one of {LAYOUTS}")
     j, r = _check_pose_body(pose, body)
+    if layout == "reference":
+        return BodyPoints(_reference_points(j, r), _SEGMENT_OF_POINT)
     if not np.isfinite(foot_length) or foot_length <= body[3]:
         raise ValueError(f"foot_length must exceed the foot radius {body[3]}, got {foot_length}")
     rh, rfa, rua, rf, rsh, rth, rch, rwa, rhd = r

@@ -31,8 +31,15 @@ over non-target points (head excluded) covered before and uncovered after, N_all
 |chi_h| (its Xi with |chi_t| cancelled by a division by |chi_t|); O_h = -2 alpha * (head points
 covered after but not before) / |chi_h|; O_d = -150 when ||a_r - a_g|| >= 1.5 m.
 
-F-score (Sec. IV-A): TP = target points uncovered after, FN = |chi_t| - TP, FP = gamma(rho_n),
-F1 = TP / (TP + (FP + FN) / 2).
+F-score (Sec. IV-A): TP = target points uncovered after, FN = |chi_t| - TP, FP = gamma(rho_n)
+= sum over i = 1..rho_n of min(w i, 1), F1 = TP / (TP + (FP + FN) / 2). Two readings:
+
+``"reference"`` (``DEFAULT_F_READING``; the authors' evaluation code, which produced the
+paper's tables): rho_n counts the non-target points (head excluded) covered before and
+uncovered after, and w = T / (T + N), T = |chi_t|, N = the non-target points (head excluded)
+covered before the action.
+``"paper"`` (the paper's text): rho_n counts every non-target point (head excluded) uncovered
+after, and w = |chi_t| / |chi|, |chi| all the body points (head included).
 """
 
 from __future__ import annotations
@@ -50,7 +57,7 @@ from robe.geometry.body import target_mask as _target_mask
 COVER_RADIUS = 0.05
 
 READINGS = ("paper", "reference")
-#: SPEC section 5: follow the paper.
+#: The planner follows the paper's printed formula by default.
 DEFAULT_READING = "paper"
 
 ALPHA = 100.0
@@ -298,7 +305,9 @@ def objective(
 
 # --- F-score ---------------------------------------------------------------------------------
 
-F_COUNTS = ("reference", "paper")
+F_READINGS = ("reference", "paper")
+#: The evaluation's main F-score: the one behind the paper's tables.
+DEFAULT_F_READING = "reference"
 
 
 class FScore(NamedTuple):
@@ -333,32 +342,36 @@ def f_score(
     covered_after: Any,
     head_mask: Any = None,
     *,
-    count: str = "reference",
+    reading: str = DEFAULT_F_READING,
 ) -> FScore:
-    """The paper's F-score of one outcome; |chi| is every point given (head included).
+    """The F-score of one outcome under ``reading`` (see the module docstring).
 
-    ``count`` picks the non-target points in rho_n: ``"reference"`` (default, as the
-    reference evaluation that produced the paper's tables) counts those covered before and
-    uncovered after; ``"paper"`` counts all uncovered after (``covered_before`` may be None).
-    Head points (``head_mask``; None = no head points) never count.
+    Masks are (P,) bool over the body points; ``head_mask`` None means no head points. The
+    head never counts as a non-target point. ``covered_before`` may be None for the paper
+    reading only.
     """
-    if count not in F_COUNTS:
-        raise ValueError(f"unknown count {count!r}; valid counts: {', '.join(F_COUNTS)}")
+    if reading not in F_READINGS:
+        raise ValueError(f"unknown F-score reading {reading!r}; valid: {', '.join(F_READINGS)}")
     t = _bool_array(target_mask, ("P",), "target_mask")
     n = len(t)
     after = _bool_array(covered_after, (n,), "covered_after")
     h = np.zeros(n, bool) if head_mask is None else _bool_array(head_mask, (n,), "head_mask")
     if np.any(t & h):
         raise ValueError("target_mask and head_mask overlap")
-    bare_nontarget = ~after & ~t & ~h
-    if count == "reference":
-        if covered_before is None:
-            raise ValueError('count="reference" needs covered_before')
-        before = _bool_array(covered_before, (n,), "covered_before")
-        bare_nontarget &= before
+    nontarget = ~t & ~h
     n_t = int(t.sum())
+    if reading == "reference":
+        if covered_before is None:
+            raise ValueError('reading="reference" needs covered_before')
+        before = _bool_array(covered_before, (n,), "covered_before")
+        counted = int((~after & before & nontarget).sum())
+        covered_nontarget = int((before & nontarget).sum())
+        w = n_t / (n_t + covered_nontarget) if n_t + covered_nontarget else 0.0
+    else:
+        counted = int((~after & nontarget).sum())
+        w = n_t / n if n else 0.0
     tp = int((~after & t).sum())
     fn = n_t - tp
-    fp = gamma(int(bare_nontarget.sum()), n_t / n) if n else 0.0
+    fp = gamma(counted, w)
     denom = tp + 0.5 * (fp + fn)
     return FScore(tp, fn, fp, tp / denom if denom > 0 else 0.0)

@@ -1,9 +1,9 @@
-"""The cloth dynamics model F(G, a) = predicted displacement of every node (SPEC section 4).
+"""The cloth dynamics model F(G, a) = predicted displacement of every node (paper Sec. III-B).
 
 A GNS-style encoder / processor / decoder (after learning_to_simulate and meshgraphnets),
 node latent width H, edge latent width H_e (`ModelConfig.hidden`, `.edge_width`):
 
-    node encoder   x_n (M, D + 4) -> h (M, H)         MLP + LayerNorm
+    node encoder   x_n (M, F) -> h (M, H)             MLP + LayerNorm
     edge encoder   e_n (E, D + 1) -> e (E, H_e)       MLP + LayerNorm
     processor      `steps` unshared interaction blocks, each
                        e_ij <- e_ij + edge_mlp([e_ij, h_j, h_i])   (H_e + 2H -> H_e) + LayerNorm
@@ -14,7 +14,8 @@ node latent width H, edge latent width H_e (`ModelConfig.hidden`, `.edge_width`)
 
 Features (D = 2 for the main 2D model, 3 for the 3D variant; see `robe.data.graph.build_graph`):
     x (M, D + 4): [node position (D), action (4) = grasp xy, release xy], the action repeated
-        on every node;
+        on every node; the node input is x mapped linearly by `robe.model.features`
+        (F = D + 4 "absolute", the paper's; F = D + 2 "relative", seen from the grasp);
     edge_attr (E, D + 1): [pos_i - pos_j (D), |pos_i - pos_j| (1)];
     y (M, D): displacement from the initial to the final cloud, metres.
 Inputs and targets are standardised per feature with training-set statistics held in
@@ -22,7 +23,7 @@ buffers (x_mean/x_std, e_mean/e_std, y_mean/y_std), so a saved model carries the
 follow `.to()`. `forward` returns the normalised prediction (the training loss compares it
 with the normalised target); `predict` and `predict_actions` return metres.
 
-Cheaper computation (SPEC section 8), each measured in `bench/model.py`:
+Cheaper computation, each measured in `bench/model.py` (figures in the README):
     * factorised edge input: the edge MLP's first layer on [e_ij, h_j, h_i] is
       W_e e_ij + (W_s h)_j + (W_r h + b)_i, so the E x (H_e + 2H) x H_e product becomes
       E x H_e x H_e plus N x 2H x H_e and one `embedding_bag` gather (E ~ 4.3 N). Same
@@ -52,6 +53,7 @@ from torch_geometric.data import Data
 
 from robe.data.graph import ACTION_DIM
 from robe.files import write_torch
+from robe.model.features import FEATURES, feature_map, feature_size
 
 FORMAT = "robe-gnn-v1"
 
@@ -73,6 +75,7 @@ class ModelConfig:
     factorised: compute the edge MLP's first layer per node and gather (True), or on the
         concatenated [e_ij, h_j, h_i] per edge (False, the reference way). Same parameters,
         same function; only the cost differs.
+    features: the node input, "absolute" or "relative" (``robe.model.features``).
 
     The default (hidden 64, edge_hidden 16, 2-layer MLPs, 4 steps, factorised) trains about
     15x faster per graph than `reference()` on one core and reached the same validation
@@ -85,10 +88,13 @@ class ModelConfig:
     mlp_layers: int = 2
     steps: int = 4
     factorised: bool = True
+    features: str = "absolute"
 
     def __post_init__(self) -> None:
         if self.dim not in (2, 3):
             raise ValueError(f"dim must be 2 or 3, got {self.dim}")
+        if self.features not in FEATURES:
+            raise ValueError(f"features must be one of {FEATURES}, got {self.features!r}")
         if min(self.hidden, self.edge_width, self.mlp_layers, self.steps) < 1:
             raise ValueError("hidden, edge_hidden, mlp_layers and steps must be positive")
 
@@ -99,8 +105,8 @@ class ModelConfig:
 
     @property
     def node_in(self) -> int:
-        """Node feature size, D + 4."""
-        return self.dim + ACTION_DIM
+        """Node input size F (D + 4 absolute, D + 2 relative)."""
+        return feature_size(self.features, self.dim)
 
     @property
     def edge_in(self) -> int:
@@ -305,6 +311,9 @@ class ClothDynamics(nn.Module):
         for name, size in (("x", c.node_in), ("e", c.edge_in), ("y", c.dim)):
             self.register_buffer(f"{name}_mean", torch.zeros(size))
             self.register_buffer(f"{name}_std", torch.ones(size))
+        # Derived from the config, so not saved: (F, D + 4) raw [pos, action] -> node input.
+        fmap = torch.as_tensor(feature_map(c.features, c.dim), dtype=torch.float32)
+        self.register_buffer("feature_map", fmap, persistent=False)
 
     # --- normalisation -------------------------------------------------------------------
 
@@ -361,7 +370,7 @@ class ClothDynamics(nn.Module):
         return self.decoder.tail(self.decoder.first(h), inplace=True)
 
     def _encode(self, data: Data) -> tuple[Tensor, Tensor, Topology]:
-        x_n = (data.x - self.x_mean) / self.x_std
+        x_n = (data.x @ self.feature_map.T - self.x_mean) / self.x_std
         e_n = (data.edge_attr - self.e_mean) / self.e_std
         topo = Topology.of(data.edge_index, data.num_nodes, inference=self._fast())
         return self.node_encoder(x_n), self.edge_encoder(e_n), topo
@@ -408,11 +417,15 @@ class ClothDynamics(nn.Module):
             chunk = len(actions) if dev.type == "cuda" else 1
         n, d, chunk = graph.num_nodes, c.dim, max(1, chunk)
         with torch.inference_mode():
+            # The first layer on normalised features (x P^T + a Q^T - m) / s, split into a
+            # per-graph position term and a per-candidate action term.
             lin = self.node_encoder.first
-            pos_n = (graph.x[:, :d].to(dev) - self.x_mean[:d]) / self.x_std[:d]
-            act_n = (actions - self.x_mean[d:]) / self.x_std[d:]
-            z_pos = F.linear(pos_n, lin.weight[:, :d], lin.bias)  # (M, H)
-            z_act = F.linear(act_n, lin.weight[:, d:])  # (B, H)
+            w = lin.weight / self.x_std  # (H, F)
+            fmap = self.feature_map
+            pos = graph.x[:, :d].to(dev)
+            bias = lin.bias - w @ self.x_mean
+            z_pos = F.linear(pos, w @ fmap[:, :d], bias)  # (M, H)
+            z_act = F.linear(actions, w @ fmap[:, d:])  # (B, H)
             e_n = (graph.edge_attr.to(dev) - self.e_mean) / self.e_std
             e = self.edge_encoder(e_n)  # (E, H_e)
             edge_index = graph.edge_index.to(dev)
@@ -435,12 +448,25 @@ class ClothDynamics(nn.Module):
 # --- files -------------------------------------------------------------------------------
 
 
-def save_model(model: ClothDynamics, path: str | Path) -> Path:
-    """Write {"format", "config", "state_dict"} (tensors and plain containers only, on the
-    CPU) to `path` atomically (`robe.files.write_torch`)."""
+#: How the graphs of a model file without a "graph" entry were built (the mesh vertices).
+LEGACY_GRAPH = {"voxel": 0.05, "radius": 0.06, "observation": "vertices"}
+
+
+def graph_settings(model: ClothDynamics) -> dict[str, Any]:
+    """How the model's graphs are built: voxel and radius (m), mode ("2d"/"3d") and the
+    observation it was trained on ("surface" points or mesh "vertices")."""
+    mode = "3d" if model.config.dim == 3 else "2d"
+    return {**LEGACY_GRAPH, **getattr(model, "graph", {}), "mode": mode}
+
+
+def save_model(model: ClothDynamics, path: str | Path, graph: dict | None = None) -> Path:
+    """Write {"format", "config", "graph", "state_dict"} (tensors and plain containers only,
+    on the CPU) to `path` atomically (`robe.files.write_torch`). ``graph`` records how the
+    training graphs were built (``robe.data.dataset.GraphSettings`` as a dict)."""
     payload = {
         "format": FORMAT,
         "config": model.config.to_dict(),
+        "graph": dict(graph if graph is not None else graph_settings(model)),
         "state_dict": {k: v.detach().cpu() for k, v in model.state_dict().items()},
     }
     return write_torch(path, payload)
@@ -464,6 +490,7 @@ def load_model(path: str | Path, map_location: str | torch.device = "cpu") -> Cl
     try:
         model = ClothDynamics(ModelConfig.from_dict(payload["config"]))
         model.load_state_dict(payload["state_dict"])
+        model.graph = {**LEGACY_GRAPH, **dict(payload.get("graph", {}))}
     except (TypeError, ValueError, RuntimeError, KeyError) as err:
         raise ModelFileError(f"{path} holds a bad model config or state dict: {err}") from err
     return model.to(map_location).eval()

@@ -1,4 +1,4 @@
-"""Training and evaluation of the cloth dynamics model (SPEC section 4).
+"""Training and evaluation of the cloth dynamics model (paper Sec. III-B).
 
 Adam on the MSE between normalised prediction and normalised target (paper: batch 100,
 lr 1e-4, 250 epochs), graphs shuffled by a seeded generator so that a seed fixes the order;

@@ -13,6 +13,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from robe.data.cloud import process_observation
 from robe.data.graph import build_graph
@@ -26,6 +27,7 @@ from robe.geometry.objective import (
     point_roles,
 )
 from robe.geometry.pose import JOINTS
+from robe.model.network import graph_settings
 from robe.planning.settings import PlanConfig
 
 #: CMA-ES starting means in the normalised space, per target region (the reference's).
@@ -83,19 +85,22 @@ class Problem:
         body: np.ndarray,
         target: str,
         cfg: PlanConfig,
-        mode: str = "2d",
+        graph: dict | None = None,
     ) -> None:
+        """``graph``: how the model builds its graphs (``robe.model.network.graph_settings``:
+        voxel, radius, mode); default 5 cm voxels, 6 cm edges, 2D."""
+        graph = {"voxel": 0.05, "radius": 0.06, "mode": "2d", **(graph or {})}
+        voxel, radius, mode = float(graph["voxel"]), float(graph["radius"]), graph["mode"]
         self.cfg = cfg
         self.target = target
         self.low, self.high = cfg.space()
         cloud = np.asarray(cloud, dtype=float)
-        proc = process_observation(cloud, cfg.voxel, mode)
+        proc = process_observation(cloud, voxel, mode)
         self.nodes = proc.initial  # (M, D)
         self.nodes_2d = self.nodes[:, :2]
-        self.graph = build_graph(self.nodes, np.zeros(4), cfg.radius)
-        from scipy.spatial import cKDTree
-
-        self._full_tree = cKDTree(cloud[:, :2])
+        self.radius = radius
+        self.graph = build_graph(self.nodes, np.zeros(4), radius)
+        self._cloth_index = cKDTree(cloud[:, :2])  # built once for every population
         bp = body_points(pose, body)
         self.points = bp.points
         self.roles = point_roles(bp.points, bp.segments, target)
@@ -123,8 +128,9 @@ class Problem:
         return (d_head < self.cfg.head_clearance) | near_neck
 
     def grasp_valid(self, actions: np.ndarray) -> np.ndarray:
-        """A cloth point of the full cloud within 2.8 cm of the grasp: else nothing moves."""
-        dist, _ = self._full_tree.query(actions[:, :2])
+        """Cloth under the grasp (``robe.geometry.blanket.on_cloth``: a point of the observed
+        cloud within ``GRASP_RADIUS`` in 2D); else the action moves nothing."""
+        dist, _ = self._cloth_index.query(actions[:, :2])
         return dist < GRASP_RADIUS
 
     def score(self, actions: np.ndarray, displacement: np.ndarray):
@@ -158,7 +164,7 @@ def predict_population(model, problem: Problem, actions: np.ndarray, batched: bo
             return model.predict_actions(problem.graph, acts).numpy()
         out = []
         for a in actions:  # the reference's way: one graph per candidate
-            g = build_graph(problem.nodes, a, problem.cfg.radius)
+            g = build_graph(problem.nodes, a, problem.radius)
             out.append(model.predict(g).numpy())
         return np.stack(out)
 
@@ -173,8 +179,7 @@ def plan(
     if target not in START_MEANS:
         raise ValueError(f"unknown target {target!r}; choose one of {', '.join(START_MEANS)}")
     t0 = time.perf_counter()
-    mode = "3d" if getattr(model.config, "dim", 2) == 3 else "2d"
-    problem = Problem(cloud, pose, body, target, cfg, mode)
+    problem = Problem(cloud, pose, body, target, cfg, graph_settings(model))
     opts = {
         "popsize": cfg.population,
         "bounds": [-1, 1],

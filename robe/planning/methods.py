@@ -138,7 +138,7 @@ def plan_with(
     if method == "geometric":
         from robe.baselines.geometric import geometric_action
 
-        geo = geometric_action(pose, cloth_2d, target, action_space)
+        geo = geometric_action(pose, cloud, target, action_space)
         return MethodResult(
             "geometric",
             target,

@@ -28,8 +28,6 @@ class PlanConfig:
     cover_radius: float = COVER_RADIUS
     #: Grasps closer than this (m) to the head disc or the neck are never tried.
     head_clearance: float = 0.05
-    voxel: float = 0.05
-    radius: float = 0.06
 
     def space(self) -> tuple[np.ndarray, np.ndarray]:
         if self.bounds is not None:

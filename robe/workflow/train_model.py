@@ -7,15 +7,15 @@ best validation loss), ``run.json`` (the MLflow run id, for evaluation runs to l
 
 from __future__ import annotations
 
-import json
 import logging
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 
-from robe.data.dataset import ClothGraphDataset, GraphSettings
+from robe.data.dataset import ClothGraphDataset, GraphSettings, normalisation_stats
 from robe.files import write_json
 from robe.model.network import ClothDynamics, ModelConfig, save_model
 from robe.model.quality import quality
@@ -28,27 +28,43 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True)
 class VariantParams:
-    """A model variant (config key ``models.<name>``) merged with the ``train`` defaults."""
+    """A model variant (config key ``models.<name>``) merged with the ``train`` defaults and
+    the workflow's ``graph`` settings (voxel, radius)."""
 
     name: str
     mode: str = "2d"
+    observation: str = "surface"
+    features: str = "absolute"
     train_samples: int | None = None
     hidden: int | None = None
     steps: int | None = None
     train: TrainConfig = field(default_factory=TrainConfig)
+    graph: GraphSettings = field(default_factory=GraphSettings)
+
+    KEYS: ClassVar[set[str]] = {
+        "mode",
+        "observation",
+        "features",
+        "train_samples",
+        "hidden",
+        "steps",
+    }
 
     @classmethod
-    def from_config(cls, name: str, variant: dict, train_defaults: dict) -> VariantParams:
-        keys = {"mode", "train_samples", "hidden", "steps"}
-        train_cfg = {**train_defaults, **{k: v for k, v in variant.items() if k not in keys}}
-        return cls(
-            name=name,
-            train=TrainConfig(**train_cfg),
-            **{k: v for k, v in variant.items() if k in keys},
+    def from_config(
+        cls, name: str, variant: dict, train_defaults: dict, graph: dict | None = None
+    ) -> VariantParams:
+        train_cfg = {**train_defaults, **{k: v for k, v in variant.items() if k not in cls.KEYS}}
+        own = {k: v for k, v in variant.items() if k in cls.KEYS}
+        settings = GraphSettings(
+            **(graph or {}),
+            mode=own.get("mode", "2d"),
+            observation=own.get("observation", "surface"),
         )
+        return cls(name=name, train=TrainConfig(**train_cfg), graph=settings, **own)
 
     def model_config(self) -> ModelConfig:
-        cfg = ModelConfig(dim=3 if self.mode == "3d" else 2)
+        cfg = ModelConfig(dim=3 if self.mode == "3d" else 2, features=self.features)
         over = {k: v for k, v in (("hidden", self.hidden), ("steps", self.steps)) if v}
         return ModelConfig.from_dict({**cfg.to_dict(), **over})
 
@@ -56,7 +72,6 @@ class VariantParams:
 def train_variant(
     params: VariantParams,
     manifest: str | Path,
-    stats: str | Path,
     heldout: dict[str, str | Path],
     tracking: TrackingConfig,
     out_model: str | Path,
@@ -65,7 +80,7 @@ def train_variant(
 ) -> dict:
     """Train one variant, log it to MLflow, write the three outputs."""
     t0 = time.perf_counter()
-    graph = GraphSettings(mode=params.mode)
+    graph = params.graph
     train_set = ClothGraphDataset(manifest, "train", graph, limit=params.train_samples)
     val_set = ClothGraphDataset(manifest, "val", graph)
     test_set = ClothGraphDataset(manifest, "test", graph)
@@ -78,9 +93,16 @@ def train_variant(
         params.mode,
     )
     model = ClothDynamics(params.model_config())
-    model.set_normalisation(json.loads(Path(stats).read_text())[params.mode])
+    # Normalisation statistics of this variant's own training graphs and node features.
+    model.set_normalisation(normalisation_stats(list(train_set), model.feature_map))
 
-    tags = {"variant": params.name, "rule": "train_model", "mode": params.mode}
+    tags = {
+        "variant": params.name,
+        "rule": "train_model",
+        "mode": params.mode,
+        "observation": graph.observation,
+        "features": params.features,
+    }
     with run(tracking, f"train-{params.name}", tags=tags) as active:
         import mlflow
 
@@ -88,6 +110,7 @@ def train_variant(
             {
                 "variant": params.name,
                 "mode": params.mode,
+                "observation": graph.observation,
                 "train_graphs": len(train_set),
                 **params.model_config().to_dict(),
                 **{f"train.{k}": v for k, v in asdict(params.train).items()},
@@ -111,7 +134,7 @@ def train_variant(
         result = train(model, train_set, val_set, params.train, on_epoch=on_epoch)
         model.load_state_dict(result.best_state)
         model.cpu()
-        save_model(model, out_model)
+        save_model(model, out_model, graph=asdict(graph))
         metrics = {
             "best_epoch": result.best_epoch,
             "best_val_loss": result.best_val_loss,

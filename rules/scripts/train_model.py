@@ -11,11 +11,11 @@ params = VariantParams.from_config(
     snakemake.wildcards.variant,
     dict(snakemake.params.variant),
     {**snakemake.params.train, "threads": snakemake.threads},
+    dict(snakemake.params.graph),
 )
 train_variant(
     params,
     snakemake.input.manifest,
-    snakemake.input.stats,
     {Path(p).parent.name: p for p in snakemake.input.heldout},  # distribution -> manifest
     TrackingConfig(**snakemake.params.tracking),
     snakemake.output.model,

@@ -3,12 +3,12 @@
 # Path conventions (all under the working directory; outputs are functions of wildcards):
 #   results/demo/rollout.npz, results/demo/rollout.png    one simulated rollout
 #   results/data/{distribution}/shard-{shard}.npz|.json   collected samples + sidecar
-#   results/data/{distribution}/manifest.json|stats.json  merged dataset, split, statistics
+#   results/data/{distribution}/manifest.json             merged dataset: shards, split, mesh
 #   results/mlflow/mlflow.db, results/mlflow/experiment.json  the tracking store
 #   results/models/{variant}/model.pt|run.json|metrics.json   trained dynamics models
-#   results/ppo/{target}/policy.pt|run.json                   PPO baseline policies
-#   results/eval/{method}/{distribution}/shard-{shard}.parquet per-rollout records
-#   results/tables/table1|table2|differences.{csv,md,tex}    the paper's tables, ours beside
+#   results/ppo/{env}/{target}/policy.pt|run.json             PPO policies (env: sim, model)
+#   results/eval/{group}/{distribution}/shard-{shard}.parquet per-rollout records
+#   results/tables/table1|table2|differences.{csv,md,tex}     the paper's tables, ours beside
 #   results/figures/*.png                                     figures for the report
 #   logs/{rule}/{wildcards}.log                           every rule's log
 #   benchmarks/{rule}/{wildcards}.tsv                     heavy rules' benchmarks
@@ -41,3 +41,4 @@ rule all:
         "results/tables/table1.md",
         "results/tables/table2.md",
         "results/figures/examples.png",
+        "results/figures/ppo_learning_curves.png",

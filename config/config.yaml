@@ -62,16 +62,28 @@ models:
 # sized to finish on a laptop, not to converge.
 ppo: {}
 
+# PPO on the learned dynamics model (an extra row): one model prediction per timestep, so
+# the policies can train to a plateau; the pool is settled training scenes from the data.
+ppo_model:
+  model: gnn2d
+  timesteps: 100000
+  n_steps: 1000
+  batch_size: 100
+  pool_size: 256
+
 # CMA-ES planner (paper Sec. III-D): 38 iterations x population 8, stop at O >= 95.
 plan: {}
 
 # The evaluation grid (paper Sec. IV): methods x distributions, shards x rollouts_per_shard
-# rollouts per cell on seeds shared by every method.
+# rollouts per cell (100 for the main rows, 50 for the other model variants) on scenes and
+# targets shared by every method; targets cycle through the ten.
 evaluate:
-  methods: [robe, geometric, ppo]
+  methods: [robe, geometric, ppo_sim, ppo_model]
   variants: [gnn2d, gnn3d, gnn2d_n100]
   main_variant: gnn2d
+  readings: [reference, paper]
   distributions: [training, body, pose, blanket, combo]
-  shards: 4
+  shards: 10
+  variant_shards: 5
   rollouts_per_shard: 10
   action_space: sim

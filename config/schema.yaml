@@ -141,6 +141,20 @@ properties:
       learning_rate: {type: number, exclusiveMinimum: 0, description: Adam learning rate.}
       net_arch: {type: array, items: {type: integer, minimum: 1}, description: "Hidden layers of policy and value networks (paper: [100, 100])."}
       pool_size: {type: integer, minimum: 1, description: Pre-settled scenes per policy, re-used exactly by forking.}
+  ppo_model:
+    description: PPO on the learned dynamics model, one policy per target (robe.baselines.ppo.model_env; PPOConfig's keys, defaults from it, plus the model).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      timesteps: {type: integer, minimum: 1, description: "Environment steps per policy; each is one model prediction."}
+      n_steps: {type: integer, minimum: 1, description: Rollout length per update.}
+      batch_size: {type: integer, minimum: 1, description: Minibatch size (must divide n_steps).}
+      n_epochs: {type: integer, minimum: 1, description: Optimisation epochs per update.}
+      learning_rate: {type: number, exclusiveMinimum: 0, description: Adam learning rate.}
+      net_arch: {type: array, items: {type: integer, minimum: 1}, description: "Hidden layers of policy and value networks (paper: [100, 100])."}
+      pool_size: {type: integer, minimum: 1, description: Settled training scenes (from the collected data) whose predicted outcomes the policy learns on.}
+      model: {type: string, pattern: "^[A-Za-z0-9_]+$", default: gnn2d, description: The trained 2D model variant (a key of models) the environment predicts with.}
   plan:
     description: CMA-ES planner settings (robe.planning.settings.PlanConfig; defaults from it).
     type: object
@@ -153,27 +167,34 @@ properties:
       stop_at: {type: number, description: Stop once the best objective reaches this.}
       reading: {type: string, x-robe-names: readings, description: Reading of the objective (robe.geometry.objective).}
   evaluate:
-    description: The evaluation grid.
+    description: The evaluation grid (robe.workflow.grid, robe.evaluation.rollouts).
     type: object
     additionalProperties: false
     default: {}
     properties:
       methods:
-        description: Methods to evaluate.
+        description: "Methods to evaluate: robe, geometric, ppo_sim (PPO trained in the simulator), ppo_model (PPO trained on the learned model)."
         type: array
-        items: {type: string, x-robe-names: methods}
-        x-robe-default: methods
+        items: {type: string, x-robe-names: eval_methods}
+        x-robe-default: eval_methods
       variants:
         description: RoBE model variants to evaluate (names from `models`).
         type: array
         items: {type: string, pattern: "^[A-Za-z0-9_]+$"}
         default: [gnn2d]
       main_variant: {type: string, default: gnn2d, description: The variant reported as "RoBE" in the tables.}
+      readings:
+        description: "RoBE's planner objective readings (robe.geometry.objective), evaluated on the main variant without retraining; the first is the main RoBE row, and the only one for the other variants."
+        type: array
+        minItems: 1
+        items: {type: string, x-robe-names: readings}
+        default: [reference, paper]
       distributions:
         description: Distributions of the grid.
         type: array
         items: {type: string, x-robe-names: distributions}
         x-robe-default: distributions
-      shards: {type: integer, minimum: 1, default: 4, description: Shards (jobs) per cell.}
-      rollouts_per_shard: {type: integer, minimum: 1, default: 10, description: "Rollouts per shard (paper: 500 per cell)."}
+      shards: {type: integer, minimum: 1, default: 10, description: Shards (jobs) per cell of the main rows.}
+      variant_shards: {type: integer, minimum: 1, default: 5, description: Shards per cell of the other RoBE variants (at most shards).}
+      rollouts_per_shard: {type: integer, minimum: 1, default: 10, description: "Rollouts per shard; rollout k has target k mod 10, so 10 gives every target once per shard (paper: 500 per cell, random targets)."}
       action_space: {type: string, enum: [sim, robot], default: sim, description: Action space of every method.}

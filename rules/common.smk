@@ -17,7 +17,7 @@ wildcard_constraints:
     distribution="|".join(DISTRIBUTIONS),
     shard=r"\d+",
     variant="|".join(VARIANTS),
-    method="|".join(["robe-[A-Za-z0-9_]+", "geometric", "ppo"]),
+    group="|".join(["robe-[A-Za-z0-9_]+", "geometric", "ppo-sim", "ppo-model"]),
     target="|".join(TARGETS),
 
 
@@ -37,11 +37,18 @@ def variant_config(wildcards):
     return config["models"][wildcards.variant]
 
 
-def ppo_settings(wildcards):
-    """A params function: the PPO config with the workflow's base seed."""
-    return {**config["ppo"], "seed": config["seed"]}
+def ppo_settings(section):
+    """A params entry: a PPO config section (ppo, ppo_model) with the workflow's base seed,
+    its keys of robe.baselines.ppo.config.PPOConfig only."""
+    keys = ("model",)  # which trained model the model environment uses: not a PPO setting
+    return {**{k: v for k, v in config[section].items() if k not in keys}, "seed": config["seed"]}
+
+
+def group_methods(wildcards):
+    """A params function: the methods of the job's evaluation group."""
+    return grid.group_methods(config, wildcards.group)
 
 
 def evaluation_inputs(wildcards):
-    """An input function: what the job's method needs (a model and its run, or policies)."""
-    return grid.evaluation_inputs(wildcards.method)
+    """An input function: what the job's group needs (a model and its run, or policies)."""
+    return grid.evaluation_inputs(wildcards.group)

@@ -1,4 +1,4 @@
-# The evaluation grid: every method x distribution, sharded, on paired seeds.
+# The evaluation grid: every group of methods x distribution, sharded, on paired seeds.
 
 
 rule evaluate:
@@ -6,12 +6,13 @@ rule evaluate:
         unpack(evaluation_inputs),
         store="results/mlflow/experiment.json",
     output:
-        "results/eval/{method}/{distribution}/shard-{shard}.parquet",
+        "results/eval/{group}/{distribution}/shard-{shard}.parquet",
     log:
-        "logs/evaluate/{method}-{distribution}-{shard}.log",
+        "logs/evaluate/{group}-{distribution}-{shard}.log",
     benchmark:
-        "benchmarks/evaluate/{method}-{distribution}-{shard}.tsv"
+        "benchmarks/evaluate/{group}-{distribution}-{shard}.tsv"
     params:
+        methods=group_methods,
         rollouts=config["evaluate"]["rollouts_per_shard"],
         seed=config["seed"],
         action_space=config["evaluate"]["action_space"],

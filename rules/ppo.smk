@@ -1,23 +1,44 @@
-# PPO baseline: one policy per target, trained in the simulator.
+# PPO baselines: one policy per target, trained in the simulator (the paper's) and on the
+# learned dynamics model.
 
 
-rule train_ppo:
+rule train_ppo_sim:
     input:
         store="results/mlflow/experiment.json",
     output:
-        policy="results/ppo/{target}/policy.pt",
-        run="results/ppo/{target}/run.json",
+        policy="results/ppo/sim/{target}/policy.pt",
+        run="results/ppo/sim/{target}/run.json",
     log:
-        "logs/train_ppo/{target}.log",
+        "logs/train_ppo_sim/{target}.log",
     benchmark:
-        "benchmarks/train_ppo/{target}.tsv"
+        "benchmarks/train_ppo_sim/{target}.tsv"
     params:
-        ppo=ppo_settings,
+        ppo=ppo_settings("ppo"),
         tracking=config["mlflow"],
         sim=config["sim"],
         code=script_hash("train_ppo"),
     threads: 1
-    resources:
-        gpu=0,
+    script:
+        "scripts/train_ppo.py"
+
+
+rule train_ppo_model:
+    input:
+        model=f"results/models/{config['ppo_model']['model']}/model.pt",
+        manifest="results/data/training/manifest.json",
+        store="results/mlflow/experiment.json",
+    output:
+        policy="results/ppo/model/{target}/policy.pt",
+        run="results/ppo/model/{target}/run.json",
+    log:
+        "logs/train_ppo_model/{target}.log",
+    benchmark:
+        "benchmarks/train_ppo_model/{target}.tsv"
+    params:
+        ppo=ppo_settings("ppo_model"),
+        tracking=config["mlflow"],
+        sim=config["sim"],
+        code=script_hash("train_ppo"),
+    threads: 1
     script:
         "scripts/train_ppo.py"

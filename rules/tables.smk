@@ -8,15 +8,20 @@ rule tables:
         table1=report("results/tables/table1.md", caption="../report/table1.rst", category="Tables"),
         table2=report("results/tables/table2.md", caption="../report/table2.rst", category="Tables"),
         differences=report("results/tables/differences.md", caption="../report/differences.rst", category="Tables"),
+        paper_f1=report("results/tables/table1_paper_f1.md", caption="../report/table1_paper_f1.rst", category="Tables"),
+        diagnostics=report("results/tables/diagnostics.md", caption="../report/diagnostics.rst", category="Tables"),
         csv1="results/tables/table1.csv",
         csv2="results/tables/table2.csv",
+        csv_diff="results/tables/differences.csv",
         tex1="results/tables/table1.tex",
         tex2="results/tables/table2.tex",
+        tex_diff="results/tables/differences.tex",
         figure=report("results/figures/f1_by_method.png", caption="../report/f1_by_method.rst", category="Figures"),
     log:
         "logs/tables/tables.log",
     params:
         main_variant=config["evaluate"]["main_variant"],
+        main_planner=config["evaluate"]["readings"][0],
         seed=config["seed"],
         code=script_hash("tables"),
     threads: 1
@@ -33,9 +38,24 @@ rule examples:
         "logs/tables/examples.log",
     params:
         main_variant=config["evaluate"]["main_variant"],
+        main_planner=config["evaluate"]["readings"][0],
         distribution=grid.example_distribution(config),
         sim=config["sim"],
         code=script_hash("examples"),
     threads: 1
     script:
         "scripts/examples.py"
+
+
+rule learning_curves:
+    input:
+        grid.ppo_outputs(config),
+    output:
+        report("results/figures/ppo_learning_curves.png", caption="../report/learning_curves.rst", category="Figures"),
+    log:
+        "logs/tables/learning_curves.log",
+    params:
+        code=script_hash("learning_curves"),
+    threads: 1
+    script:
+        "scripts/learning_curves.py"

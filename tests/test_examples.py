@@ -2,13 +2,25 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
 
+from robe.evaluation import rollouts
 from robe.evaluation.examples import figure_examples, pick_examples
 from robe.evaluation.records import load_records
-from robe.evaluation.rollouts import EvalParams, evaluate_shard, rollout_plan, write_records
+from robe.evaluation.rollouts import (
+    EvalParams,
+    MethodSpec,
+    evaluate_shard,
+    rollout_plan,
+    write_records,
+)
+from robe.geometry.body import TARGETS
+
+TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
 
 
 def synthetic(rows: list[tuple[str, str, int, str]]) -> pd.DataFrame:
@@ -18,11 +30,13 @@ def synthetic(rows: list[tuple[str, str, int, str]]) -> pd.DataFrame:
             {
                 "method": m,
                 "variant": v,
+                "planner": "reference" if m == "robe" else "",
                 "distribution": "combo",
                 "shard": 0,
                 "rollout": k,
                 "scene_seed": s,
                 "target": t,
+                "status": "ok",
                 "action_gx": 0.0,
                 "action_gy": 0.0,
                 "action_rx": 0.0,
@@ -32,6 +46,7 @@ def synthetic(rows: list[tuple[str, str, int, str]]) -> pd.DataFrame:
                 "fn": 0,
                 "fp": 0.0,
                 "f1": 1.0,
+                "f1_paper": 1.0,
                 "objective": 0.0,
                 "predicted_f1": float("nan"),
                 "planning_s": 0.0,
@@ -48,6 +63,13 @@ def test_rollout_plan_is_a_function_of_seed_distribution_and_shard():
     assert a != rollout_plan(0, "combo", 1, 5)
     assert a != rollout_plan(0, "pose", 0, 5)
     assert a != rollout_plan(1, "combo", 0, 5)
+
+
+def test_targets_are_balanced_and_the_same_in_every_distribution():
+    for shard in range(3):
+        plans = [rollout_plan(0, d, shard, 20) for d in ("training", "blanket", "combo")]
+        targets = [[t for _, t in p] for p in plans]
+        assert targets[0] == targets[1] == targets[2] == [*TARGETS, *TARGETS]
 
 
 def test_pick_examples_takes_scenes_every_row_shares_one_per_target_first():
@@ -72,8 +94,45 @@ def test_pick_examples_without_records_of_the_distribution_is_an_error():
 
 
 @pytest.mark.slow
+def test_methods_of_a_shard_share_scenes_row_for_row_including_failures(monkeypatch):
+    """Two methods in one job see the same (scene, target) in the same order; a plan that
+    raises is recorded (status, F1 0), not dropped; and a method's records do not depend on
+    which others share its job (each action runs on a fork of the same settled scene)."""
+    real = rollouts.plan_with
+
+    def flaky(method, *args, **kwargs):
+        if method == "robe" and args[4] == TARGETS[1]:  # the second rollout's target
+            raise RuntimeError("the planner failed")
+        return real(method, *args, **kwargs)
+
+    monkeypatch.setattr(rollouts, "plan_with", flaky)
+    both = EvalParams(
+        "robe-gnn2d",
+        (MethodSpec("geometric"), MethodSpec("robe", "gnn2d", "reference")),
+        "training",
+        0,
+        2,
+        plan={"iterations": 2},
+    )
+    records = evaluate_shard(both, model_path=str(TRAINED))
+    geo = [r for r in records if r["method"] == "geometric"]
+    robe = [r for r in records if r["method"] == "robe"]
+    key = ["scene_seed", "target", "rollout"]
+    assert [[r[k] for k in key] for r in geo] == [[r[k] for k in key] for r in robe]
+    assert [r["status"] for r in robe] == ["ok", "plan_failed"]
+    assert robe[1]["f1"] == 0.0
+    assert np.isnan(robe[1]["action_gx"])
+    assert np.isfinite(robe[0]["predicted_f1"])
+    alone = evaluate_shard(EvalParams("geometric", (MethodSpec("geometric"),), "training", 0, 2))
+    for a, b in zip(alone, geo, strict=True):
+        assert {k: a[k] for k in ("scene_seed", "target", "f1", "action_gx")} == {
+            k: b[k] for k in ("scene_seed", "target", "f1", "action_gx")
+        }
+
+
+@pytest.mark.slow
 def test_shard_records_reproduce_when_resimulated(tmp_path):
-    params = EvalParams(method="geometric", distribution="combo", shard=0, rollouts=2)
+    params = EvalParams("geometric", (MethodSpec("geometric"),), "combo", 0, 2)
     records = evaluate_shard(params)
     assert [(r["scene_seed"], r["target"]) for r in records] == rollout_plan(0, "combo", 0, 2)
     for r in records:

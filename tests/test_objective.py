@@ -117,8 +117,9 @@ def test_nothing_uncovered_scores_0(reading: str) -> None:
     assert terms.total == (-200.0 if reading == "paper" else 0.0)
 
 
-def test_default_reading_is_the_paper() -> None:
-    assert DEFAULT_READING == "paper"
+def test_default_reading_is_the_reference() -> None:
+    """The objective behind the paper's tables is the planner's default."""
+    assert DEFAULT_READING == "reference"
 
 
 def tiny(reading: str, before: np.ndarray, after: np.ndarray, **kw: float):
@@ -190,7 +191,9 @@ def test_head_term_on_the_body() -> None:
         assert terms.head == pytest.approx(-200.0 / 3)
     # Covered before and after: only the paper reading penalises it.
     before_h = before | third
-    paper = objective(BODY.points, BODY.segments, "upper_body", before_h, after | third, SHORT)
+    paper = objective(
+        BODY.points, BODY.segments, "upper_body", before_h, after | third, SHORT, reading="paper"
+    )
     ref = objective(
         BODY.points,
         BODY.segments,
@@ -214,7 +217,8 @@ def test_nontarget_penalty_grows_with_distance() -> None:
     for i in (near, far):
         bared = after.copy()
         bared[i] = False
-        costs.append(objective(BODY.points, roles, "right_arm", before, bared, SHORT).nontarget)
+        terms = objective(BODY.points, roles, "right_arm", before, bared, SHORT, reading="paper")
+        costs.append(terms.nontarget)
     xi = 72 / (0.05 * (384 - 72))
     assert costs[0] == pytest.approx(-roles.distance[near] * xi)
     assert costs[1] == pytest.approx(-roles.distance[far] * xi)

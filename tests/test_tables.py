@@ -29,7 +29,7 @@ from robe.sim.distributions import DISTRIBUTIONS
 MAIN = "gnn2d"
 DISTS = ("training", "combo")
 N_SEEDS = 20
-METHODS = (("robe", MAIN), ("robe", "gnn3d"), ("ppo", ""), ("geometric", ""))
+METHODS = (("robe", MAIN), ("robe", "gnn3d"), ("ppo", "sim"), ("geometric", ""))
 
 
 def make_records(seed: int = 0) -> pd.DataFrame:
@@ -37,7 +37,7 @@ def make_records(seed: int = 0) -> pd.DataFrame:
 
     F1s are drawn at random, with RoBE higher than PPO by construction (known offsets)."""
     rng = np.random.default_rng(seed)
-    offset = {MAIN: 0.3, "gnn3d": 0.2, "ppo": 0.0, "geometric": 0.1}
+    offset = {MAIN: 0.3, "gnn3d": 0.2, "sim": 0.0, "geometric": 0.1}
     rows = []
     for dist in DISTS:
         for s in range(N_SEEDS):
@@ -49,11 +49,13 @@ def make_records(seed: int = 0) -> pd.DataFrame:
                     {
                         "method": method,
                         "variant": variant,
+                        "planner": "reference" if method == "robe" else "",
                         "distribution": dist,
                         "shard": shard_method,
                         "rollout": s,
                         "scene_seed": scene_seed,
                         "target": target,
+                        "status": "ok",
                         "action_gx": 0.1,
                         "action_gy": 0.2,
                         "action_rx": 0.3,
@@ -63,6 +65,7 @@ def make_records(seed: int = 0) -> pd.DataFrame:
                         "fn": 1,
                         "fp": 0.5,
                         "f1": f1,
+                        "f1_paper": f1 / 2,
                         "objective": -f1,
                         "predicted_f1": f1 if method == "robe" else math.nan,
                         "planning_s": 1.5,
@@ -123,12 +126,15 @@ def test_load_records_rejects_duplicates_and_bad_f1(tmp_path, records):
 
 
 def test_method_label():
-    assert method_label("robe", MAIN, MAIN) == "RoBE"
-    assert method_label("robe", "gnn3d", MAIN) == "RoBE (gnn3d)"
-    assert method_label("ppo", "", MAIN) == "PPO"
-    assert method_label("geometric", "", MAIN) == "Geometric"
+    assert method_label("robe", MAIN, "reference", MAIN) == "RoBE"
+    assert method_label("robe", "gnn3d", "reference", MAIN) == "RoBE (gnn3d)"
+    assert method_label("robe", MAIN, "paper", MAIN) == "RoBE (paper objective)"
+    assert method_label("robe", "gnn3d", "paper", MAIN) == "RoBE (gnn3d, paper objective)"
+    assert method_label("ppo", "sim", "", MAIN) == "PPO (sim)"
+    assert method_label("ppo", "model", "", MAIN) == "PPO (model)"
+    assert method_label("geometric", "", "", MAIN) == "Geometric"
     with pytest.raises(ValueError, match="unknown method"):
-        method_label("oracle", "", MAIN)
+        method_label("oracle", "", "", MAIN)
 
 
 def test_paper_constants_match_spec():
@@ -163,7 +169,7 @@ def test_table1_matches_pandas(records):
         assert have.loc[key, "mean"] == pytest.approx(row["mean"], abs=1e-12)
         assert have.loc[key, "std"] == pytest.approx(row["std"], abs=1e-12)
         assert have.loc[key, "n"] == row["count"] == N_SEEDS
-    assert have.loc[("training", "PPO"), "paper_mean"] == 0.25
+    assert have.loc[("training", "PPO (sim)"), "paper_mean"] == 0.25
     # every paper distribution is a row, in the paper's order; missing cells are empty
     assert list(dict.fromkeys(long["distribution"])) == list(DISTRIBUTIONS)
     assert (long.loc[long["distribution"] == "body", "n"] == 0).all()
@@ -174,7 +180,7 @@ def test_table1_matches_pandas(records):
         "RoBE",
         "RoBE (paper)",
         "RoBE (gnn3d)",
-        "PPO",
+        "PPO (sim)",
         "PPO (paper)",
         "Geometric",
         "Geometric (paper)",
@@ -182,7 +188,7 @@ def test_table1_matches_pandas(records):
     m, s = expected.loc[("combo", "RoBE"), ["mean", "std"]]
     assert wide.loc["combo", "RoBE"] == f"{m:.2f} ± {s:.2f} (n={N_SEEDS})"
     assert wide.loc["combo", "RoBE (paper)"] == "0.65 ± 0.30"
-    assert wide.loc["body", "PPO"] == "—"
+    assert wide.loc["body", "PPO (sim)"] == "—"
 
 
 def test_table2_per_target(records):
@@ -213,7 +219,7 @@ def test_table_functions_require_columns(records):
 
 def test_paired_differences_mean_and_interval(records):
     labelled = with_labels(records, MAIN)
-    diffs = paired_differences(labelled, "RoBE", "PPO", n_boot=500, seed=3)
+    diffs = paired_differences(labelled, "RoBE", "PPO (sim)", n_boot=500, seed=3)
     assert list(diffs["distribution"]) == list(DISTS)
     for row in diffs.itertuples():
         a = records[(records["variant"] == MAIN) & (records["distribution"] == row.distribution)]
@@ -224,13 +230,13 @@ def test_paired_differences_mean_and_interval(records):
         assert row.mean_diff == pytest.approx(expected, abs=1e-12)
         assert row.ci_low <= row.mean_diff <= row.ci_high
         assert row.ci_low > 0.0  # RoBE is 0.3 better by construction
-    again = paired_differences(labelled, "RoBE", "PPO", n_boot=500, seed=3)
+    again = paired_differences(labelled, "RoBE", "PPO (sim)", n_boot=500, seed=3)
     pd.testing.assert_frame_equal(diffs, again)
-    other = paired_differences(labelled, "RoBE", "PPO", n_boot=500, seed=4)
+    other = paired_differences(labelled, "RoBE", "PPO (sim)", n_boot=500, seed=4)
     assert not np.array_equal(other["ci_low"], diffs["ci_low"])
     np.testing.assert_array_equal(other["mean_diff"], diffs["mean_diff"])
     # main_variant instead of a label column gives the same
-    same = paired_differences(records, "RoBE", "PPO", n_boot=500, seed=3, main_variant=MAIN)
+    same = paired_differences(records, "RoBE", "PPO (sim)", n_boot=500, seed=3, main_variant=MAIN)
     pd.testing.assert_frame_equal(diffs, same)
 
 
@@ -242,7 +248,7 @@ def test_paired_differences_excludes_unpaired(records):
     extra["scene_seed"] += 5000
     extra["f1"] = 0.0
     df = pd.concat([records[~ppo_gone], extra], ignore_index=True)
-    diffs = paired_differences(df, "RoBE", "PPO", n_boot=200, main_variant=MAIN)
+    diffs = paired_differences(df, "RoBE", "PPO (sim)", n_boot=200, main_variant=MAIN)
     combo = diffs.set_index("distribution").loc["combo"]
     assert combo["n"] == N_SEEDS - 5
     a = records[(records["variant"] == MAIN) & (records["distribution"] == "combo")]
@@ -255,7 +261,7 @@ def test_paired_differences_excludes_unpaired(records):
 
 def test_paired_differences_errors(records):
     with pytest.raises(ValueError, match="label"):
-        paired_differences(records, "RoBE", "PPO")
+        paired_differences(records, "RoBE", "PPO (sim)")
     with pytest.raises(ValueError, match="no records labelled 'Oracle'"):
         paired_differences(records, "RoBE", "Oracle", main_variant=MAIN)
     clash = records.copy()
@@ -264,13 +270,13 @@ def test_paired_differences_errors(records):
         lambda t: "entire_body" if t != "entire_body" else "right_arm"
     )
     with pytest.raises(ValueError, match="not paired"):
-        paired_differences(clash, "RoBE", "PPO", main_variant=MAIN)
+        paired_differences(clash, "RoBE", "PPO (sim)", main_variant=MAIN)
 
 
 def test_all_paired_differences(records):
     diffs = all_paired_differences(records, MAIN, n_boot=100)
     pairs = list(dict.fromkeys(zip(diffs["a"], diffs["b"], strict=True)))
-    assert pairs == [("RoBE", "PPO"), ("RoBE", "Geometric"), ("RoBE", "RoBE (gnn3d)")]
+    assert pairs == [("RoBE", "PPO (sim)"), ("RoBE", "Geometric"), ("RoBE", "RoBE (gnn3d)")]
     assert (diffs["n"] == N_SEEDS).all()
 
 

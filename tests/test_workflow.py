@@ -59,10 +59,9 @@ def test_dry_run_lists_expected_jobs(tmp_path):
     assert counts["collect_shard"] == 6
     assert counts["merge_data"] == 5
     assert counts["train_model"] == 3
-    assert counts["train_ppo"] == 10
-    assert counts["evaluate"] == 25  # (3 RoBE variants + 2 baselines) x 5 distributions
-    assert counts["tables"] == 1
-    assert counts["examples"] == 1
+    assert counts["train_ppo_sim"] == counts["train_ppo_model"] == 10
+    assert counts["evaluate"] == 30  # (3 RoBE variants + 3 baselines) x 5 distributions
+    assert counts["tables"] == counts["examples"] == counts["learning_curves"] == 1
     assert counts["all"] == 1
 
 
@@ -119,8 +118,10 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
     table1 = (tmp_path / "results/tables/table1.md").read_text()
     assert "0.77" in table1  # the paper's value beside ours
     records = pd.read_parquet(tmp_path / "results/eval/robe-gnn2d/combo/shard-0.parquet")
-    assert len(records) == 1
-    assert 0.0 <= records["f1"].iloc[0] <= 1.0
+    assert list(records["planner"]) == ["reference", "paper"]  # two readings, one scene
+    assert records["scene_seed"].nunique() == 1
+    assert ((records["f1"] >= 0.0) & (records["f1"] <= 1.0)).all()
+    assert (tmp_path / "results/figures/ppo_learning_curves.png").stat().st_size > 10_000
     assert (tmp_path / "results/figures/examples.png").stat().st_size > 10_000
     again = snakemake(tmp_path, "-n")
     assert "Nothing to be done" in again.stdout + again.stderr
@@ -144,27 +145,19 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
     assert "Nothing to be done" in planned(snakemake(tmp_path, "-n", root=wf))
     edit(bed)  # the bed reaches the simulator: every simulated step reruns
     counts = job_counts(planned(snakemake(tmp_path, "-n", root=wf)))
-    assert {
-        k: counts.get(k, 0)
-        for k in (
-            "demo_rollout",
-            "collect_shard",
-            "merge_data",
-            "train_model",
-            "train_ppo",
-            "evaluate",
-            "tables",
-            "examples",
-        )
-    } == {
+    assert counts == {
         "demo_rollout": 1,
         "collect_shard": 6,
         "merge_data": 5,
         "train_model": 3,
-        "train_ppo": 10,
-        "evaluate": 25,
+        "train_ppo_sim": 10,
+        "train_ppo_model": 10,
+        "evaluate": 30,
         "tables": 1,
         "examples": 1,
+        "learning_curves": 1,
+        "all": 1,
+        "total": 79,
     }
     bed.write_text(original[bed])
     edit(tables)  # only the tables (and their figure) read it

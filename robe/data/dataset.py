@@ -192,6 +192,36 @@ def merge(
     return manifest
 
 
+def load_split(
+    manifest: str | Path, split: str = "train", limit: int | None = None
+) -> tuple[dict[str, np.ndarray], np.ndarray, Mesh]:
+    """(arrays of the split's samples, their row numbers, the blanket's mesh) of a merged
+    dataset; the shards are found beside the manifest and checked against its checksums.
+    ``split`` is train, val, test or all; ``limit`` keeps the first n samples."""
+    if split not in (*SPLITS, "all"):
+        raise ValueError(f"split must be one of {SPLITS} or 'all', got {split!r}")
+    manifest = Path(manifest)
+    meta = json.loads(manifest.read_text())
+    arrays = []
+    for entry in meta["shards"]:
+        path = manifest.parent / entry["file"]
+        if not path.exists():
+            raise ShardError(f"shard {path} listed in {manifest} is missing")
+        if sha256(path) != entry["sha256"]:
+            raise ShardError(f"shard {path} changed since {manifest} was written")
+        arrays.append(load_shard(path))
+    joined = {k: np.concatenate([a[k] for a in arrays]) for k in arrays[0]}
+    s = meta["split"]
+    if split == "all":  # a held-out distribution: every sample
+        rows = np.arange(meta["samples"])
+    else:
+        settings = SplitSettings(s["seed"], s["val_fraction"], s["test_fraction"])
+        rows = split_indices(meta["samples"], settings)[split]
+    if limit is not None:
+        rows = rows[:limit]
+    return {k: v[rows] for k, v in joined.items()}, rows, Mesh(**meta["mesh"])
+
+
 class ClothGraphDataset(PygDataset):
     """The graphs of one split of a merged dataset, built in memory from the shards.
 
@@ -210,32 +240,9 @@ class ClothGraphDataset(PygDataset):
     ) -> None:
         super().__init__(root=None)
         graph = graph or GraphSettings()
-        if split not in (*SPLITS, "all"):
-            raise ValueError(f"split must be one of {SPLITS} or 'all', got {split!r}")
-        manifest = Path(manifest)
-        meta = json.loads(manifest.read_text())
-        arrays = []
-        for entry in meta["shards"]:
-            path = manifest.parent / entry["file"]
-            if not path.exists():
-                raise ShardError(f"shard {path} listed in {manifest} is missing")
-            if sha256(path) != entry["sha256"]:
-                raise ShardError(f"shard {path} changed since {manifest} was written")
-            arrays.append(load_shard(path))
-        joined = {k: np.concatenate([a[k] for a in arrays]) for k in arrays[0]}
-        s = meta["split"]
-        if split == "all":  # a held-out distribution: every sample
-            rows = np.arange(meta["samples"])
-        else:
-            settings = SplitSettings(s["seed"], s["val_fraction"], s["test_fraction"])
-            rows = split_indices(meta["samples"], settings)[split]
-        if limit is not None:
-            rows = rows[:limit]
-        self.rows = rows
+        self.raw, self.rows, self.mesh = load_split(manifest, split, limit)
         self.settings = graph
-        self.mesh = Mesh(**meta["mesh"])
-        self.raw = {k: v[rows] for k, v in joined.items()}
-        self._graphs = _graphs(joined, graph, rows, self.mesh)
+        self._graphs = _graphs(self.raw, graph, None, self.mesh)
 
     def len(self) -> int:
         return len(self._graphs)

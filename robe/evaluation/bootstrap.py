@@ -83,15 +83,19 @@ def paired_differences(
 
 
 def all_paired_differences(
-    df: pd.DataFrame, main_variant: str, n_boot: int = 2000, seed: int = 0
+    df: pd.DataFrame,
+    main_variant: str,
+    n_boot: int = 2000,
+    seed: int = 0,
+    main_planner: str = "reference",
 ) -> pd.DataFrame:
-    """RoBE vs PPO, RoBE vs Geometric and RoBE vs each other RoBE variant (those present)."""
-    df = with_labels(df, main_variant)
+    """RoBE against every other row present: the baselines first, then the other RoBE rows."""
+    df = with_labels(df, main_variant, main_planner)
     labels = label_order(df["label"].unique())
     columns = ["a", "b", "distribution", "n", "mean_a", "mean_b", "mean_diff", "ci_low", "ci_high"]
     if "RoBE" not in labels:
         return pd.DataFrame(columns=columns)
-    others = [x for x in ("PPO", "Geometric") if x in labels]
+    others = [x for x in labels if not x.startswith("RoBE")]
     others += [x for x in labels if x.startswith("RoBE (")]
     parts = [paired_differences(df, "RoBE", b, n_boot, seed) for b in others]
     parts = [p for p in parts if len(p)]

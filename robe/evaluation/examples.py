@@ -32,15 +32,20 @@ class Panel:
 
 
 def pick_examples(
-    df: pd.DataFrame, main_variant: str, distribution: str = "combo", columns: int = 4
+    df: pd.DataFrame,
+    main_variant: str,
+    distribution: str = "combo",
+    columns: int = 4,
+    main_planner: str = "reference",
 ) -> tuple[list[str], list[tuple[int, str]]]:
     """(row labels, [(scene seed, target)] columns): the first ``columns`` scenes of
     ``distribution`` in (shard, rollout) order that every row method was evaluated on, one per
     target while distinct targets last."""
-    df = with_labels(df, main_variant)
+    df = with_labels(df, main_variant, main_planner)
     df = df[
         (df["distribution"] == distribution)
-        & ((df["method"] != "robe") | (df["variant"] == main_variant))
+        & (df["status"] == "ok")
+        & ((df["method"] != "robe") | (df["label"] == "RoBE"))
     ]
     labels = label_order(df["label"].unique())
     if not labels:
@@ -65,9 +70,9 @@ def resimulate(record: pd.Series, sim: dict | None = None) -> tuple[float, dict]
     action = record[["action_gx", "action_gy", "action_rx", "action_ry"]].to_numpy(float)
     target = str(record["target"])
     with make_scene(record["distribution"], int(record["scene_seed"]), sim or {}) as scene:
-        scorer = Scorer(scene.cloth, scene.pose, scene.body, target)
+        scorer = Scorer(scene.surface, scene.pose, scene.body, target, reading="reference")
         outcome = scene.apply(action, fork=False)
-        scores = scorer.score(outcome.cloth, action)
+        scores = scorer.score(scene.samples.points(outcome.cloth), action)
     drawing = {
         "points": scorer.points,
         "target": scorer.target_mask,
@@ -86,10 +91,11 @@ def build_panels(
     distribution: str = "combo",
     columns: int = 4,
     sim: dict | None = None,
+    main_planner: str = "reference",
 ) -> list[list[Panel]]:
     """Re-simulate the chosen rollouts: rows of panels (see ``pick_examples``)."""
-    labels, scenes = pick_examples(df, main_variant, distribution, columns)
-    df = with_labels(df, main_variant)
+    labels, scenes = pick_examples(df, main_variant, distribution, columns, main_planner)
+    df = with_labels(df, main_variant, main_planner)
     df = df[df["distribution"] == distribution]
     grid = []
     for label in labels:
@@ -123,6 +129,7 @@ def figure_examples(
     distribution: str = "combo",
     columns: int = 4,
     sim: dict | None = None,
+    main_planner: str = "reference",
 ) -> list[list[Panel]]:
     """Draw the grid of example rollouts to ``path`` (written atomically); return it."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -130,7 +137,7 @@ def figure_examples(
 
     from robe.geometry.picture import draw_outcome
 
-    grid = build_panels(df, main_variant, distribution, columns, sim)
+    grid = build_panels(df, main_variant, distribution, columns, sim, main_planner)
     n_rows, n_cols = len(grid), len(grid[0])
     fig = Figure(figsize=(2.3 * n_cols, 3.6 * n_rows))
     FigureCanvasAgg(fig)

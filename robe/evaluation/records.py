@@ -22,11 +22,13 @@ from robe.sim.distributions import DISTRIBUTIONS
 RECORD_COLUMNS: tuple[str, ...] = (
     "method",
     "variant",
+    "planner",
     "distribution",
     "shard",
     "rollout",
     "scene_seed",
     "target",
+    "status",
     "action_gx",
     "action_gy",
     "action_rx",
@@ -36,10 +38,15 @@ RECORD_COLUMNS: tuple[str, ...] = (
     "fn",
     "fp",
     "f1",
+    "f1_paper",
     "objective",
     "predicted_f1",
     "planning_s",
 )
+
+#: What happened to a rollout: scored normally, the planner raised, the cloth exploded (the
+#: last two count with F1 0).
+STATUSES: tuple[str, ...] = ("ok", "plan_failed", "exploded")
 
 #: Columns the table functions need (a frame may omit the others).
 TABLE_COLUMNS: tuple[str, ...] = ("method", "variant", "distribution", "scene_seed", "target", "f1")
@@ -73,14 +80,17 @@ def _require(df: pd.DataFrame, columns: Iterable[str], source: str) -> None:
 
 def _normalise(df: pd.DataFrame) -> pd.DataFrame:
     df = df.copy()
-    df["variant"] = df["variant"].fillna("").astype(str)
+    if "planner" not in df.columns:
+        df["planner"] = ""
+    for col in ("variant", "planner"):  # "" where they do not apply, never null
+        df[col] = df[col].astype(object).where(df[col].notna(), "").astype(str)
     for col in ("method", "distribution", "target"):
         df[col] = df[col].astype(str)
     return df
 
 
 def _check_unique(df: pd.DataFrame, source: str) -> None:
-    key = ["method", "variant", "distribution", "scene_seed"]
+    key = ["method", "variant", "planner", "distribution", "scene_seed"]
     dup = df.duplicated(key, keep=False)
     if dup.any():
         rows = df.loc[dup]
@@ -91,8 +101,8 @@ def _check_unique(df: pd.DataFrame, source: str) -> None:
             where = f" (in {', '.join(sorted(set(map(str, same))))})"
         first = tuple(first[key].tolist())
         raise ValueError(
-            f"{source}: {int(dup.sum())} records share (method, variant, distribution, "
-            f"scene_seed) with another, e.g. {first}{where}"
+            f"{source}: {int(dup.sum())} records share (method, variant, planner, "
+            f"distribution, scene_seed) with another, e.g. {first}{where}"
         )
 
 
@@ -100,8 +110,9 @@ def load_records(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> pd.D
     """Concatenate per-rollout record Parquet files (in the order given) into one frame.
 
     Raises ``ValueError`` naming the file when one lacks a column of ``RECORD_COLUMNS``, holds
-    an unknown method or an F1 outside [0, 1], or when two records share (method, variant,
-    distribution, scene_seed). ``variant`` is "" (never null) for the baselines.
+    an unknown method or status or an F1 outside [0, 1], or when two records share (method,
+    variant, planner, distribution, scene_seed). ``variant`` and ``planner`` are "" (never
+    null) where they do not apply.
     """
     if isinstance(paths, str | os.PathLike):
         paths = [paths]
@@ -116,6 +127,9 @@ def load_records(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> pd.D
         bad = sorted(set(df["method"]) - set(METHODS))
         if bad:
             raise ValueError(f"{path}: unknown method(s) {', '.join(bad)}")
+        bad = sorted(set(df["status"]) - set(STATUSES))
+        if bad:
+            raise ValueError(f"{path}: unknown status(es) {', '.join(map(str, bad))}")
         f1 = df["f1"].to_numpy(float)
         if not np.all((f1 >= 0.0) & (f1 <= 1.0)):  # also catches NaN
             raise ValueError(f"{path}: f1 must lie in [0, 1] (found NaN or out-of-range values)")
@@ -127,29 +141,39 @@ def load_records(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> pd.D
     return out.drop(columns="_file").reset_index(drop=True)
 
 
-def method_label(method: str, variant: str, main_variant: str) -> str:
-    """Display label: "RoBE" (main variant), "RoBE (<variant>)", "PPO" or "Geometric"."""
+#: Display names of the PPO policies' training environments.
+PPO_ENVIRONMENTS = {"sim": "PPO (sim)", "model": "PPO (model)"}
+#: Display suffixes of RoBE's planner readings other than the main one.
+PLANNER_NAMES = {"paper": "paper objective", "reference": "reference objective"}
+
+
+def method_label(
+    method: str, variant: str, planner: str, main_variant: str, main_planner: str = "reference"
+) -> str:
+    """Display label: "RoBE" (main variant, main planner reading), "RoBE (<variant>)",
+    "RoBE (paper objective)", "PPO (sim)", "PPO (model)" or "Geometric"."""
     if method == "robe":
         if not variant:
             raise ValueError("a RoBE record needs a variant name")
-        return "RoBE" if variant == main_variant else f"RoBE ({variant})"
+        parts = [] if variant == main_variant else [variant]
+        if planner and planner != main_planner:
+            parts.append(PLANNER_NAMES.get(planner, planner))
+        return f"RoBE ({', '.join(parts)})" if parts else "RoBE"
     if method == "ppo":
-        return "PPO"
+        return PPO_ENVIRONMENTS.get(variant, f"PPO ({variant})" if variant else "PPO")
     if method == "geometric":
         return "Geometric"
     raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
 
 
-def with_labels(df: pd.DataFrame, main_variant: str) -> pd.DataFrame:
+def with_labels(df: pd.DataFrame, main_variant: str, main_planner: str = "reference"):
     """A copy of ``df`` with a ``label`` column (see ``method_label``)."""
     _require(df, TABLE_COLUMNS, "records")
     df = _normalise(df)
-    pairs = df[["method", "variant"]].drop_duplicates()
-    names = {
-        (m, v): method_label(m, v, main_variant)
-        for m, v in zip(pairs["method"], pairs["variant"], strict=True)
-    }
-    df["label"] = [names[mv] for mv in zip(df["method"], df["variant"], strict=True)]
+    keys = ["method", "variant", "planner"]
+    combos = df[keys].drop_duplicates().itertuples(index=False)
+    names = {c: method_label(*c, main_variant, main_planner) for c in combos}
+    df["label"] = [names[c] for c in zip(*(df[k] for k in keys), strict=True)]
     return df
 
 
@@ -163,10 +187,12 @@ def labels_of(df: pd.DataFrame, main_variant: str | None) -> pd.DataFrame:
 
 
 def label_order(labels: Iterable[str]) -> list[str]:
-    """RoBE, the other RoBE variants (sorted), PPO, Geometric."""
+    """RoBE, the other RoBE rows (sorted), the PPO rows, Geometric."""
     labels = set(labels)
     variants = sorted(x for x in labels if x.startswith("RoBE ("))
-    order = ["RoBE", *variants, "PPO", "Geometric"]
+    ppo = [x for x in (*PPO_ENVIRONMENTS.values(), "PPO") if x in labels]
+    ppo += sorted(x for x in labels if x.startswith("PPO (") and x not in ppo)
+    order = ["RoBE", *variants, *ppo, "Geometric"]
     return [x for x in order if x in labels]
 
 

@@ -1,39 +1,71 @@
-"""The evaluation grid: rollouts of one method on one shard of one distribution.
+"""The evaluation grid: rollouts of one group of methods on one shard of one distribution.
 
-A rollout: build scene ``seed`` of the distribution, draw its target, ask the method for an
-action from the observation (the full-resolution cloud, the pose and the measurements),
-execute the action in the simulator, and score the outcome. Scene seeds and targets are
-functions of (base seed, distribution, shard, rollout) only, shared by every method, so the
-cells of the grid are paired.
+A group is the methods that read the same trained artifact: one RoBE model under each of its
+planner settings, the geometric rule, one set of PPO policies. A group is one job per shard,
+so a changed model reruns only its own evaluations, and within the job every scene is built
+and settled once and serves each of the group's methods exactly (``Scene.apply`` forks the
+settled world).
+
+A rollout: build scene ``seed`` of the distribution (``rollout_plan``), give each method the
+observation (the blanket's surface points, or the mesh vertices for a model trained on them,
+plus the pose and the measurements), execute its action in the simulator, and score the
+outcome on the surface points (``robe.geometry.outcome``). Scene seeds and targets are
+functions of (base seed, distribution, shard, rollout) only and shared by every method, so
+the grid is paired; targets cycle through the ten in order, so every cell holds each target
+equally often and rollout k has the same target in every distribution.
+
+Nothing is dropped: a plan that raises and an action whose cloth explodes are recorded with
+their ``status`` and F1 0; a scene that explodes while settling is replaced, for every
+method alike, by the next seed of its own stream.
 """
 
 from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field
+import traceback
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from robe.evaluation.records import RECORD_COLUMNS
 from robe.files import write_parquet
 from robe.geometry.body import TARGETS
-from robe.geometry.outcome import score_outcome
+from robe.geometry.outcome import Scorer
 from robe.planning.methods import load_method, plan_with
+from robe.planning.settings import PlanConfig
 from robe.sim.distributions import DISTRIBUTIONS, make_scene
 from robe.sim.scene import ClothExplodedError
 
 log = logging.getLogger(__name__)
 
+#: Scenes tried for one rollout before the shard gives up (a settle explodes rarely).
+MAX_SCENE_ATTEMPTS = 10
+
+
+@dataclass(frozen=True)
+class MethodSpec:
+    """One evaluated method: ``method`` robe, geometric or ppo; ``variant`` the model variant
+    (robe) or the PPO policies' environment (sim, model); ``planner`` the objective reading
+    of RoBE's CMA-ES (``robe.geometry.objective.READINGS``)."""
+
+    method: str
+    variant: str = ""
+    planner: str = ""
+
 
 @dataclass(frozen=True)
 class EvalParams:
-    method: str
+    """One evaluation job: a group of methods on one shard of one distribution."""
+
+    group: str
+    methods: tuple[MethodSpec, ...]
     distribution: str
     shard: int
     rollouts: int
-    variant: str = ""
     base_seed: int = 0
     action_space: str = "sim"
     plan: dict = field(default_factory=dict)
@@ -41,111 +73,181 @@ class EvalParams:
 
 
 def rollout_plan(base_seed: int, distribution: str, shard: int, n: int) -> list[tuple[int, str]]:
-    """(scene seed, target) of each rollout of a shard: the same for every method."""
+    """(scene seed, target) of each rollout of a shard: the same for every method. Rollout k
+    has target ``TARGETS[k % 10]`` in every shard and distribution; scene seeds are drawn
+    rollout by rollout, so more rollouts per shard extend the list unchanged."""
+    rng = np.random.default_rng(_seed_sequence(base_seed, distribution, shard))
+    return [(int(rng.integers(0, 2**31 - 1)), TARGETS[k % len(TARGETS)]) for k in range(n)]
+
+
+def _seed_sequence(base_seed: int, distribution: str, shard: int, *more: int):
     # 100 + index keeps evaluation seeds apart from data collection's SeedSequences.
-    ss = np.random.SeedSequence([base_seed, 100 + DISTRIBUTIONS.index(distribution), shard])
-    rng = np.random.default_rng(ss)
-    # Drawn rollout by rollout, so that more rollouts per shard extend the list unchanged.
-    draws = [
-        (int(rng.integers(0, 2**31 - 1)), int(rng.integers(0, len(TARGETS)))) for _ in range(n)
-    ]
-    return [(seed, TARGETS[t]) for seed, t in draws]
+    return np.random.SeedSequence(
+        [base_seed, 100 + DISTRIBUTIONS.index(distribution), shard, *more]
+    )
 
 
-def method_models(method: str, model_path: str | None, policies: dict[str, str]):
-    """target -> what ``plan_with`` needs: one model for every target (robe), the target's
-    policy (ppo) or nothing (geometric)."""
-    if method == "ppo":
-        loaded = {t: load_method("ppo", p) for t, p in policies.items()}
-        return lambda target: loaded[target]
-    model = load_method(method, model_path)
-    return lambda target: model
+def settled_scene(
+    distribution: str, seed: int, base_seed: int, shard: int, rollout: int, sim: dict | None = None
+):
+    """(scene, seed used): scene ``seed``, or when its cloth explodes while settling, the
+    first of the rollout's replacement seeds that settles (the same for every method)."""
+    replacements = np.random.default_rng(_seed_sequence(base_seed, distribution, shard, rollout))
+    for _ in range(MAX_SCENE_ATTEMPTS):
+        try:
+            return make_scene(distribution, seed, sim), seed
+        except ClothExplodedError as err:
+            log.warning("scene %d exploded while settling (%s); replaced", seed, err)
+            seed = int(replacements.integers(0, 2**31 - 1))
+    raise RuntimeError(f"{MAX_SCENE_ATTEMPTS} scenes in a row exploded while settling")
+
+
+def load_group(
+    methods: tuple[MethodSpec, ...], model_path: str | None, policies: dict[str, str]
+) -> Callable[[MethodSpec, str], Any]:
+    """(method, target) -> what ``plan_with`` needs: the group's dynamics model (robe), the
+    target's policy (ppo) or nothing (geometric); each file is read once."""
+    kinds = {m.method for m in methods}
+    model = load_method("robe", model_path) if "robe" in kinds else None
+    loaded = {t: load_method("ppo", p) for t, p in policies.items()} if "ppo" in kinds else {}
+
+    def get(spec: MethodSpec, target: str):
+        if spec.method == "robe":
+            return model
+        if spec.method == "ppo":
+            return loaded[target]
+        return None
+
+    return get
+
+
+def _observation(spec: MethodSpec, artifact: Any, scene) -> np.ndarray:
+    """What the method sees of the blanket: the surface points, or the mesh vertices for a
+    model trained on them."""
+    if spec.method == "robe":
+        from robe.model.network import graph_settings
+
+        if graph_settings(artifact)["observation"] == "vertices":
+            return scene.cloth
+    return scene.surface
 
 
 def evaluate_shard(
     params: EvalParams, model_path: str | None = None, policies: dict[str, str] | None = None
 ) -> list[dict]:
-    """Run the shard's rollouts; one record (``RECORD_COLUMNS``) per rollout."""
-    from robe.planning.settings import PlanConfig
-
-    models = method_models(params.method, model_path, policies or {})
-    plan_cfg = PlanConfig(**params.plan) if params.plan else PlanConfig()
+    """Run the shard's rollouts for every method of the group; one record each
+    (``RECORD_COLUMNS``)."""
+    artifacts = load_group(params.methods, model_path, policies or {})
+    base_plan = PlanConfig(**params.plan)
     records = []
     t0 = time.perf_counter()
     todo = rollout_plan(params.base_seed, params.distribution, params.shard, params.rollouts)
     for k, (seed, target) in enumerate(todo):
-        try:
-            scene = make_scene(params.distribution, seed, params.sim)
-        except ClothExplodedError as err:
-            log.warning("rollout %d: scene %d exploded while settling, skipped: %s", k, seed, err)
-            continue
-        with scene:
-            result = plan_with(
-                params.method,
-                models(target),
-                scene.cloth,
-                scene.pose,
-                scene.body,
-                target,
-                action_space=params.action_space,
-                seed=seed % 2**31,
-                iterations=plan_cfg.iterations,
-                plan_config=plan_cfg,
-            )
-            try:
-                outcome = scene.apply(result.action, fork=False)
-            except ClothExplodedError as err:
-                log.warning("rollout %d: cloth exploded during the action: %s", k, err)
-                continue
-            scores = score_outcome(
-                scene.cloth, outcome.cloth, scene.pose, scene.body, target, result.action
-            ).record()
-        a = result.action
-        records.append(
-            {
-                "method": params.method,
-                "variant": params.variant,
-                "distribution": params.distribution,
-                "shard": params.shard,
-                "rollout": k,
-                "scene_seed": seed,
-                "target": target,
-                "action_gx": float(a[0]),
-                "action_gy": float(a[1]),
-                "action_rx": float(a[2]),
-                "action_ry": float(a[3]),
-                "grasp_valid": bool(outcome.grasp_valid),
-                **scores,
-                "predicted_f1": (
-                    float("nan") if result.predicted_f1 is None else float(result.predicted_f1)
-                ),
-                "planning_s": float(result.seconds),
-            }
+        scene, seed = settled_scene(
+            params.distribution, seed, params.base_seed, params.shard, k, params.sim
         )
+        with scene:
+            scorer = Scorer(scene.surface, scene.pose, scene.body, target, reading="reference")
+            for spec in params.methods:
+                rec = _rollout(
+                    params, spec, artifacts(spec, target), scene, scorer, target, seed, base_plan
+                )
+                records.append({**rec, "rollout": k})
         elapsed = time.perf_counter() - t0
+        done = k + 1
         log.info(
-            "rollout %d/%d %s: %s F1 %.2f (predicted %s), plan %.2f s; %.0f s elapsed",
-            k + 1,
+            "rollout %d/%d (%s, scene %d): %s; %.0f s elapsed, ~%.0f s left",
+            done,
             len(todo),
             target,
-            params.method,
-            scores["f1"],
-            "-" if result.predicted_f1 is None else f"{result.predicted_f1:.2f}",
-            result.seconds,
+            seed,
+            ", ".join(f"{_name(r)} F1 {r['f1']:.2f}" for r in records[-len(params.methods) :]),
             elapsed,
+            elapsed / done * (len(todo) - done),
         )
     return records
 
 
+def _name(record: dict) -> str:
+    return "/".join(x for x in (record["method"], record["variant"], record["planner"]) if x)
+
+
+def _rollout(
+    params: EvalParams,
+    spec: MethodSpec,
+    artifact: Any,
+    scene,
+    scorer: Scorer,
+    target: str,
+    seed: int,
+    base_plan: PlanConfig,
+) -> dict:
+    """One method on one settled scene: plan, execute (forked), score; one record."""
+    record = {
+        "method": spec.method,
+        "variant": spec.variant,
+        "planner": spec.planner,
+        "distribution": params.distribution,
+        "shard": params.shard,
+        "scene_seed": seed,
+        "target": target,
+        "status": "ok",
+        "grasp_valid": False,
+        "tp": 0,
+        "fn": int(scorer.target_mask.sum()),
+        "fp": 0.0,
+        "f1": 0.0,
+        "f1_paper": 0.0,
+        "objective": float("nan"),
+        "predicted_f1": float("nan"),
+        "planning_s": float("nan"),
+        **{f"action_{c}": float("nan") for c in ("gx", "gy", "rx", "ry")},
+    }
+    cfg = replace(base_plan, reading=spec.planner) if spec.planner else base_plan
+    t0 = time.perf_counter()
+    try:
+        result = plan_with(
+            spec.method,
+            artifact,
+            _observation(spec, artifact, scene),
+            scene.pose,
+            scene.body,
+            target,
+            action_space=params.action_space,
+            seed=seed % 2**31,
+            iterations=cfg.iterations,
+            plan_config=cfg,
+        )
+    except Exception as err:  # recorded and counted, never dropped
+        log.warning(
+            "scene %d, %s: the plan failed: %s\n%s",
+            seed,
+            _name(record),
+            err,
+            traceback.format_exc(),
+        )
+        return {**record, "status": "plan_failed", "planning_s": time.perf_counter() - t0}
+    a = result.action
+    record.update(
+        {f"action_{c}": float(v) for c, v in zip(("gx", "gy", "rx", "ry"), a, strict=True)}
+    )
+    record["planning_s"] = float(result.seconds)
+    if result.predicted_f1 is not None:
+        record["predicted_f1"] = float(result.predicted_f1)
+    try:
+        outcome = scene.apply(a)
+    except ClothExplodedError as err:
+        log.warning(
+            "scene %d, %s: the cloth exploded during the action: %s", seed, _name(record), err
+        )
+        return {**record, "status": "exploded"}
+    score = scorer.score(scene.samples.points(outcome.cloth), a)
+    return {**record, **score.record(), "grasp_valid": bool(outcome.grasp_valid)}
+
+
 def write_records(records: list[dict], out: str | Path) -> Path:
-    """Parquet, written under a temporary name and renamed."""
+    """Parquet, written atomically."""
     import pandas as pd
 
     frame = pd.DataFrame.from_records(records, columns=list(RECORD_COLUMNS))
     return write_parquet(out, frame)
-
-
-def split_method(label: str) -> tuple[str, str]:
-    """An evaluation method label -> (method, variant): "robe-gnn2d" -> ("robe", "gnn2d")."""
-    method, _, variant = label.partition("-")
-    return method, variant

@@ -17,6 +17,7 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from robe.evaluation.bootstrap import all_paired_differences
@@ -32,8 +33,10 @@ from robe.evaluation.records import (
 from robe.files import write_text
 from robe.geometry.body import TARGETS
 
+#: Our rows that the paper's three methods correspond to, and the paper's names for them.
+PAPER_NAMES: dict[str, str] = {"RoBE": "RoBE", "PPO (sim)": "PPO", "Geometric": "Geometric"}
 #: Labels of the three methods in the paper, in its column order.
-PAPER_LABELS: tuple[str, ...] = ("RoBE", "PPO", "Geometric")
+PAPER_LABELS: tuple[str, ...] = tuple(PAPER_NAMES)
 
 #: Paper Table I, simulation rows: distribution -> label -> (F1 mean, F1 std).
 PAPER_TABLE1: dict[str, dict[str, tuple[float, float]]] = {
@@ -94,34 +97,63 @@ def _stats(f1: pd.Series) -> tuple[int, float, float]:
 # --------------------------------------------------------------------------- Table I
 
 
-def table1_long(df: pd.DataFrame, main_variant: str) -> pd.DataFrame:
-    """Tidy Table I: one row per (distribution, label) with n, mean, std, paper_mean,
-    paper_std and the formatted cell. Every paper distribution and paper method appears
-    (n=0, NaN statistics where the data has none); other RoBE variants appear when present."""
-    df = with_labels(df, main_variant)
+def _cell_stats(cell: pd.DataFrame) -> dict:
+    """Numbers of one table cell: F1 (reference) and paper-text F1 mean/std, how often the
+    grasp held cloth, how many plans failed or exploded, and the mean predicted-minus-simulated
+    F1 where the method predicts (RoBE)."""
+    n, mean, std = _stats(cell["f1"]) if len(cell) else (0, math.nan, math.nan)
+    out = {"n": n, "mean": mean, "std": std}
+    if "f1_paper" in cell:
+        _, out["paper_f1_mean"], out["paper_f1_std"] = _stats(cell["f1_paper"])
+    if "grasp_valid" in cell:
+        out["grasp_valid"] = float(cell["grasp_valid"].mean()) if n else math.nan
+    if "status" in cell:
+        for status in ("plan_failed", "exploded"):
+            out[status] = int((cell["status"] == status).sum())
+    if "predicted_f1" in cell:
+        pred = cell["predicted_f1"].to_numpy(float)
+        ok = np.isfinite(pred)
+        out["bias"] = (
+            float(np.sort(pred[ok] - cell["f1"].to_numpy(float)[ok]).mean())
+            if ok.any()
+            else math.nan
+        )
+    return out
+
+
+def table1_long(df: pd.DataFrame, main_variant: str, main_planner: str = "reference"):
+    """Tidy Table I: one row per (distribution, label) with n, F1 mean and std, the paper's
+    mean and std, the formatted cell, and the diagnostics of ``_cell_stats``. Every paper
+    distribution and paper method appears (n = 0, NaN where the data has none); the other
+    rows appear when present."""
+    df = with_labels(df, main_variant, main_planner)
     labels = label_order([*df["label"].unique(), *PAPER_LABELS])
-    groups = {k: g["f1"] for k, g in df.groupby(["distribution", "label"], sort=True)}
+    cells = dict(tuple(df.groupby(["distribution", "label"], sort=True)))
     rows = []
     for dist in distribution_order(df["distribution"].unique()):
         for label in labels:
-            f1 = groups.get((dist, label), pd.Series([], dtype=float))
-            paper = PAPER_TABLE1.get(dist, {}).get(label, (math.nan, math.nan))
-            rows.append(_table_row("distribution", dist, label, f1, paper))
+            cell = cells.get((dist, label), df.iloc[:0])
+            paper_name = PAPER_NAMES.get(label)
+            paper = PAPER_TABLE1.get(dist, {}).get(paper_name, (math.nan, math.nan))
+            rows.append(_table_row("distribution", dist, label, cell, paper))
     return pd.DataFrame(rows).astype({"n": "int64"})
 
 
-def _table_row(key: str, value: str, label: str, f1: pd.Series, paper: tuple[float, float]) -> dict:
-    """One row of a tidy table: our statistics of ``f1`` beside the paper's (mean, std)."""
-    n, mean, std = _stats(f1)
+def _table_row(
+    key: str, value: str, label: str, cell: pd.DataFrame, paper: tuple[float, float]
+) -> dict:
+    """One row of a tidy table: our statistics of ``cell`` beside the paper's (mean, std)."""
+    stats = _cell_stats(cell)
     return {
         key: value,
         "label": label,
-        "n": n,
-        "mean": mean,
-        "std": std,
+        "n": stats.pop("n"),
+        "mean": stats["mean"],
+        "std": stats["std"],
         "paper_mean": paper[0],
         "paper_std": paper[1],
-        "formatted": format_cell(mean, std, n) if n else _DASH,
+        "formatted": format_cell(stats["mean"], stats["std"], len(cell)) if len(cell) else _DASH,
+        **{k: v for k, v in stats.items() if k not in ("mean", "std")},
     }
 
 
@@ -139,7 +171,7 @@ def _wide(long: pd.DataFrame, row: str) -> pd.DataFrame:
         part = long[long["label"] == label].set_index(row)
         out[label] = part["formatted"]
         if _has_paper(long, label):
-            out[f"{label} (paper)"] = pd.Series(
+            out[f"{PAPER_NAMES[label]} (paper)"] = pd.Series(
                 [
                     format_cell(m, s)
                     for m, s in zip(part["paper_mean"], part["paper_std"], strict=True)
@@ -152,31 +184,36 @@ def _wide(long: pd.DataFrame, row: str) -> pd.DataFrame:
     return wide
 
 
-def table1(df: pd.DataFrame, main_variant: str) -> pd.DataFrame:
+def table1(df: pd.DataFrame, main_variant: str, main_planner: str = "reference") -> pd.DataFrame:
     """Table I: index = distribution (paper order), columns "RoBE", "RoBE (paper)", other RoBE
     variants, "PPO", "PPO (paper)", "Geometric", "Geometric (paper)"; our cells read
     "mean ± std (n=N)". Numeric values: ``table1_long``."""
-    return _wide(table1_long(df, main_variant), "distribution")
+    return _wide(table1_long(df, main_variant, main_planner), "distribution")
 
 
 # --------------------------------------------------------------------------- Table II
 
 
-def table2_long(df: pd.DataFrame, main_variant: str, distribution: str = "combo") -> pd.DataFrame:
+def table2_long(
+    df: pd.DataFrame,
+    main_variant: str,
+    distribution: str = "combo",
+    main_planner: str = "reference",
+) -> pd.DataFrame:
     """Tidy Table II: main-variant RoBE F1 per target on ``distribution`` (n, mean, std,
     paper_mean, paper_std, formatted), rows in ``TABLE2_ROWS`` order ending with "overall"
     (all rollouts of that distribution). The paper's values are given for combo only."""
-    df = with_labels(df, main_variant)
+    df = with_labels(df, main_variant, main_planner)
     sub = df[(df["label"] == "RoBE") & (df["distribution"] == distribution)]
-    groups = {k: g["f1"] for k, g in sub.groupby("target", sort=True)}
+    groups = dict(tuple(sub.groupby("target", sort=True)))
     extra = sorted(set(groups) - set(TABLE2_ROWS))
     rows = []
     for target in [*TABLE2_ROWS[:-1], *extra, OVERALL]:
-        f1 = sub["f1"] if target == OVERALL else groups.get(target, pd.Series([], dtype=float))
+        cell = sub if target == OVERALL else groups.get(target, sub.iloc[:0])
         paper = (math.nan, math.nan)
         if distribution == "combo":
             paper = PAPER_TABLE2_OVERALL if target == OVERALL else PAPER_TABLE2.get(target, paper)
-        rows.append(_table_row("target", target, "RoBE", f1, paper))
+        rows.append(_table_row("target", target, "RoBE", cell, paper))
     return pd.DataFrame(rows).astype({"n": "int64"})
 
 
@@ -192,7 +229,7 @@ def _display_tables(long: pd.DataFrame, row: str, names: Mapping[str, str]):
     with_paper = [_has_paper(long, x) for x in labels]
     header = [row.capitalize()]
     for label, paper in zip(labels, with_paper, strict=True):
-        header += [f"{label} (ours)", f"{label} (paper)"] if paper else [label]
+        header += [f"{label} (ours)", f"{PAPER_NAMES[label]} (paper)"] if paper else [label]
     md_rows, tex_rows = [], []
     for key in dict.fromkeys(long[row]):
         part = long[long[row] == key].set_index("label")
@@ -229,20 +266,52 @@ def _differences_display(diffs: pd.DataFrame):
     return header, md_rows, tex_rows
 
 
+def _diagnostics_display(long: pd.DataFrame):
+    """Per cell: rollouts, grasps on the cloth, failed plans, explosions, and the mean
+    predicted-minus-simulated F1 (RoBE), from ``table1_long``."""
+    header = [
+        "Distribution",
+        "Method",
+        "n",
+        "Grasp on cloth",
+        "Plan failed",
+        "Exploded",
+        "Predicted - simulated F1",
+    ]
+    md_rows = []
+    for r in long[long["n"] > 0].itertuples(index=False):
+        md_rows.append(
+            [
+                DISTRIBUTION_NAMES.get(r.distribution, r.distribution),
+                r.label,
+                str(r.n),
+                f"{100 * r.grasp_valid:.0f}%",
+                str(r.plan_failed),
+                str(r.exploded),
+                "—" if not math.isfinite(r.bias) else f"{r.bias:+.3f}",
+            ]
+        )
+    return header, md_rows
+
+
 def write_tables(
     df: pd.DataFrame,
     main_variant: str,
     out_dir: str | os.PathLike,
     n_boot: int = 2000,
     seed: int = 0,
+    main_planner: str = "reference",
 ) -> dict[str, Path]:
-    """Write table1, table2 and differences (.csv tidy numbers, .md, .tex) into
-    ``out_dir``; return {file name: path}. Same input -> byte-identical files."""
+    """Write into ``out_dir``: table1 and table2 (.csv tidy numbers with every diagnostic,
+    .md, .tex), table1_paper_f1.md (the paper-text F-score), diagnostics.md and differences
+    (.csv, .md, .tex); return {file name: path}. Same input -> byte-identical files."""
     out_dir = Path(out_dir)
-    t1 = table1_long(df, main_variant)
-    t2 = table2_long(df, main_variant)
-    diffs = all_paired_differences(df, main_variant, n_boot=n_boot, seed=seed)
-    sd_note = "F1 mean +- sample std (ddof=1) over rollouts"
+    t1 = table1_long(df, main_variant, main_planner)
+    t2 = table2_long(df, main_variant, main_planner=main_planner)
+    diffs = all_paired_differences(
+        df, main_variant, n_boot=n_boot, seed=seed, main_planner=main_planner
+    )
+    sd_note = "F1 mean +- sample std (ddof=1) over rollouts; the reference's F-score"
     written: dict[str, Path] = {}
 
     def put(name: str, text: str) -> None:
@@ -257,6 +326,27 @@ def write_tables(
         put(f"{stem}.md", f"{title} ({sd_note}; n = rollouts)\n\n" + to_markdown(header, md_rows))
         tex_header = [tex_escape(h) for h in header]
         put(f"{stem}.tex", to_latex(tex_header, tex_rows, f"{title}. {sd_note}."))
+    paper_f1 = t1.assign(
+        mean=t1["paper_f1_mean"],
+        std=t1["paper_f1_std"],
+        formatted=[
+            format_cell(m, sd, n) if n else _DASH
+            for m, sd, n in zip(t1["paper_f1_mean"], t1["paper_f1_std"], t1["n"], strict=True)
+        ],
+    )
+    header, md_rows, _ = _display_tables(paper_f1, "distribution", DISTRIBUTION_NAMES)
+    put(
+        "table1_paper_f1.md",
+        "Table I with the paper text's F-score (w = |chi_t| / |chi|, every bare non-target "
+        "point), ours beside the paper's values\n\n" + to_markdown(header, md_rows),
+    )
+    header, md_rows = _diagnostics_display(t1)
+    put(
+        "diagnostics.md",
+        "Per cell: how often the grasp held cloth, failed plans and cloth "
+        "explosions (counted with F1 0), and RoBE's mean predicted minus simulated F1\n\n"
+        + to_markdown(header, md_rows, left=2),
+    )
     header, md_rows, tex_rows = _differences_display(diffs)
     put("differences.csv", to_csv(diffs))
     note = (

@@ -5,11 +5,11 @@ in 2D (paper: C(x, V) = 0). The paper's lambda = 2.8 cm was tuned for the full-r
 (~2.7 cm vertex spacing); on the 5 cm-voxelised cloud that the model predicts, 2.8 cm leaves
 holes between neighbouring voxel points under a flat blanket, so ``COVER_RADIUS`` = 5 cm, the
 radius the reference code applies to that cloud. ``robe.geometry.bed.GRASP_RADIUS`` (the paper's
-lambda) is for grasp validity on the full mesh.
+lambda) is for grasp validity on the blanket's surface.
 
 Objective O = O_t + O_n + O_h + O_d (maximised; best value 100). Two readings:
 
-``"paper"`` (``DEFAULT_READING``): the printed formula, with its typos resolved so that O is 100
+``"paper"``: the printed formula, with its typos resolved so that O is 100
 when the whole target and nothing else ends uncovered and the head ends uncovered. Every term
 reads the final state only; ``covered_before`` is unused.
 
@@ -26,7 +26,8 @@ reads the final state only; ``covered_before`` is unused.
 * O_h = -2 alpha * rho_h / |chi_h|, rho_h = head points covered after (printed without sign).
 * O_d = -150 when ||a_r - a_g|| > 1.5 m (printed without sign), else 0.
 
-``"reference"``: the authors' code. O_t as above; O_n = -(phi / (0.05 N_all)) * sum of Gamma_i
+``"reference"`` (``DEFAULT_READING``: the objective behind the paper's tables): the authors'
+code. O_t as above; O_n = -(phi / (0.05 N_all)) * sum of Gamma_i
 over non-target points (head excluded) covered before and uncovered after, N_all = |chi_n| +
 |chi_h| (its Xi with |chi_t| cancelled by a division by |chi_t|); O_h = -2 alpha * (head points
 covered after but not before) / |chi_h|; O_d = -150 when ||a_r - a_g|| >= 1.5 m.
@@ -57,8 +58,8 @@ from robe.geometry.body import target_mask as _target_mask
 COVER_RADIUS = 0.05
 
 READINGS = ("paper", "reference")
-#: The planner follows the paper's printed formula by default.
-DEFAULT_READING = "paper"
+#: The planner follows the authors' code by default: its objective produced the paper's tables.
+DEFAULT_READING = "reference"
 
 ALPHA = 100.0
 PHI = 100.0

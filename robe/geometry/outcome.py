@@ -27,15 +27,15 @@ from robe.geometry.objective import (
 
 @dataclass(frozen=True)
 class OutcomeScore:
-    """The scores of one outcome and the coverage behind them.
-
-    ``covered_after`` (P,) per body point; ``nodes_after`` (M, 2) the voxel points after.
-    """
+    """The scores of one outcome and the coverage behind them: TP, FN, FP and F1 of the
+    reference's F-score (the paper's tables), ``f1_paper`` of the paper's text, O and its
+    terms; ``covered_after`` (P,) per body point; ``nodes_after`` (M, 2) the voxel points."""
 
     tp: int
     fn: int
     fp: float
     f1: float
+    f1_paper: float
     objective: float
     terms: ObjectiveTerms
     covered_after: np.ndarray
@@ -48,6 +48,7 @@ class OutcomeScore:
             "fn": self.fn,
             "fp": float(self.fp),
             "f1": float(self.f1),
+            "f1_paper": float(self.f1_paper),
             "objective": float(self.objective),
         }
 
@@ -85,7 +86,12 @@ class Scorer:
         return unfold_overhang(cloth_final)[self.indices, :2]
 
     def score(self, cloth_final: np.ndarray, action: np.ndarray) -> OutcomeScore:
-        nodes = self.final_nodes(cloth_final)
+        """Scores of a final cloud (the same points as the initial one, in order)."""
+        return self.score_nodes(self.final_nodes(cloth_final), action)
+
+    def score_nodes(self, nodes: np.ndarray, action: np.ndarray) -> OutcomeScore:
+        """Scores of the voxel points after the action (M, 2 or 3), e.g. a prediction."""
+        nodes = np.asarray(nodes)[:, :2]
         after = covered(self.points, nodes, self.cover_radius)
         terms = objective(
             self.points,
@@ -97,8 +103,19 @@ class Scorer:
             reading=self.reading,
         )
         fs = f_score(self.target_mask, self.covered_before, after, self.head_mask)
+        paper = f_score(
+            self.target_mask, self.covered_before, after, self.head_mask, reading="paper"
+        )
         return OutcomeScore(
-            fs.tp, fs.fn, float(fs.fp), float(fs.f1), float(terms.total), terms, after, nodes
+            fs.tp,
+            fs.fn,
+            float(fs.fp),
+            float(fs.f1),
+            float(paper.f1),
+            float(terms.total),
+            terms,
+            after,
+            nodes,
         )
 
 

@@ -31,15 +31,22 @@ from robe.model.settings import DEVICES, TrainConfig
 from robe.planning.methods import METHODS
 from robe.planning.settings import PlanConfig
 from robe.sim.distributions import DISTRIBUTIONS
+from robe.workflow.grid import EVAL_METHODS
 
 NAMES: dict[str, tuple[str, ...]] = {
     "distributions": DISTRIBUTIONS,
     "targets": TARGETS,
     "methods": METHODS,
+    "eval_methods": EVAL_METHODS,
     "readings": READINGS,
     "devices": DEVICES,
 }
-SECTIONS: dict[str, type] = {"plan": PlanConfig, "ppo": PPOConfig, "train": TrainConfig}
+SECTIONS: dict[str, type] = {
+    "plan": PlanConfig,
+    "ppo": PPOConfig,
+    "ppo_model": PPOConfig,
+    "train": TrainConfig,
+}
 
 
 class ConfigError(ValueError):
@@ -124,6 +131,12 @@ def cross_key_problems(config: dict) -> list[str]:
         )
     if config["data"]["shards"].get("training", 0) < 1:
         problems.append("data.shards.training: the model needs at least one training shard")
+    ppo_model = config["ppo_model"]["model"]
+    if "ppo_model" in ev["methods"]:
+        if ppo_model not in models:
+            problems.append(f"ppo_model.model: unknown model variant {ppo_model!r} (see models)")
+        elif models[ppo_model].get("mode", "2d") != "2d":
+            problems.append(f"ppo_model.model: {ppo_model!r} is not a 2D model")
     return problems
 
 

@@ -1,12 +1,23 @@
 """Which jobs the workflow runs and which files they read, as functions of the config.
 
 The ``.smk`` files stay wiring: their input functions and target lists call these.
+
+Evaluation groups (one job per group x distribution x shard; ``robe.evaluation.rollouts``):
+``robe-<variant>`` evaluates one trained model, under every planner reading of
+``evaluate.readings`` for the main variant and under the first for the others;
+``geometric``; ``ppo-sim`` and ``ppo-model`` the PPO policies trained in the simulator and
+on the learned model.
 """
 
 from __future__ import annotations
 
 from robe.geometry.body import TARGETS
 from robe.sim.distributions import DISTRIBUTIONS
+
+#: Names of ``evaluate.methods``.
+EVAL_METHODS = ("robe", "geometric", "ppo_sim", "ppo_model")
+#: PPO training environments: the simulator, or the learned dynamics model.
+PPO_ENVS = ("sim", "model")
 
 
 def collected_distributions(config: dict) -> list[str]:
@@ -25,23 +36,49 @@ def heldout_manifests(config: dict) -> list[str]:
     return [f"results/data/{d}/manifest.json" for d in collected_distributions(config)]
 
 
-def eval_methods(config: dict) -> list[str]:
-    """Evaluation labels: robe-{variant} per evaluated variant, then the baselines."""
+def eval_groups(config: dict) -> list[str]:
+    """Evaluation groups: robe-{variant} per evaluated variant, then the baselines."""
     ev = config["evaluate"]
-    labels = [f"robe-{v}" for v in ev["variants"]] if "robe" in ev["methods"] else []
-    return labels + [m for m in ("geometric", "ppo") if m in ev["methods"]]
+    groups = [f"robe-{v}" for v in ev["variants"]] if "robe" in ev["methods"] else []
+    groups += ["geometric"] if "geometric" in ev["methods"] else []
+    return groups + [f"ppo-{env}" for env in PPO_ENVS if f"ppo_{env}" in ev["methods"]]
 
 
-def evaluation_inputs(method_label: str) -> dict[str, object]:
-    """What one evaluated method needs: a model and its run (RoBE), or the ten policies."""
-    method, _, variant = method_label.partition("-")
-    if method == "robe":
+def group_methods(config: dict, group: str) -> list[dict]:
+    """The methods one group evaluates (``robe.evaluation.rollouts.MethodSpec`` fields)."""
+    ev = config["evaluate"]
+    kind, _, variant = group.partition("-")
+    if kind == "robe":
+        readings = ev["readings"] if variant == ev["main_variant"] else ev["readings"][:1]
+        return [{"method": "robe", "variant": variant, "planner": r} for r in readings]
+    if kind == "ppo":
+        return [{"method": "ppo", "variant": variant, "planner": ""}]
+    return [{"method": kind, "variant": "", "planner": ""}]
+
+
+def group_shards(config: dict, group: str) -> int:
+    """Shards of a group: every shard for the main rows, ``variant_shards`` for the other
+    RoBE variants (at least 50 rollouts per cell by default)."""
+    ev = config["evaluate"]
+    other = group.startswith("robe-") and group != f"robe-{ev['main_variant']}"
+    return min(ev["variant_shards"], ev["shards"]) if other else ev["shards"]
+
+
+def ppo_policies(env: str) -> list[str]:
+    """The ten policy files of one PPO environment."""
+    return [f"results/ppo/{env}/{t}/policy.pt" for t in TARGETS]
+
+
+def evaluation_inputs(group: str) -> dict[str, object]:
+    """What one group needs: a model and its run (RoBE), or the ten policies (PPO)."""
+    kind, _, variant = group.partition("-")
+    if kind == "robe":
         return {
             "model": f"results/models/{variant}/model.pt",
             "run": f"results/models/{variant}/run.json",
         }
-    if method == "ppo":
-        return {"policies": [f"results/ppo/{t}/policy.pt" for t in TARGETS]}
+    if kind == "ppo":
+        return {"policies": ppo_policies(variant)}
     return {}
 
 
@@ -49,11 +86,17 @@ def evaluation_outputs(config: dict) -> list[str]:
     """Every record file of the grid."""
     ev = config["evaluate"]
     return [
-        f"results/eval/{m}/{d}/shard-{k}.parquet"
-        for m in eval_methods(config)
+        f"results/eval/{g}/{d}/shard-{k}.parquet"
+        for g in eval_groups(config)
         for d in ev["distributions"]
-        for k in range(ev["shards"])
+        for k in range(group_shards(config, g))
     ]
+
+
+def ppo_outputs(config: dict) -> list[str]:
+    """The policy files of every PPO environment the evaluation uses."""
+    methods = config["evaluate"]["methods"]
+    return [p for env in PPO_ENVS if f"ppo_{env}" in methods for p in ppo_policies(env)]
 
 
 def example_distribution(config: dict) -> str:
@@ -66,11 +109,11 @@ def example_distribution(config: dict) -> str:
 def example_inputs(config: dict) -> list[str]:
     """The records the example figure draws from: its distribution, for the main RoBE
     variant and the baselines (so a change to another variant does not redraw it)."""
-    ev = config["evaluate"]
-    main = f"robe-{ev['main_variant']}"
-    methods = [m for m in eval_methods(config) if not m.startswith("robe-") or m == main]
+    main = f"robe-{config['evaluate']['main_variant']}"
+    groups = [g for g in eval_groups(config) if not g.startswith("robe-") or g == main]
+    dist = example_distribution(config)
     return [
-        f"results/eval/{m}/{example_distribution(config)}/shard-{k}.parquet"
-        for m in methods
-        for k in range(ev["shards"])
+        f"results/eval/{g}/{dist}/shard-{k}.parquet"
+        for g in groups
+        for k in range(group_shards(config, g))
     ]

@@ -1,4 +1,9 @@
-"""The tracked job of one PPO policy: training curves and the policy file in MLflow."""
+"""The tracked job of one PPO policy: its learning curve and policy file in MLflow.
+
+``env`` "sim" trains in the simulator (the paper's baseline); "model" on the learned
+dynamics model (``robe.baselines.ppo.model_env``), from the training distribution's settled
+scenes that the data collection simulated.
+"""
 
 from __future__ import annotations
 
@@ -15,22 +20,58 @@ from robe.workflow.tracking import TrackingConfig, run
 log = logging.getLogger(__name__)
 
 
+def model_states(model, manifest: str | Path, pool_size: int) -> list:
+    """The first ``pool_size`` settled scenes of the training split, observed as the model
+    was trained to observe them."""
+    from robe.baselines.ppo.model_env import State
+    from robe.data.dataset import GraphSettings, load_split, observed
+    from robe.model.network import graph_settings
+
+    arrays, _, mesh = load_split(manifest, "train", limit=pool_size)
+    settings = GraphSettings(observation=graph_settings(model)["observation"])
+    return [
+        State(observed(c, settings, mesh), p, b)
+        for c, p, b in zip(arrays["cloth_initial"], arrays["pose"], arrays["body"], strict=True)
+    ]
+
+
 def train_ppo(
     target: str,
     settings: dict,
     tracking: TrackingConfig,
     out_policy: str | Path,
     out_run: str | Path,
+    *,
+    env: str = "sim",
     sim: dict | None = None,
+    model_path: str | Path | None = None,
+    manifest: str | Path | None = None,
 ) -> dict:
-    """Train the PPO policy of one target, its curves logged to MLflow."""
+    """Train the PPO policy of one target in ``env``, its curves logged to MLflow."""
     cfg = PPOConfig.from_mapping(settings)
-    with run(
-        tracking, f"ppo-{target}", tags={"method": "ppo", "target": target, "rule": "train_ppo"}
-    ) as active:
+    make_env = None
+    if env == "model":
+        from robe.baselines.ppo.model_env import ModelBeddingEnv
+        from robe.planning.methods import load_method
+
+        model = load_method("robe", model_path)
+        states = model_states(model, manifest, cfg.pool_size)
+        log.info("ppo %s on the model %s: %d pooled scenes", target, model_path, len(states))
+
+        def make_env(stream: int) -> ModelBeddingEnv:
+            return ModelBeddingEnv(
+                target, model, states, action_space_name=cfg.action_space, reading=cfg.reading
+            )
+    elif env != "sim":
+        raise ValueError(f"unknown PPO environment {env!r}; choose sim or model")
+    name = f"ppo-{env}-{target}"
+    tags = {"method": "ppo", "env": env, "target": target, "rule": f"train_ppo_{env}"}
+    with run(tracking, name, tags=tags) as active:
         import mlflow
 
-        mlflow.log_params({"target": target, **{k: str(v) for k, v in cfg.as_dict().items()}})
+        mlflow.log_params(
+            {"target": target, "env": env, **{k: str(v) for k, v in cfg.as_dict().items()}}
+        )
 
         def on_update(record: dict) -> None:
             step = int(record["timesteps"])
@@ -42,16 +83,10 @@ def train_ppo(
                 },
                 step=step,
             )
-            log.info(
-                "ppo %s: %d/%d timesteps, mean reward %.1f, mean F1 %.2f",
-                target,
-                step,
-                cfg.timesteps,
-                record["mean_reward"],
-                record["mean_f1"],
-            )
 
-        summary = train_policy(target, cfg, out_policy, on_update, sim_config=sim or None)
+        summary = train_policy(
+            target, cfg, out_policy, on_update, sim_config=sim or None, make_env=make_env
+        )
         mlflow.log_artifact(str(out_policy))
         run_id = active.info.run_id
     write_json(
@@ -59,7 +94,8 @@ def train_ppo(
         {
             "run_id": run_id,
             "target": target,
-            "run_name": f"ppo-{target}",
+            "env": env,
+            "run_name": name,
             "seconds": summary.get("seconds"),
         },
     )

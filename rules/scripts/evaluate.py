@@ -1,17 +1,16 @@
-"""Snakemake adapter: evaluate one method on one shard of one distribution."""
+"""Snakemake adapter: evaluate one group of methods on one shard of one distribution."""
 
 import logging
 from pathlib import Path
 
-from robe.evaluation.rollouts import EvalParams, split_method
+from robe.evaluation.rollouts import EvalParams, MethodSpec
 from robe.workflow.evaluate import evaluate_tracked
 from robe.workflow.tracking import TrackingConfig
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
-method, variant = split_method(snakemake.wildcards.method)  # "robe-gnn2d" -> robe, gnn2d
 params = EvalParams(
-    method=method,
-    variant=variant,
+    group=snakemake.wildcards.group,
+    methods=tuple(MethodSpec(**m) for m in snakemake.params.methods),
     distribution=snakemake.wildcards.distribution,
     shard=int(snakemake.wildcards.shard),
     rollouts=int(snakemake.params.rollouts),

@@ -12,4 +12,5 @@ figure_examples(
     snakemake.output[0],
     distribution=snakemake.params.distribution,
     sim=dict(snakemake.params.sim),
+    main_planner=snakemake.params.main_planner,
 )

@@ -1,4 +1,4 @@
-"""Snakemake adapter: Tables I and II, paired differences and the F1 figure."""
+"""Snakemake adapter: Tables I and II, paired differences, diagnostics and the F1 figure."""
 
 import logging
 from pathlib import Path
@@ -9,11 +9,13 @@ from robe.evaluation.tables import write_tables
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 records = load_records(list(snakemake.input))
+main, planner = snakemake.params.main_variant, snakemake.params.main_planner
 written = write_tables(
     records,
-    snakemake.params.main_variant,
+    main,
     Path(snakemake.output.table1).parent,
     seed=int(snakemake.params.seed),
+    main_planner=planner,
 )
-figure_f1_by_method(records, snakemake.params.main_variant, snakemake.output.figure)
+figure_f1_by_method(records, main, snakemake.output.figure, main_planner=planner)
 logging.info("%d rollouts -> %s", len(records), ", ".join(sorted(written)))

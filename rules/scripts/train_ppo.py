@@ -1,6 +1,7 @@
-"""Snakemake adapter: train the PPO policy of one target."""
+"""Snakemake adapter: train the PPO policy of one target (in the simulator or on the model)."""
 
 import logging
+from pathlib import Path
 
 from robe.workflow.tracking import TrackingConfig
 from robe.workflow.train_ppo import train_ppo
@@ -12,5 +13,8 @@ train_ppo(
     TrackingConfig(**snakemake.params.tracking),
     snakemake.output.policy,
     snakemake.output.run,
+    env=Path(snakemake.output.policy).parent.parent.name,  # results/ppo/{env}/{target}/
     sim=dict(snakemake.params.sim),
+    model_path=snakemake.input.get("model"),
+    manifest=snakemake.input.get("manifest"),
 )

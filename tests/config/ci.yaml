@@ -13,6 +13,13 @@ ppo:
   batch_size: 4
   n_epochs: 1
   pool_size: 1
+ppo_model:
+  timesteps: 16
+  n_steps: 8
+  batch_size: 4
+  n_epochs: 1
+  pool_size: 2
 evaluate:
   shards: 1
+  variant_shards: 1
   rollouts_per_shard: 1

@@ -113,6 +113,7 @@ def train_policy(
     *,
     scene_factory: SceneFactory | None = None,
     sim_config: Any = None,
+    make_env: Callable[[int], Any] | None = None,
 ) -> dict[str, Any]:
     """Train the PPO policy of ``target``; save it to ``out_path``; return a summary.
 
@@ -122,6 +123,7 @@ def train_policy(
     ...). The summary has the path, the config, the history of those stats and the time.
     ``scene_factory`` / ``sim_config`` go to each ``BeddingEnv``; with ``n_envs`` > 1 each
     environment runs in its own forked subprocess with its own pool (stream = its index).
+    ``make_env(stream)`` replaces the simulator's environment (e.g. ``ModelBeddingEnv``).
     """
     import stable_baselines3
     import torch
@@ -131,8 +133,10 @@ def train_policy(
     _target_index(target)
     out = Path(out_path)
 
-    def env_fn(stream: int) -> Callable[[], BeddingEnv]:
-        def make() -> BeddingEnv:
+    def env_fn(stream: int) -> Callable[[], Any]:
+        def make() -> Any:
+            if make_env is not None:
+                return make_env(stream)
             return BeddingEnv(
                 target,
                 distribution=cfg.distribution,

@@ -30,6 +30,7 @@ include: "rules/train.smk"
 include: "rules/ppo.smk"
 include: "rules/evaluate.smk"
 include: "rules/tables.smk"
+include: "rules/ablation.smk"
 
 
 rule all:

@@ -21,7 +21,8 @@ def f1_agreement(
     For each held-out sample the F-score of the model's predicted final cloud is compared
     with the F-score of the simulated final cloud (same voxel nodes, same body points): the
     mean absolute difference and their correlation say how far the planner can trust the
-    model's view of an outcome.
+    model's view of an outcome, the mean difference (predicted - simulated, ``f1_bias``)
+    whether it is optimistic.
     """
     pred_f1, sim_f1 = [], []
     model.eval()
@@ -43,6 +44,7 @@ def f1_agreement(
     corr = float(np.corrcoef(p, s)[0, 1]) if p.std() > 0 and s.std() > 0 else float("nan")
     return {
         "f1_abs_error": float(np.mean(np.abs(p - s))),
+        "f1_bias": float(np.mean(p - s)),
         "f1_corr": corr,
         "f1_predicted_mean": float(p.mean()),
         "f1_simulated_mean": float(s.mean()),

@@ -93,6 +93,11 @@ def evaluation_outputs(config: dict) -> list[str]:
     ]
 
 
+def robe_outputs(config: dict) -> list[str]:
+    """The record files of the RoBE groups (one per evaluated model variant)."""
+    return [f for f in evaluation_outputs(config) if f.startswith("results/eval/robe-")]
+
+
 def ppo_outputs(config: dict) -> list[str]:
     """The policy files of every PPO environment the evaluation uses."""
     methods = config["evaluate"]["methods"]

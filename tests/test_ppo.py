@@ -16,9 +16,11 @@ from robe.baselines.ppo.spaces import pose_observation
 from robe.baselines.ppo.standin import PaperFoldScene
 from robe.baselines.ppo.training import train_policy
 from robe.data.cloud import process_cloud
+from robe.data.graph import build_graph
 from robe.geometry.bed import ACTION_SPACES, scale_action, unscale_action
 from robe.geometry.body import body_points, head_mask, target_mask
 from robe.geometry.objective import covered, f_score, objective
+from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
 from robe.sim.scene import Outcome
 
 TINY = PPOConfig(timesteps=64, n_steps=32, batch_size=16, n_epochs=2, pool_size=2, seed=3)
@@ -46,9 +48,9 @@ class LyingScene(PaperFoldScene):
 
 
 def _expected(scene: PaperFoldScene, target: str, metric: np.ndarray, final: np.ndarray):
-    """O and F1 computed directly, as the planner scores an outcome."""
+    """O and F1 computed directly, as the evaluation scores an outcome: on the surface."""
     bp = body_points(scene.pose, scene.body)
-    pc = process_cloud(scene.cloth, final)
+    pc = process_cloud(scene.surface, scene.samples.points(final))
     before = covered(bp.points, pc.initial)
     after = covered(bp.points, pc.final)
     terms = objective(bp.points, bp.segments, target, before, after, metric)
@@ -295,3 +297,102 @@ def test_real_simulator_env() -> None:
         assert not info["exploded"]
     finally:
         env.close()
+
+
+# --- PPO on the learned model ---------------------------------------------------------------
+
+
+def _tiny_model():
+    from robe.data.dataset import normalisation_stats
+    from robe.data.graph import build_graph
+    from robe.model.network import ClothDynamics, ModelConfig
+
+    torch.manual_seed(0)
+    model = ClothDynamics(ModelConfig(hidden=16, edge_hidden=8, steps=2))
+    scene = PaperFoldScene(0)
+    nodes = process_cloud(scene.surface).initial
+    rng = np.random.default_rng(0)
+    graphs = [
+        build_graph(nodes, rng.uniform(-0.4, 0.4, 4), target=rng.normal(0, 0.05, nodes.shape))
+        for _ in range(3)
+    ]
+    model.set_normalisation(normalisation_stats(graphs, model.feature_map))
+    model.graph = {"voxel": 0.05, "radius": 0.06, "observation": "surface"}
+    return model.eval()
+
+
+def _states(n: int = 3):
+    from robe.baselines.ppo.model_env import State
+
+    return [State(s.surface, s.pose, s.body) for s in (PaperFoldScene(k) for k in range(n))]
+
+
+def test_model_env_passes_check_env_and_is_deterministic() -> None:
+    from robe.baselines.ppo.model_env import ModelBeddingEnv
+
+    env = ModelBeddingEnv("right_leg", _tiny_model(), _states())
+    check_env(env, skip_render_check=True)
+    action = np.array([0.5, 0.6, 0.0, -0.5], dtype=np.float32)
+    rewards = []
+    for _ in range(2):
+        env.reset(options={"scene": 1})
+        _, reward, terminated, _, info = env.step(action)
+        rewards.append(reward)
+        assert terminated
+        assert info["grasp_valid"]
+        assert 0.0 <= info["f1"] <= 1.0
+    assert rewards[0] == rewards[1]
+
+
+def test_model_env_reward_is_the_objective_of_the_prediction() -> None:
+    from robe.baselines.ppo.model_env import ModelBeddingEnv
+    from robe.geometry.outcome import Scorer
+
+    model, states = _tiny_model(), _states()
+    env = ModelBeddingEnv("left_arm", model, states)
+    metric = np.array([-0.3, -0.2, 0.1, -0.3])
+    env.reset(options={"scene": 0})
+    _, reward, *_, info = env.step(unscale_action(metric))
+    scorer = Scorer(states[0].cloud, states[0].pose, states[0].body, "left_arm")
+    graph = build_graph(scorer.nodes_before, metric, 0.06)
+    predicted = scorer.nodes_before + model.predict(graph).numpy()
+    want = scorer.score_nodes(predicted, metric)
+    assert reward == pytest.approx(want.objective, abs=1e-4)
+    assert info["f1"] == pytest.approx(want.f1, abs=1e-4)
+    # No cloth under the grasp: nothing moves, whatever the model would predict.
+    off = np.array([0.0, -1.0, 0.3, 0.8])  # the sheet starts at y = -0.65
+    env.reset(options={"scene": 0})
+    _, reward, *_, info = env.step(unscale_action(off))
+    assert not info["grasp_valid"]
+    assert reward == pytest.approx(scorer.score_nodes(scorer.nodes_before, off).objective)
+
+
+def test_model_env_refuses_what_it_cannot_use() -> None:
+    from robe.baselines.ppo.model_env import ModelBeddingEnv, State
+
+    with pytest.raises(ValueError, match="RoBE dynamics model"):
+        ModelBeddingEnv("left_arm", object(), _states())
+    with pytest.raises(ValueError, match="cloth"):
+        ModelBeddingEnv("left_arm", _tiny_model(), [])
+    empty = State(np.empty((0, 3)), DEFAULT_POSE, DEFAULT_BODY)
+    with pytest.raises(ValueError, match="cloth"):
+        ModelBeddingEnv("left_arm", _tiny_model(), [empty])
+
+
+def test_train_on_the_model_env(tmp_path) -> None:
+    from robe.baselines.ppo.model_env import ModelBeddingEnv
+
+    model, states = _tiny_model(), _states(2)
+    cfg = PPOConfig(timesteps=64, n_steps=32, batch_size=16, n_epochs=1, seed=1)
+    out = []
+    for k in range(2):
+        summary = train_policy(
+            "right_arm",
+            cfg,
+            tmp_path / f"p{k}.pt",
+            make_env=lambda _: ModelBeddingEnv("right_arm", model, states),
+        )
+        out.append(load_policy(tmp_path / f"p{k}.pt").action(DEFAULT_POSE))
+        assert summary["timesteps"] == 64
+        assert len(summary["history"]) == 2
+    np.testing.assert_array_equal(out[0], out[1])  # seeded: the same policy twice

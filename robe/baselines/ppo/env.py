@@ -177,8 +177,9 @@ class BeddingEnv(gym.Env):
     def _describe(self, scene_seed: int, scene: Any) -> _Pooled:
         pose = np.asarray(scene.pose, dtype=np.float64)
         cloth = np.asarray(scene.cloth, dtype=np.float64)
+        # Scored on the blanket's surface points, as the evaluation scores every method.
         scorer = Scorer(
-            cloth,
+            np.asarray(scene.surface, dtype=np.float64),
             pose,
             np.asarray(scene.body, dtype=np.float64),
             self.target,
@@ -228,8 +229,8 @@ class BeddingEnv(gym.Env):
         return np.asarray(outcome.cloth, dtype=np.float64), True, False
 
     def _score(self, pooled: _Pooled, metric: np.ndarray, final: np.ndarray) -> dict[str, Any]:
-        """Reward, objective terms and F-score of ``final`` (full cloth) on a pooled scene."""
-        out = pooled.scorer.score(final, metric)
+        """Reward, objective terms and F-score of ``final`` (mesh vertices) on a pooled scene."""
+        out = pooled.scorer.score(pooled.scene.samples.points(final), metric)
         terms = out.terms
         return {
             "reward": float(terms.total),

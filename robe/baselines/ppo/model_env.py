@@ -84,8 +84,8 @@ class ModelBeddingEnv(gym.Env):
         graph = graph_settings(model)
         if graph["mode"] != "2d":
             raise ValueError("the model env needs a 2D dynamics model")
-        if not states:
-            raise ValueError("the model env needs at least one pooled state")
+        if not states or any(len(st.cloud) == 0 for st in states):
+            raise ValueError("the model env needs pooled scenes with cloth in them")
         self.target = target
         self.model = model.eval()
         self.states = list(states)

@@ -48,6 +48,10 @@ class PaperFoldScene:
         return self._cloth.copy()
 
     @property
+    def samples(self):
+        return self._samples
+
+    @property
     def surface(self) -> np.ndarray:
         return self._samples.points(self._cloth)
 

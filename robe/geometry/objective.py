@@ -269,37 +269,21 @@ def objective(
     covered_before: Any,
     covered_after: Any,
     action: Any,
-    *,
-    alpha: float = ALPHA,
-    phi: float = PHI,
-    head_weight: float = HEAD_WEIGHT,
-    length_penalty: float = LENGTH_PENALTY,
-    max_length: float = MAX_ACTION_LENGTH,
-    reading: str = DEFAULT_READING,
+    **weights: Any,
 ) -> ObjectiveTerms:
     """O = O_t + O_n + O_h + O_d for one outcome (see the module docstring for the readings).
 
     ``points`` (P, 2) body points; ``segments_or_roles`` their segment labels or a
     ``PointRoles`` for ``target``; ``covered_before`` / ``covered_after`` (P,) bool from
-    ``covered``; ``action`` (4,) in metres.
+    ``covered``; ``action`` (4,) in metres; keywords (weights, ``reading``) as
+    ``objective_terms_batch``.
     """
     after = _bool_array(covered_after, ("P",), "covered_after")
     action = np.asarray(action, dtype=float)
     if action.shape != (4,):
         raise ValueError(f"action must have shape (4,), got {action.shape}")
     terms = objective_terms_batch(
-        points,
-        segments_or_roles,
-        target,
-        covered_before,
-        after[None],
-        action[None],
-        alpha=alpha,
-        phi=phi,
-        head_weight=head_weight,
-        length_penalty=length_penalty,
-        max_length=max_length,
-        reading=reading,
+        points, segments_or_roles, target, covered_before, after[None], action[None], **weights
     )
     return ObjectiveTerms(*(float(np.asarray(v)[0]) for v in vars(terms).values()))
 

@@ -18,6 +18,7 @@ from robe.geometry.objective import (
     COVER_RADIUS,
     DEFAULT_READING,
     ObjectiveTerms,
+    PointRoles,
     covered,
     f_score,
     objective,
@@ -53,6 +54,27 @@ class OutcomeScore:
         }
 
 
+@dataclass(frozen=True)
+class TargetPoints:
+    """The body points of a person and their roles for one target (``robe.geometry.body``,
+    ``robe.geometry.objective.point_roles``)."""
+
+    points: np.ndarray
+    roles: PointRoles
+    target_mask: np.ndarray
+    head_mask: np.ndarray
+
+    @classmethod
+    def of(cls, pose: np.ndarray, body: np.ndarray, target: str) -> TargetPoints:
+        bp = body_points(pose, body)
+        return cls(
+            bp.points,
+            point_roles(bp.points, bp.segments, target),
+            target_mask(target, bp.segments),
+            head_mask(bp.segments),
+        )
+
+
 class Scorer:
     """Everything about the initial state and the target that no action changes; ``score``
     then costs one unfolding, one lookup and one coverage query per outcome."""
@@ -74,12 +96,10 @@ class Scorer:
         proc = process_cloud(cloth_initial, voxel=voxel)
         self.indices = proc.indices
         self.nodes_before = proc.initial
-        bp = body_points(pose, body)
-        self.points = bp.points
-        self.roles = point_roles(bp.points, bp.segments, target)
-        self.target_mask = target_mask(target, bp.segments)
-        self.head_mask = head_mask(bp.segments)
-        self.covered_before = covered(bp.points, self.nodes_before, self.cover_radius)
+        tp = TargetPoints.of(pose, body, target)
+        self.points, self.roles = tp.points, tp.roles
+        self.target_mask, self.head_mask = tp.target_mask, tp.head_mask
+        self.covered_before = covered(tp.points, self.nodes_before, self.cover_radius)
 
     def final_nodes(self, cloth_final: np.ndarray) -> np.ndarray:
         """(M, 2) the initial cloud's voxel points, read off a final cloud."""

@@ -18,14 +18,13 @@ from scipy.spatial import cKDTree
 from robe.data.cloud import process_observation
 from robe.data.graph import build_graph
 from robe.geometry.bed import GRASP_RADIUS, scale_action
-from robe.geometry.body import body_points, head_mask, target_mask
 from robe.geometry.objective import (
     covered,
     covered_batch,
     f_score,
     objective_terms_batch,
-    point_roles,
 )
+from robe.geometry.outcome import TargetPoints
 from robe.geometry.pose import JOINTS
 from robe.model.network import graph_settings
 from robe.planning.settings import PlanConfig
@@ -101,12 +100,10 @@ class Problem:
         self.radius = radius
         self.graph = build_graph(self.nodes, np.zeros(4), radius)
         self._cloth_index = cKDTree(cloud[:, :2])  # built once for every population
-        bp = body_points(pose, body)
-        self.points = bp.points
-        self.roles = point_roles(bp.points, bp.segments, target)
-        self.target_mask = target_mask(target, bp.segments)
-        self.head_mask = head_mask(bp.segments)
-        self.before = covered(bp.points, self.nodes_2d, cfg.cover_radius)
+        tp = TargetPoints.of(pose, body, target)
+        self.points, self.roles = tp.points, tp.roles
+        self.target_mask, self.head_mask = tp.target_mask, tp.head_mask
+        self.before = covered(tp.points, self.nodes_2d, cfg.cover_radius)
         joints = np.asarray(pose, dtype=float).reshape(14, 2)
         self.head = joints[JOINTS.index("head")]
         self.neck = joints[JOINTS.index("upper_chest")]

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from robe.files import write_figure
-from robe.geometry.bed import BED_X, BED_Y
+from robe.geometry.picture import action_arrow, bed_outline
 from robe.sim.human import Capsule
 
 
@@ -48,35 +48,14 @@ def draw_rollout(
         panels.append(("after", cloth_final))
     fig, axes = plt.subplots(1, len(panels), figsize=(3.2 * len(panels), 5.6), squeeze=False)
     for ax, (label, cloth) in zip(axes[0], panels, strict=True):
-        ax.add_patch(
-            plt.Rectangle((-BED_X, -BED_Y), 2 * BED_X, 2 * BED_Y, fill=False, lw=1.2, ec="0.3")
-        )
+        bed_outline(ax, lw=1.2)
         for cap in capsules:
             _stadium(ax, cap, fc="#f2c9a0", ec="#a0704a", lw=0.6, zorder=1)
         if cloth is not None and len(cloth):
-            ax.scatter(
-                cloth[:, 0],
-                cloth[:, 1],
-                s=3,
-                color="#1f5fa8",
-                alpha=0.45,
-                zorder=2,
-                lw=0,
-            )
+            ax.scatter(cloth[:, 0], cloth[:, 1], s=3, color="#1f5fa8", alpha=0.45, zorder=2, lw=0)
         if action is not None:
-            a = np.asarray(action, dtype=float)
-            ax.annotate(
-                "",
-                xy=a[2:],
-                xytext=a[:2],
-                zorder=3,
-                arrowprops={"arrowstyle": "->", "color": "crimson", "lw": 2},
-            )
-            ax.plot(*a[:2], "o", color="crimson", ms=4, zorder=3)
+            action_arrow(ax, action, lw=2, ms=4, zorder=3)
         ax.set_title(label, fontsize=9)
-        ax.set_xlim(-0.75, 0.75)
-        ax.set_ylim(1.2, -1.2)  # head (-y) at the top of the picture
-        ax.set_aspect("equal")
         ax.tick_params(labelsize=7)
     if title:
         fig.suptitle(title, fontsize=9)

@@ -55,6 +55,17 @@ def _target_index(target: str) -> int:
     return TARGETS.index(target)
 
 
+def pick_slot(env: gym.Env, options: dict | None, pool_size: int) -> int:
+    """The pool slot a ``reset`` starts from: ``options["scene"]``, or one drawn with the
+    env's seeded RNG."""
+    if options and "scene" in options:
+        k = int(options["scene"])
+        if not 0 <= k < pool_size:
+            raise ValueError(f"scene must be a pool slot in [0, {pool_size}), got {k}")
+        return k
+    return int(env.np_random.integers(pool_size))
+
+
 def pool_seed_sequence(seed: int, target: str, slot: int, stream: int = 0):
     """The seed sequence of pool slot ``slot``: a function of (seed, target, stream, slot)."""
     return np.random.SeedSequence([int(seed), _target_index(target), int(stream), int(slot)])
@@ -194,12 +205,7 @@ class BeddingEnv(gym.Env):
     # -- gymnasium API ----------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        if options and "scene" in options:
-            k = int(options["scene"])
-            if not 0 <= k < self.pool_size:
-                raise ValueError(f"scene must be a pool slot in [0, {self.pool_size}), got {k}")
-        else:
-            k = int(self.np_random.integers(self.pool_size))
+        k = pick_slot(self, options, self.pool_size)
         pooled = self._entry(k)
         self._current = k
         return pooled.obs.copy(), {"scene": k, "scene_seed": pooled.seed}

@@ -22,7 +22,7 @@ import numpy as np
 import torch
 from scipy.spatial import cKDTree
 
-from robe.baselines.ppo.env import _target_index
+from robe.baselines.ppo.env import _target_index, pick_slot
 from robe.baselines.ppo.spaces import pose_observation, spaces
 from robe.data.graph import build_graph
 from robe.geometry.bed import GRASP_RADIUS, action_space_bounds, scale_action
@@ -123,12 +123,7 @@ class ModelBeddingEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        if options and "scene" in options:
-            k = int(options["scene"])
-            if not 0 <= k < self.pool_size:
-                raise ValueError(f"scene must be a pool slot in [0, {self.pool_size}), got {k}")
-        else:
-            k = int(self.np_random.integers(self.pool_size))
+        k = pick_slot(self, options, self.pool_size)
         self._current = k
         return self._slot(k).obs.copy(), {"scene": k}
 

@@ -55,6 +55,14 @@ def _target_index(target: str) -> int:
     return TARGETS.index(target)
 
 
+def check_episode(target: str, action_space_name: str, reading: str) -> None:
+    """``ValueError`` for an unknown target, action space or objective reading."""
+    _target_index(target)
+    action_space_bounds(action_space_name)
+    if reading not in READINGS:
+        raise ValueError(f"unknown reading {reading!r}; valid readings: {', '.join(READINGS)}")
+
+
 def pick_slot(env: gym.Env, options: dict | None, pool_size: int) -> int:
     """The pool slot a ``reset`` starts from: ``options["scene"]``, or one drawn with the
     env's seeded RNG."""
@@ -114,10 +122,7 @@ class BeddingEnv(gym.Env):
         build: bool = False,
     ) -> None:
         super().__init__()
-        _target_index(target)
-        action_space_bounds(action_space_name)
-        if reading not in READINGS:
-            raise ValueError(f"unknown reading {reading!r}; valid readings: {', '.join(READINGS)}")
+        check_episode(target, action_space_name, reading)
         if int(pool_size) < 1:
             raise ValueError(f"pool_size must be at least 1, got {pool_size}")
         if scene_factory is None:

@@ -22,11 +22,11 @@ import numpy as np
 import torch
 from scipy.spatial import cKDTree
 
-from robe.baselines.ppo.env import _target_index, pick_slot
+from robe.baselines.ppo.env import check_episode, pick_slot
 from robe.baselines.ppo.spaces import pose_observation, spaces
 from robe.data.graph import build_graph
-from robe.geometry.bed import GRASP_RADIUS, action_space_bounds, scale_action
-from robe.geometry.objective import COVER_RADIUS, DEFAULT_READING, READINGS
+from robe.geometry.bed import GRASP_RADIUS, scale_action
+from robe.geometry.objective import COVER_RADIUS, DEFAULT_READING
 from robe.geometry.outcome import Scorer
 from robe.model.network import ClothDynamics, graph_settings
 
@@ -73,10 +73,7 @@ class ModelBeddingEnv(gym.Env):
         cover_radius: float = COVER_RADIUS,
     ) -> None:
         super().__init__()
-        _target_index(target)
-        action_space_bounds(action_space_name)
-        if reading not in READINGS:
-            raise ValueError(f"unknown reading {reading!r}; valid readings: {', '.join(READINGS)}")
+        check_episode(target, action_space_name, reading)
         if not isinstance(model, ClothDynamics):
             raise ValueError(
                 f"the model env needs a RoBE dynamics model, got {type(model).__name__}"

@@ -166,6 +166,7 @@ properties:
       sigma0: {type: number, exclusiveMinimum: 0, description: "Initial step size in the normalised [-1, 1]^4 space."}
       stop_at: {type: number, description: Stop once the best objective reaches this.}
       reading: {type: string, x-robe-names: readings, description: Reading of the objective (robe.geometry.objective).}
+      risk: {type: number, minimum: 0, description: "With an ensemble model: score candidates by the members' mean objective minus risk times their spread."}
   evaluate:
     description: The evaluation grid (robe.workflow.grid, robe.evaluation.rollouts).
     type: object

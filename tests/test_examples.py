@@ -49,6 +49,12 @@ def synthetic(rows: list[tuple[str, str, int, str]]) -> pd.DataFrame:
                 "f1_paper": 1.0,
                 "objective": 0.0,
                 "predicted_f1": float("nan"),
+                "predicted_f1_low": float("nan"),
+                "predicted_f1_high": float("nan"),
+                "steps": 1,
+                "f1_step1": 1.0,
+                "f1_step2": float("nan"),
+                "f1_step3": float("nan"),
                 "planning_s": 0.0,
             }
             for k, (m, v, s, t) in enumerate(rows)

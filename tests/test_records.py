@@ -47,6 +47,12 @@ def record(method: str, variant: str = "", planner: str = "", **over) -> dict:
         "f1_paper": 0.25,
         "objective": -0.5,
         "predicted_f1": 0.5 if method == "robe" else math.nan,
+        "predicted_f1_low": math.nan,
+        "predicted_f1_high": math.nan,
+        "steps": 1,
+        "f1_step1": 0.5,
+        "f1_step2": math.nan,
+        "f1_step3": math.nan,
         "planning_s": 1.5,
     }
     rec.update(over)

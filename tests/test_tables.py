@@ -68,6 +68,12 @@ def make_records(seed: int = 0) -> pd.DataFrame:
                         "f1_paper": f1 / 2,
                         "objective": -f1,
                         "predicted_f1": f1 if method == "robe" else math.nan,
+                        "predicted_f1_low": math.nan,
+                        "predicted_f1_high": math.nan,
+                        "steps": 1,
+                        "f1_step1": f1,
+                        "f1_step2": math.nan,
+                        "f1_step3": math.nan,
                         "planning_s": 1.5,
                     }
                 )

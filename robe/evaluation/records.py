@@ -41,6 +41,12 @@ RECORD_COLUMNS: tuple[str, ...] = (
     "f1_paper",
     "objective",
     "predicted_f1",
+    "predicted_f1_low",
+    "predicted_f1_high",
+    "steps",
+    "f1_step1",
+    "f1_step2",
+    "f1_step3",
     "planning_s",
 )
 
@@ -59,7 +65,7 @@ DISTRIBUTION_NAMES: dict[str, str] = {
     "combo": "Combo. Dist.",
 }
 
-METHODS: tuple[str, ...] = ("robe", "ppo", "geometric")
+METHODS: tuple[str, ...] = ("robe", "robe_multi", "ppo", "geometric")
 
 #: Display names of targets (and of Table II's overall row).
 OVERALL = "overall"
@@ -151,14 +157,15 @@ def method_label(
     method: str, variant: str, planner: str, main_variant: str, main_planner: str = "reference"
 ) -> str:
     """Display label: "RoBE" (main variant, main planner reading), "RoBE (<variant>)",
-    "RoBE (paper objective)", "PPO (sim)", "PPO (model)" or "Geometric"."""
-    if method == "robe":
+    "RoBE (paper objective)", "RoBE multi-step", "PPO (sim)", "PPO (model)" or "Geometric"."""
+    if method in ("robe", "robe_multi"):
         if not variant:
             raise ValueError("a RoBE record needs a variant name")
         parts = [] if variant == main_variant else [variant]
         if planner and planner != main_planner:
             parts.append(PLANNER_NAMES.get(planner, planner))
-        return f"RoBE ({', '.join(parts)})" if parts else "RoBE"
+        name = "RoBE multi-step" if method == "robe_multi" else "RoBE"
+        return f"{name} ({', '.join(parts)})" if parts else name
     if method == "ppo":
         return PPO_ENVIRONMENTS.get(variant, f"PPO ({variant})" if variant else "PPO")
     if method == "geometric":
@@ -187,9 +194,10 @@ def labels_of(df: pd.DataFrame, main_variant: str | None) -> pd.DataFrame:
 
 
 def label_order(labels: Iterable[str]) -> list[str]:
-    """RoBE, the other RoBE rows (sorted), the PPO rows, Geometric."""
+    """RoBE, RoBE multi-step, the other RoBE rows (sorted), the PPO rows, Geometric."""
     labels = set(labels)
-    variants = sorted(x for x in labels if x.startswith("RoBE ("))
+    multi = sorted(x for x in labels if x.startswith("RoBE multi-step"))
+    variants = multi + sorted(x for x in labels if x.startswith("RoBE ("))
     ppo = [x for x in (*PPO_ENVIRONMENTS.values(), "PPO") if x in labels]
     ppo += sorted(x for x in labels if x.startswith("PPO (") and x not in ppo)
     order = ["RoBE", *variants, *ppo, "Geometric"]

@@ -70,6 +70,8 @@ class EvalParams:
     action_space: str = "sim"
     plan: dict = field(default_factory=dict)
     sim: dict = field(default_factory=dict)
+    #: robe_multi's loop: max_steps, min_gain (``robe.planning.multistep.uncover``).
+    multistep: dict = field(default_factory=dict)
 
 
 def rollout_plan(base_seed: int, distribution: str, shard: int, n: int) -> list[tuple[int, str]]:
@@ -108,11 +110,11 @@ def load_group(
     """(method, target) -> what ``plan_with`` needs: the group's dynamics model (robe), the
     target's policy (ppo) or nothing (geometric); each file is read once."""
     kinds = {m.method for m in methods}
-    model = load_method("robe", model_path) if "robe" in kinds else None
+    model = load_method("robe", model_path) if kinds & {"robe", "robe_multi"} else None
     loaded = {t: load_method("ppo", p) for t, p in policies.items()} if "ppo" in kinds else {}
 
     def get(spec: MethodSpec, target: str):
-        if spec.method == "robe":
+        if spec.method in ("robe", "robe_multi"):
             return model
         if spec.method == "ppo":
             return loaded[target]
@@ -124,7 +126,7 @@ def load_group(
 def _observation(spec: MethodSpec, artifact: Any, scene) -> np.ndarray:
     """What the method sees of the blanket: the surface points, or the mesh vertices for a
     model trained on them."""
-    if spec.method == "robe":
+    if spec.method in ("robe", "robe_multi"):
         from robe.model.network import graph_settings
 
         if graph_settings(artifact)["observation"] == "vertices":
@@ -200,10 +202,18 @@ def _rollout(
         "f1_paper": 0.0,
         "objective": float("nan"),
         "predicted_f1": float("nan"),
+        "predicted_f1_low": float("nan"),
+        "predicted_f1_high": float("nan"),
+        "steps": 0,
+        "f1_step1": float("nan"),
+        "f1_step2": float("nan"),
+        "f1_step3": float("nan"),
         "planning_s": float("nan"),
         **{f"action_{c}": float("nan") for c in ("gx", "gy", "rx", "ry")},
     }
     cfg = replace(base_plan, reading=spec.planner) if spec.planner else base_plan
+    if spec.method == "robe_multi":
+        return _multistep(params, spec, artifact, scene, scorer, target, seed, cfg, record)
     t0 = time.perf_counter()
     try:
         result = plan_with(
@@ -234,6 +244,8 @@ def _rollout(
     record["planning_s"] = float(result.seconds)
     if result.predicted_f1 is not None:
         record["predicted_f1"] = float(result.predicted_f1)
+        for end in ("low", "high"):
+            record[f"predicted_f1_{end}"] = float(result.extra.get(f"predicted_f1_{end}", "nan"))
     try:
         outcome = scene.apply(a)
     except ClothExplodedError as err:
@@ -242,7 +254,86 @@ def _rollout(
         )
         return {**record, "status": "exploded"}
     score = scorer.score(scene.samples.points(outcome.cloth), a)
+    record.update(steps=1, f1_step1=score.f1)
     return {**record, **score.record(), "grasp_valid": bool(outcome.grasp_valid)}
+
+
+def _multistep(
+    params: EvalParams,
+    spec: MethodSpec,
+    model: Any,
+    scene,
+    scorer: Scorer,
+    target: str,
+    seed: int,
+    cfg: PlanConfig,
+    record: dict,
+) -> dict:
+    """RoBE in a closed loop (``robe.planning.multistep``) on a fork of the settled scene:
+    the actions one after another on the same blanket, each outcome scored from the
+    episode's start; the record holds the final scores and the F1 after every step."""
+    from robe.planning.multistep import uncover
+
+    settings = params.multistep
+
+    def episode(world) -> dict[str, np.ndarray]:
+        f1s, final = [], []
+
+        def execute(action: np.ndarray) -> None:
+            out = world.apply(action, fork=False)
+            final[:] = [world.samples.points(out.cloth), action]
+            f1s.append(scorer.score(final[0], action).f1)
+
+        result = uncover(
+            model,
+            lambda: _observation(spec, model, world),
+            execute,
+            world.pose,
+            world.body,
+            target,
+            replace(cfg, seed=seed % 2**31),
+            max_steps=int(settings.get("max_steps", 3)),
+            min_gain=float(settings.get("min_gain", 0.02)),
+        )
+        score = scorer.score(*final)
+        return {
+            "actions": np.array(result.actions),
+            "f1s": np.array(f1s),
+            "predicted": np.array(result.plans[-1].predicted_f1),
+            "seconds": np.array(result.seconds),
+            "scores": np.array(
+                [score.tp, score.fn, score.fp, score.f1, score.f1_paper, score.objective]
+            ),
+        }
+
+    t0 = time.perf_counter()
+    try:
+        out = scene.run_forked(episode)
+    except ClothExplodedError as err:
+        log.warning("scene %d, %s: the cloth exploded: %s", seed, _name(record), err)
+        return {**record, "status": "exploded", "planning_s": time.perf_counter() - t0}
+    except Exception as err:  # the planner (or anything else) failed in the child
+        log.warning("scene %d, %s: the episode failed: %s", seed, _name(record), err)
+        return {**record, "status": "plan_failed", "planning_s": time.perf_counter() - t0}
+    tp, fn, fp, f1, f1_paper, objective = out["scores"].tolist()
+    first = out["actions"][0]
+    record.update(
+        {f"action_{c}": float(v) for c, v in zip(("gx", "gy", "rx", "ry"), first, strict=True)}
+    )
+    record.update({f"f1_step{k + 1}": float(v) for k, v in enumerate(out["f1s"])})
+    return {
+        **record,
+        "grasp_valid": True,
+        "tp": int(tp),
+        "fn": int(fn),
+        "fp": fp,
+        "f1": f1,
+        "f1_paper": f1_paper,
+        "objective": objective,
+        "steps": len(out["f1s"]),
+        "predicted_f1": float(out["predicted"]),
+        "planning_s": float(out["seconds"]),
+    }
 
 
 def write_records(records: list[dict], out: str | Path) -> Path:

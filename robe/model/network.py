@@ -459,29 +459,26 @@ def graph_settings(model: ClothDynamics) -> dict[str, Any]:
     return {**LEGACY_GRAPH, **getattr(model, "graph", {}), "mode": mode}
 
 
-def save_model(model: ClothDynamics, path: str | Path, graph: dict | None = None) -> Path:
-    """Write {"format", "config", "graph", "state_dict"} (tensors and plain containers only,
-    on the CPU) to `path` atomically (`robe.files.write_torch`). ``graph`` records how the
-    training graphs were built (``robe.data.dataset.GraphSettings`` as a dict)."""
-    payload = {
+def model_payload(model: ClothDynamics, graph: dict | None = None) -> dict[str, Any]:
+    """{"format", "config", "graph", "state_dict"}: a model as tensors and plain containers
+    (on the CPU); ``graph`` records how the training graphs were built
+    (``robe.data.dataset.GraphSettings`` as a dict)."""
+    return {
         "format": FORMAT,
         "config": model.config.to_dict(),
         "graph": dict(graph if graph is not None else graph_settings(model)),
         "state_dict": {k: v.detach().cpu() for k, v in model.state_dict().items()},
     }
-    return write_torch(path, payload)
 
 
-def load_model(path: str | Path, map_location: str | torch.device = "cpu") -> ClothDynamics:
-    """Read a `save_model` file with `torch.load(weights_only=True)`; anything else raises
-    `ModelFileError` (naming the file), a missing file `FileNotFoundError`."""
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"model file {path} does not exist")
-    try:
-        payload = torch.load(path, map_location=map_location, weights_only=True)
-    except Exception as err:  # pickle, zip and torch errors all mean "not ours"
-        raise ModelFileError(f"{path} is not a loadable torch file: {err}") from err
+def save_model(model: ClothDynamics, path: str | Path, graph: dict | None = None) -> Path:
+    """Write ``model_payload(model, graph)`` to `path` atomically (``robe.files.write_torch``)."""
+    return write_torch(path, model_payload(model, graph))
+
+
+def model_from_payload(payload: Any, path: str | Path) -> ClothDynamics:
+    """A model from a ``model_payload`` dict; ``ModelFileError`` naming ``path`` if it is not
+    one of ours."""
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:
         raise ModelFileError(f"{path} is not a RoBE model file (no {FORMAT!r} format tag)")
     missing = {"config", "state_dict"} - set(payload)
@@ -493,4 +490,22 @@ def load_model(path: str | Path, map_location: str | torch.device = "cpu") -> Cl
         model.graph = {**LEGACY_GRAPH, **dict(payload.get("graph", {}))}
     except (TypeError, ValueError, RuntimeError, KeyError) as err:
         raise ModelFileError(f"{path} holds a bad model config or state dict: {err}") from err
-    return model.to(map_location).eval()
+    return model.eval()
+
+
+def load_model(path: str | Path, map_location: str | torch.device = "cpu"):
+    """Read a `save_model` file (a ``ClothDynamics``) or an ensemble file
+    (``robe.model.ensemble.Ensemble``) with `torch.load(weights_only=True)`; anything else
+    raises `ModelFileError` (naming the file), a missing file `FileNotFoundError`."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"model file {path} does not exist")
+    try:
+        payload = torch.load(path, map_location=map_location, weights_only=True)
+    except Exception as err:  # pickle, zip and torch errors all mean "not ours"
+        raise ModelFileError(f"{path} is not a loadable torch file: {err}") from err
+    if isinstance(payload, dict) and payload.get("format") == "robe-ensemble-v1":
+        from robe.model.ensemble import ensemble_from_payload
+
+        return ensemble_from_payload(payload, path)
+    return model_from_payload(payload, path).to(map_location)

@@ -59,13 +59,25 @@ class PlanResult:
     stopped_early: bool
     target: str
     terms: dict[str, float] = field(default_factory=dict)
+    #: The calibrated interval of an ensemble's members' predicted F1 (NaN for one model).
+    predicted_f1_low: float = float("nan")
+    predicted_f1_high: float = float("nan")
 
     def to_json(self) -> dict[str, Any]:
+        interval = {}
+        if np.isfinite(self.predicted_f1_low):
+            interval = {
+                "predicted_f1_interval": [
+                    round(self.predicted_f1_low, 4),
+                    round(self.predicted_f1_high, 4),
+                ]
+            }
         return {
             "action": [round(float(v), 5) for v in self.action],
             "target": self.target,
             "objective": round(self.objective, 4),
             "predicted_f1": round(self.predicted_f1, 4),
+            **interval,
             "terms": {k: round(v, 4) for k, v in self.terms.items()},
             "evaluations": self.evaluations,
             "iterations": self.iterations,
@@ -85,9 +97,12 @@ class Problem:
         target: str,
         cfg: PlanConfig,
         graph: dict | None = None,
+        covered_before: np.ndarray | None = None,
     ) -> None:
         """``graph``: how the model builds its graphs (``robe.model.network.graph_settings``:
-        voxel, radius, mode); default 5 cm voxels, 6 cm edges, 2D."""
+        voxel, radius, mode); default 5 cm voxels, 6 cm edges, 2D. ``covered_before``: the
+        body points' coverage the objective counts from (default: under this cloud; a
+        multi-step episode passes its start's)."""
         graph = {"voxel": 0.05, "radius": 0.06, "mode": "2d", **(graph or {})}
         voxel, radius, mode = float(graph["voxel"]), float(graph["radius"]), graph["mode"]
         self.cfg = cfg
@@ -103,7 +118,11 @@ class Problem:
         tp = TargetPoints.of(pose, body, target)
         self.points, self.roles = tp.points, tp.roles
         self.target_mask, self.head_mask = tp.target_mask, tp.head_mask
-        self.before = covered(tp.points, self.nodes_2d, cfg.cover_radius)
+        self.before = (
+            covered(tp.points, self.nodes_2d, cfg.cover_radius)
+            if covered_before is None
+            else np.asarray(covered_before, dtype=bool)
+        )
         joints = np.asarray(pose, dtype=float).reshape(14, 2)
         self.head = joints[JOINTS.index("head")]
         self.neck = joints[JOINTS.index("upper_chest")]
@@ -152,7 +171,8 @@ class Problem:
 
 
 def predict_population(model, problem: Problem, actions: np.ndarray, batched: bool = True):
-    """(B, M, D) displacement for B candidate actions on the problem's graph."""
+    """(B, M, D) displacement for B candidate actions on the problem's graph; (K, B, M, D)
+    for an ensemble of K members."""
     import torch
 
     acts = torch.as_tensor(actions, dtype=torch.float32)
@@ -163,20 +183,42 @@ def predict_population(model, problem: Problem, actions: np.ndarray, batched: bo
         for a in actions:  # the reference's way: one graph per candidate
             g = build_graph(problem.nodes, a, problem.radius)
             out.append(model.predict(g).numpy())
-        return np.stack(out)
+        return np.stack(out, axis=-3)
+
+
+def _population_objective(
+    problem: Problem, actions: np.ndarray, disp: np.ndarray, risk: float
+) -> np.ndarray:
+    """(B,) what CMA-ES maximises: O of the prediction; for an ensemble the members' mean O
+    minus ``risk`` times their standard deviation."""
+    if disp.ndim == 3:
+        return problem.score(actions, disp)[0]
+    totals = np.stack([problem.score(actions, d)[0] for d in disp])  # (K, B)
+    return totals.mean(axis=0) - risk * totals.std(axis=0)
 
 
 def plan(
-    model, cloud, pose, body, target: str, cfg: PlanConfig | None = None, *, batched: bool = True
+    model,
+    cloud,
+    pose,
+    body,
+    target: str,
+    cfg: PlanConfig | None = None,
+    *,
+    batched: bool = True,
+    covered_before: np.ndarray | None = None,
 ) -> PlanResult:
-    """Optimise the action for ``target``; returns the best action found and its prediction."""
+    """Optimise the action for ``target``; returns the best action found and its prediction.
+
+    ``model`` is a dynamics model or an ensemble (``robe.model.ensemble``); ``covered_before``
+    as ``Problem``'s."""
     import cma
 
     cfg = cfg or PlanConfig()
     if target not in START_MEANS:
         raise ValueError(f"unknown target {target!r}; choose one of {', '.join(START_MEANS)}")
     t0 = time.perf_counter()
-    problem = Problem(cloud, pose, body, target, cfg, graph_settings(model))
+    problem = Problem(cloud, pose, body, target, cfg, graph_settings(model), covered_before)
     opts = {
         "popsize": cfg.population,
         "bounds": [-1, 1],
@@ -195,24 +237,41 @@ def plan(
         zs = np.asarray(es.ask())
         actions = problem.to_metric(zs)
         disp = predict_population(model, problem, actions, batched)
-        total, _, _, _ = problem.score(actions, disp)
+        total = _population_objective(problem, actions, disp, cfg.risk)
         es.tell(list(zs), list(-total))  # CMA minimises
         evaluations += len(zs)
         iterations += 1
         k = int(np.argmax(total))
         if total[k] > best[0]:
-            best = (float(total[k]), actions[k], disp[k])
+            best = (float(total[k]), actions[k], disp[..., k, :, :])
         if best[0] >= cfg.stop_at:
             stopped = True
             break
-    _, action, disp = best
-    total, terms, final, after = problem.score(action[None], disp[None])
-    fs = f_score(problem.target_mask, problem.before, after[0], problem.head_mask)
+    objective, action, disp = best
+    low = high = float("nan")
+    if disp.ndim == 3:  # an ensemble: the members' F1, their mean and calibrated interval
+        scored = [problem.score(action[None], d[None]) for d in disp]
+        f1s = np.array(
+            [
+                f_score(problem.target_mask, problem.before, a[0], problem.head_mask).f1
+                for _, _, _, a in scored
+            ]
+        )
+        f1 = float(f1s.mean())
+        low, high = (float(v) for v in model.interval(f1s))
+        terms = scored[0][1]
+        final = np.mean([f[0] for _, _, f, _ in scored], axis=0)
+    else:
+        total, terms, finals, after = problem.score(action[None], disp[None])
+        f1 = float(f_score(problem.target_mask, problem.before, after[0], problem.head_mask).f1)
+        objective, final = float(total[0]), finals[0]
     return PlanResult(
         action=action,
-        objective=float(total[0]),
-        predicted_f1=float(fs.f1),
-        predicted_cloth=final[0],
+        objective=float(objective),
+        predicted_f1=f1,
+        predicted_f1_low=low,
+        predicted_f1_high=high,
+        predicted_cloth=final,
         initial_cloth=problem.nodes,
         evaluations=evaluations,
         iterations=iterations,

@@ -89,6 +89,13 @@ def load_method(method: str, path: str | Path | None):
     return load_policy(path)
 
 
+def _interval(res) -> dict[str, float]:
+    """An ensemble plan's predicted-F1 interval; nothing for a single model."""
+    if not np.isfinite(res.predicted_f1_low):
+        return {}
+    return {"predicted_f1_low": res.predicted_f1_low, "predicted_f1_high": res.predicted_f1_high}
+
+
 def plan_with(
     method: str,
     model,
@@ -132,6 +139,7 @@ def plan_with(
                 "iterations": res.iterations,
                 "stopped_early": res.stopped_early,
                 "terms": {k: round(v, 4) for k, v in res.terms.items()},
+                **_interval(res),
             },
         )
     cloth_2d = process_observation(np.asarray(cloud, dtype=float)).initial

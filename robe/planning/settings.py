@@ -28,6 +28,9 @@ class PlanConfig:
     cover_radius: float = COVER_RADIUS
     #: Grasps closer than this (m) to the head disc or the neck are never tried.
     head_clearance: float = 0.05
+    #: With an ensemble: candidates score the members' mean O minus ``risk`` times their
+    #: standard deviation (0 = the mean; one model ignores it).
+    risk: float = 0.0
 
     def space(self) -> tuple[np.ndarray, np.ndarray]:
         if self.bounds is not None:

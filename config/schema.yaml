@@ -120,6 +120,8 @@ properties:
       properties:
         mode: {type: string, enum: [2d, 3d], default: 2d, description: 2D graphs (the paper's main model) or 3D.}
         observation: {type: string, enum: [surface, vertices], default: surface, description: "What the model observes of the blanket: its surface points (as a depth camera) or the simulator's mesh vertices (the reference's way)."}
+        ensemble_of: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "An ensemble variant: the base variant whose settings its members share (the base, then the base with seeds train.seed + 1, ...); no other keys."}
+        members: {type: integer, minimum: 1, maximum: 20, description: "An ensemble's number of members K (one training job each)."}
         features: {type: string, enum: [absolute, relative], default: absolute, description: "Node inputs: positions in the bed frame (the paper's) or seen from the grasp (robe.model.features)."}
         train_samples: {type: [integer, "null"], minimum: 1, default: null, description: Training graphs used (a prefix of the training split; null = all).}
         hidden: {type: integer, minimum: 4, description: Latent width (default the model's).}
@@ -167,6 +169,14 @@ properties:
       stop_at: {type: number, description: Stop once the best objective reaches this.}
       reading: {type: string, x-robe-names: readings, description: Reading of the objective (robe.geometry.objective).}
       risk: {type: number, minimum: 0, description: "With an ensemble model: score candidates by the members' mean objective minus risk times their spread."}
+  multistep:
+    description: RoBE in a closed loop (method robe_multi; robe.planning.multistep.uncover).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      max_steps: {type: integer, minimum: 1, maximum: 3, default: 3, description: The most actions of one episode.}
+      min_gain: {type: number, minimum: 0, default: 0.02, description: "Stop once the best next action's predicted F1 gains less than this."}
   evaluate:
     description: The evaluation grid (robe.workflow.grid, robe.evaluation.rollouts).
     type: object
@@ -174,7 +184,7 @@ properties:
     default: {}
     properties:
       methods:
-        description: "Methods to evaluate: robe, geometric, ppo_sim (PPO trained in the simulator), ppo_model (PPO trained on the learned model)."
+        description: "Methods to evaluate: robe, robe_multi (RoBE with up to three actions, on the main variant), geometric, ppo_sim (PPO trained in the simulator), ppo_model (PPO trained on the learned model)."
         type: array
         items: {type: string, x-robe-names: eval_methods}
         x-robe-default: eval_methods
@@ -190,6 +200,11 @@ properties:
         minItems: 1
         items: {type: string, x-robe-names: readings}
         default: [reference, paper]
+      risks:
+        description: "Ensemble variants are also evaluated with the planner scoring the members' mean objective minus k times their spread, for each k > 0 listed."
+        type: array
+        items: {type: number, minimum: 0}
+        default: [1.0]
       distributions:
         description: Distributions of the grid.
         type: array

@@ -11,6 +11,13 @@ from robe.workflow.config import prepare
 prepare(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
 
 VARIANTS = list(config["models"])
+ENSEMBLES = [v for v in VARIANTS if "ensemble_of" in config["models"][v]]
+TRAINED = [v for v in VARIANTS if v not in ENSEMBLES]
+
+
+def constraint(names):
+    """A wildcard constraint matching exactly these names (never-matching when empty)."""
+    return "|".join(names) if names else "(?!x)x"
 
 
 wildcard_constraints:
@@ -42,6 +49,11 @@ def ppo_settings(section):
     its keys of robe.baselines.ppo.config.PPOConfig only."""
     keys = ("model",)  # which trained model the model environment uses: not a PPO setting
     return {**{k: v for k, v in config[section].items() if k not in keys}, "seed": config["seed"]}
+
+
+def ensemble_members(wildcards):
+    """An input function: the model files of an ensemble's members."""
+    return [f"results/models/{m}/model.pt" for m in grid.ensemble_members(config, wildcards.variant)]
 
 
 def group_methods(wildcards):

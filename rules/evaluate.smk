@@ -17,6 +17,7 @@ rule evaluate:
         seed=config["seed"],
         action_space=config["evaluate"]["action_space"],
         plan=config["plan"],
+        multistep=config["multistep"],
         sim=config["sim"],
         tracking=config["mlflow"],
         code=script_hash("evaluate"),

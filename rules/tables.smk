@@ -17,6 +17,7 @@ rule tables:
         tex2="results/tables/table2.tex",
         tex_diff="results/tables/differences.tex",
         figure=report("results/figures/f1_by_method.png", caption="../report/f1_by_method.rst", category="Figures"),
+        steps=report("results/figures/f1_by_steps.png", caption="../report/f1_by_steps.rst", category="Figures"),
     log:
         "logs/tables/tables.log",
     params:

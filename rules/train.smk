@@ -1,4 +1,5 @@
-# Dynamics models: one tracking store, then one training job per configured variant.
+# Dynamics models: one tracking store, then one training job per configured variant; an
+# ensemble variant combines its members (ordinary variants, one job each).
 
 
 rule mlflow_setup:
@@ -14,6 +15,8 @@ rule mlflow_setup:
 
 
 rule train_model:
+    wildcard_constraints:
+        variant=constraint(TRAINED),
     input:
         manifest="results/data/training/manifest.json",
         heldout=grid.heldout_manifests(config),
@@ -37,3 +40,27 @@ rule train_model:
         gpu=1,
     script:
         "scripts/train_model.py"
+
+
+rule combine_ensemble:
+    wildcard_constraints:
+        variant=constraint(ENSEMBLES),
+    input:
+        members=ensemble_members,
+        manifest="results/data/training/manifest.json",
+        heldout=grid.heldout_manifests(config),
+        store="results/mlflow/experiment.json",
+    output:
+        model="results/models/{variant}/model.pt",
+        run="results/models/{variant}/run.json",
+        metrics="results/models/{variant}/metrics.json",
+    log:
+        "logs/combine_ensemble/{variant}.log",
+    benchmark:
+        "benchmarks/combine_ensemble/{variant}.tsv"
+    params:
+        tracking=config["mlflow"],
+        code=script_hash("combine_ensemble"),
+    threads: 1
+    script:
+        "scripts/combine_ensemble.py"

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import torch
 from gymnasium.utils.env_checker import check_env
+from helpers import tiny_model
 
 from robe.baselines.ppo.config import PPOConfig
 from robe.baselines.ppo.env import BeddingEnv
@@ -302,25 +303,6 @@ def test_real_simulator_env() -> None:
 # --- PPO on the learned model ---------------------------------------------------------------
 
 
-def _tiny_model():
-    from robe.data.dataset import normalisation_stats
-    from robe.data.graph import build_graph
-    from robe.model.network import ClothDynamics, ModelConfig
-
-    torch.manual_seed(0)
-    model = ClothDynamics(ModelConfig(hidden=16, edge_hidden=8, steps=2))
-    scene = PaperFoldScene(0)
-    nodes = process_cloud(scene.surface).initial
-    rng = np.random.default_rng(0)
-    graphs = [
-        build_graph(nodes, rng.uniform(-0.4, 0.4, 4), target=rng.normal(0, 0.05, nodes.shape))
-        for _ in range(3)
-    ]
-    model.set_normalisation(normalisation_stats(graphs, model.feature_map))
-    model.graph = {"voxel": 0.05, "radius": 0.06, "observation": "surface"}
-    return model.eval()
-
-
 def _states(n: int = 3):
     from robe.baselines.ppo.model_env import State
 
@@ -330,7 +312,7 @@ def _states(n: int = 3):
 def test_model_env_passes_check_env_and_is_deterministic() -> None:
     from robe.baselines.ppo.model_env import ModelBeddingEnv
 
-    env = ModelBeddingEnv("right_leg", _tiny_model(), _states())
+    env = ModelBeddingEnv("right_leg", tiny_model(), _states())
     check_env(env, skip_render_check=True)
     action = np.array([0.5, 0.6, 0.0, -0.5], dtype=np.float32)
     rewards = []
@@ -348,7 +330,7 @@ def test_model_env_reward_is_the_objective_of_the_prediction() -> None:
     from robe.baselines.ppo.model_env import ModelBeddingEnv
     from robe.geometry.outcome import Scorer
 
-    model, states = _tiny_model(), _states()
+    model, states = tiny_model(), _states()
     env = ModelBeddingEnv("left_arm", model, states)
     metric = np.array([-0.3, -0.2, 0.1, -0.3])
     env.reset(options={"scene": 0})
@@ -373,16 +355,16 @@ def test_model_env_refuses_what_it_cannot_use() -> None:
     with pytest.raises(ValueError, match="RoBE dynamics model"):
         ModelBeddingEnv("left_arm", object(), _states())
     with pytest.raises(ValueError, match="cloth"):
-        ModelBeddingEnv("left_arm", _tiny_model(), [])
+        ModelBeddingEnv("left_arm", tiny_model(), [])
     empty = State(np.empty((0, 3)), DEFAULT_POSE, DEFAULT_BODY)
     with pytest.raises(ValueError, match="cloth"):
-        ModelBeddingEnv("left_arm", _tiny_model(), [empty])
+        ModelBeddingEnv("left_arm", tiny_model(), [empty])
 
 
 def test_train_on_the_model_env(tmp_path) -> None:
     from robe.baselines.ppo.model_env import ModelBeddingEnv
 
-    model, states = _tiny_model(), _states(2)
+    model, states = tiny_model(), _states(2)
     cfg = PPOConfig(timesteps=64, n_steps=32, batch_size=16, n_epochs=1, seed=1)
     out = []
     for k in range(2):

@@ -116,3 +116,40 @@ def figure_learning_curves(
     axes[-1].legend(fontsize=6, loc="lower right", ncols=2)
     fig.tight_layout()
     return write_figure(path, fig, dpi=130)
+
+
+def figure_f1_by_steps(df: pd.DataFrame, path: str | os.PathLike) -> Path:
+    """Mean F1 after 1, 2 and 3 actions of RoBE's closed loop per distribution (an episode
+    that stopped earlier keeps its F1), with the mean number of actions taken; a note when
+    there are no multi-step records."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from robe.evaluation.records import distribution_order
+
+    fig = Figure(figsize=(5.0, 3.6))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    multi = df[df["method"] == "robe_multi"]
+    if multi.empty:
+        ax.text(0.5, 0.5, "no multi-step rollouts in this run", ha="center", va="center")
+        ax.set_axis_off()
+        return write_figure(path, fig, dpi=130)
+    steps = np.arange(1, 4)
+    for i, dist in enumerate(distribution_order(multi["distribution"].unique())):
+        part = multi[multi["distribution"] == dist]
+        if part.empty:
+            continue
+        f1 = pd.DataFrame(part[["f1_step1", "f1_step2", "f1_step3"]].to_numpy(float))
+        f1 = f1.ffill(axis=1).to_numpy()  # an episode that stopped keeps its F1
+        label = f"{DISTRIBUTION_NAMES.get(dist, dist)} ({part['steps'].mean():.1f} actions)"
+        ax.plot(steps, np.nanmean(f1, axis=0), marker="o", color=f"C{i}", label=label)
+    ax.set_xticks(steps)
+    ax.set_xlabel("actions taken (at most)")
+    ax.set_ylabel("mean F1")
+    ax.set_ylim(0.0, 1.0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title("RoBE multi-step: F1 against the number of actions", fontsize=9)
+    fig.tight_layout()
+    return write_figure(path, fig, dpi=130)

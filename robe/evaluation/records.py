@@ -153,6 +153,14 @@ PPO_ENVIRONMENTS = {"sim": "PPO (sim)", "model": "PPO (model)"}
 PLANNER_NAMES = {"paper": "paper objective", "reference": "reference objective"}
 
 
+def _planner_label(planner: str, main_planner: str) -> list[str]:
+    """Label parts of a planner name ("reference", "paper-risk1"): the reading when it is
+    not the main one, and the ensemble's risk weight."""
+    reading, _, risk = planner.partition("-risk")
+    parts = [PLANNER_NAMES.get(reading, reading)] if reading and reading != main_planner else []
+    return parts + ([f"mean - {risk} x spread"] if risk else [])
+
+
 def method_label(
     method: str, variant: str, planner: str, main_variant: str, main_planner: str = "reference"
 ) -> str:
@@ -162,8 +170,7 @@ def method_label(
         if not variant:
             raise ValueError("a RoBE record needs a variant name")
         parts = [] if variant == main_variant else [variant]
-        if planner and planner != main_planner:
-            parts.append(PLANNER_NAMES.get(planner, planner))
+        parts += _planner_label(planner, main_planner)
         name = "RoBE multi-step" if method == "robe_multi" else "RoBE"
         return f"{name} ({', '.join(parts)})" if parts else name
     if method == "ppo":

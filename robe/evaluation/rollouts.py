@@ -36,7 +36,7 @@ from robe.files import write_parquet
 from robe.geometry.body import TARGETS
 from robe.geometry.outcome import Scorer
 from robe.planning.methods import load_method, plan_with
-from robe.planning.settings import PlanConfig
+from robe.planning.settings import PlanConfig, planner_settings
 from robe.sim.distributions import DISTRIBUTIONS, make_scene
 from robe.sim.scene import ClothExplodedError
 
@@ -211,7 +211,7 @@ def _rollout(
         "planning_s": float("nan"),
         **{f"action_{c}": float("nan") for c in ("gx", "gy", "rx", "ry")},
     }
-    cfg = replace(base_plan, reading=spec.planner) if spec.planner else base_plan
+    cfg = replace(base_plan, **planner_settings(spec.planner)) if spec.planner else base_plan
     if spec.method == "robe_multi":
         return _multistep(params, spec, artifact, scene, scorer, target, seed, cfg, record)
     t0 = time.perf_counter()

@@ -110,6 +110,15 @@ def _cell_stats(cell: pd.DataFrame) -> dict:
     if "status" in cell:
         for status in ("plan_failed", "exploded"):
             out[status] = int((cell["status"] == status).sum())
+    if "steps" in cell:
+        out["actions"] = float(cell["steps"].mean()) if n else math.nan
+    if "predicted_f1_low" in cell:
+        lo, hi = cell["predicted_f1_low"].to_numpy(float), cell["predicted_f1_high"].to_numpy(float)
+        ok = np.isfinite(lo) & np.isfinite(hi)
+        f1 = cell["f1"].to_numpy(float)
+        out["calibration"] = (
+            float(np.mean((f1[ok] >= lo[ok]) & (f1[ok] <= hi[ok]))) if ok.any() else math.nan
+        )
     if "predicted_f1" in cell:
         pred = cell["predicted_f1"].to_numpy(float)
         ok = np.isfinite(pred)
@@ -267,8 +276,9 @@ def _differences_display(diffs: pd.DataFrame):
 
 
 def _diagnostics_display(long: pd.DataFrame):
-    """Per cell: rollouts, grasps on the cloth, failed plans, explosions, and the mean
-    predicted-minus-simulated F1 (RoBE), from ``table1_long``."""
+    """Per cell: rollouts, grasps on the cloth, failed plans, explosions, actions per rollout,
+    the mean predicted-minus-simulated F1 (RoBE) and how often an ensemble's interval held
+    the simulated F1, from ``table1_long``."""
     header = [
         "Distribution",
         "Method",
@@ -276,8 +286,14 @@ def _diagnostics_display(long: pd.DataFrame):
         "Grasp on cloth",
         "Plan failed",
         "Exploded",
+        "Actions",
         "Predicted - simulated F1",
+        "Inside predicted 80% interval",
     ]
+
+    def num(x: float, fmt: str) -> str:
+        return "—" if not math.isfinite(x) else format(x, fmt)
+
     md_rows = []
     for r in long[long["n"] > 0].itertuples(index=False):
         md_rows.append(
@@ -288,7 +304,9 @@ def _diagnostics_display(long: pd.DataFrame):
                 f"{100 * r.grasp_valid:.0f}%",
                 str(r.plan_failed),
                 str(r.exploded),
-                "—" if not math.isfinite(r.bias) else f"{r.bias:+.3f}",
+                num(r.actions, ".2f"),
+                num(r.bias, "+.3f"),
+                "—" if not math.isfinite(r.calibration) else f"{100 * r.calibration:.0f}%",
             ]
         )
     return header, md_rows
@@ -343,8 +361,9 @@ def write_tables(
     header, md_rows = _diagnostics_display(t1)
     put(
         "diagnostics.md",
-        "Per cell: how often the grasp held cloth, failed plans and cloth "
-        "explosions (counted with F1 0), and RoBE's mean predicted minus simulated F1\n\n"
+        "Per cell: how often the grasp held cloth, failed plans and cloth explosions "
+        "(counted with F1 0), actions per rollout, RoBE's mean predicted minus simulated F1, "
+        "and how often an ensemble's predicted interval held the simulated F1\n\n"
         + to_markdown(header, md_rows, left=2),
     )
     header, md_rows, tex_rows = _differences_display(diffs)

@@ -57,3 +57,38 @@ def quality(model: ClothDynamics, dataset: ClothGraphDataset) -> dict[str, float
     out.update({f"disp_{k}": v for k, v in displacement_errors(model, dataset).items()})
     out.update(f1_agreement(model, dataset))
     return out
+
+
+def member_f1(
+    members: list[ClothDynamics], dataset: ClothGraphDataset, radius: float = COVER_RADIUS
+) -> tuple[np.ndarray, np.ndarray]:
+    """(predicted F1 (K, n), simulated F1 (n,)) of K models over every sample x target."""
+    pred, sim = [], []
+    with torch.no_grad():
+        for g, pose, body in zip(dataset, dataset.raw["pose"], dataset.raw["body"], strict=True):
+            bp = body_points(pose, body)
+            pos = g.pos.numpy()[:, :2]
+            before = covered(bp.points, pos, radius)
+            after_sim = covered(bp.points, pos + g.y.numpy()[:, :2], radius)
+            after = [covered(bp.points, pos + m.predict(g).numpy()[:, :2], radius) for m in members]
+            head = head_mask(bp.segments)
+            for target in TARGETS:
+                t = target_mask(target, bp.segments)
+                sim.append(f_score(t, before, after_sim, head).f1)
+                pred.append([f_score(t, before, a, head).f1 for a in after])
+    return np.asarray(pred).T, np.asarray(sim)
+
+
+def calibration(ensemble, dataset: ClothGraphDataset) -> dict[str, float]:
+    """How an ensemble's calibrated interval and mean did on one set: the share of simulated
+    F1 inside the interval, the mean predicted - simulated F1 and the mean absolute error."""
+    pred, sim = member_f1(ensemble.members, dataset)
+    lo, hi = ensemble.interval(pred, axis=0)
+    mean = pred.mean(axis=0)
+    return {
+        "interval_coverage": float(np.mean((sim >= lo) & (sim <= hi))),
+        "interval_width": float(np.mean(hi - lo)),
+        "f1_bias": float(np.mean(mean - sim)),
+        "f1_abs_error": float(np.mean(np.abs(mean - sim))),
+        "samples": len(dataset),
+    }

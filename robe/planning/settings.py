@@ -39,3 +39,15 @@ class PlanConfig:
                 raise ValueError(f"bounds must be two 4-vectors with low < high: {self.bounds}")
             return low, high
         return action_space_bounds(self.action_space)
+
+
+def planner_name(reading: str, risk: float = 0.0) -> str:
+    """A record's planner: the objective reading, with "-risk<k>" for an ensemble planner
+    that scores the members' mean O minus k times their spread."""
+    return reading if risk == 0 else f"{reading}-risk{risk:g}"
+
+
+def planner_settings(planner: str) -> dict:
+    """PlanConfig overrides of a planner name (``planner_name``'s inverse)."""
+    reading, _, risk = planner.partition("-risk")
+    return {"reading": reading, **({"risk": float(risk)} if risk else {})}

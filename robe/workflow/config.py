@@ -31,7 +31,7 @@ from robe.model.settings import DEVICES, TrainConfig
 from robe.planning.methods import METHODS
 from robe.planning.settings import PlanConfig
 from robe.sim.distributions import DISTRIBUTIONS
-from robe.workflow.grid import EVAL_METHODS
+from robe.workflow.grid import EVAL_METHODS, expand_ensembles
 
 NAMES: dict[str, tuple[str, ...]] = {
     "distributions": DISTRIBUTIONS,
@@ -129,6 +129,14 @@ def cross_key_problems(config: dict) -> list[str]:
         problems.append(
             f"evaluate.main_variant: {ev['main_variant']!r} is not in evaluate.variants"
         )
+    for name, spec in models.items():
+        base = spec.get("ensemble_of")
+        if base is None:
+            continue
+        if base not in models or "ensemble_of" in models[base]:
+            problems.append(f"models.{name}.ensemble_of: {base!r} is not a trained model variant")
+        if "members" not in spec:
+            problems.append(f"models.{name}: an ensemble needs members (K >= 1)")
     if config["data"]["shards"].get("training", 0) < 1:
         problems.append("data.shards.training: the model needs at least one training shard")
     ppo_model = config["ppo_model"]["model"]
@@ -150,6 +158,7 @@ def prepare(config: dict, schema_path: str | Path) -> dict:
         problems = schema_problems(config, schema) or cross_key_problems(config)
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+    expand_ensembles(config)
     return config
 
 

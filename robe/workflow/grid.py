@@ -12,10 +12,12 @@ on the learned model.
 from __future__ import annotations
 
 from robe.geometry.body import TARGETS
+from robe.planning.settings import planner_name
 from robe.sim.distributions import DISTRIBUTIONS
 
-#: Names of ``evaluate.methods``.
-EVAL_METHODS = ("robe", "geometric", "ppo_sim", "ppo_model")
+#: Names of ``evaluate.methods``: robe_multi is RoBE in a closed loop of up to three actions,
+#: evaluated in the main variant's group.
+EVAL_METHODS = ("robe", "robe_multi", "geometric", "ppo_sim", "ppo_model")
 #: PPO training environments: the simulator, or the learned dynamics model.
 PPO_ENVS = ("sim", "model")
 
@@ -36,10 +38,30 @@ def heldout_manifests(config: dict) -> list[str]:
     return [f"results/data/{d}/manifest.json" for d in collected_distributions(config)]
 
 
+def ensemble_members(config: dict, variant: str) -> list[str]:
+    """The member variants of an ensemble variant: its base, then the base with seeds
+    train.seed + 1, ... (added to ``models`` by ``expand_ensembles``)."""
+    spec = config["models"][variant]
+    base = spec["ensemble_of"]
+    return [base] + [f"{base}_seed{k}" for k in range(1, int(spec["members"]))]
+
+
+def expand_ensembles(config: dict) -> None:
+    """Add every ensemble's member variants to ``config["models"]`` (in place): the base
+    variant's settings with another seed."""
+    models, seed = config["models"], int(config["train"].get("seed", 0))
+    for name in [v for v, spec in models.items() if "ensemble_of" in spec]:
+        base = models[name]["ensemble_of"]
+        for k, member in enumerate(ensemble_members(config, name)[1:], start=1):
+            models.setdefault(member, {**models[base], "seed": seed + k})
+
+
 def eval_groups(config: dict) -> list[str]:
     """Evaluation groups: robe-{variant} per evaluated variant, then the baselines."""
     ev = config["evaluate"]
     groups = [f"robe-{v}" for v in ev["variants"]] if "robe" in ev["methods"] else []
+    if "robe_multi" in ev["methods"] and not groups:
+        groups = [f"robe-{ev['main_variant']}"]
     groups += ["geometric"] if "geometric" in ev["methods"] else []
     return groups + [f"ppo-{env}" for env in PPO_ENVS if f"ppo_{env}" in ev["methods"]]
 
@@ -49,8 +71,18 @@ def group_methods(config: dict, group: str) -> list[dict]:
     ev = config["evaluate"]
     kind, _, variant = group.partition("-")
     if kind == "robe":
-        readings = ev["readings"] if variant == ev["main_variant"] else ev["readings"][:1]
-        return [{"method": "robe", "variant": variant, "planner": r} for r in readings]
+        main = variant == ev["main_variant"]
+        readings = ev["readings"] if main else ev["readings"][:1]
+        out = [{"method": "robe", "variant": variant, "planner": r} for r in readings]
+        if "ensemble_of" in config["models"].get(variant, {}):
+            out += [
+                {"method": "robe", "variant": variant, "planner": planner_name(readings[0], k)}
+                for k in ev["risks"]
+                if k > 0
+            ]
+        if main and "robe_multi" in ev["methods"]:
+            out.append({"method": "robe_multi", "variant": variant, "planner": readings[0]})
+        return out
     if kind == "ppo":
         return [{"method": "ppo", "variant": variant, "planner": ""}]
     return [{"method": kind, "variant": "", "planner": ""}]

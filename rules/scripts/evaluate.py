@@ -18,6 +18,7 @@ params = EvalParams(
     action_space=snakemake.params.action_space,
     plan=dict(snakemake.params.plan),
     sim=dict(snakemake.params.sim),
+    multistep=dict(snakemake.params.multistep),
 )
 inputs = snakemake.input
 evaluate_tracked(

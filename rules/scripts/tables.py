@@ -3,7 +3,7 @@
 import logging
 from pathlib import Path
 
-from robe.evaluation.figures import figure_f1_by_method
+from robe.evaluation.figures import figure_f1_by_method, figure_f1_by_steps
 from robe.evaluation.records import load_records
 from robe.evaluation.tables import write_tables
 
@@ -18,4 +18,5 @@ written = write_tables(
     main_planner=planner,
 )
 figure_f1_by_method(records, main, snakemake.output.figure, main_planner=planner)
+figure_f1_by_steps(records, snakemake.output.steps)
 logging.info("%d rollouts -> %s", len(records), ", ".join(sorted(written)))

@@ -34,13 +34,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 def cmd_plan(args: argparse.Namespace) -> int:
     from robe.geometry.body import TARGETS
-    from robe.planning.inputs import load_cloud, load_person
+    from robe.planning.inputs import check_on_bed, load_cloud, load_person
 
     if args.target not in TARGETS:
         raise UsageError(f"unknown target {args.target!r}; choose one of {', '.join(TARGETS)}")
     if args.method != "geometric" and not args.model:
         raise UsageError(f"--method {args.method} needs --model FILE")
-    cloud = load_cloud(args.cloud)
+    cloud = check_on_bed(load_cloud(args.cloud), args.cloud)
     pose, body = load_person(args.pose)
     from robe.planning.methods import load_method, plan_with
 
@@ -62,7 +62,10 @@ def cmd_plan(args: argparse.Namespace) -> int:
     )
     if args.png:
         result.draw(args.png)
-    print(json.dumps(result.to_json()))
+    out = result.to_json()
+    if args.model:
+        out["model"] = str(args.model)
+    print(json.dumps(out))
     return 0
 
 

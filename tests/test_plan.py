@@ -200,3 +200,38 @@ def test_planned_action_uncovers_both_lower_legs_in_simulation():
     assert outcome.grasp_valid
     assert scores["tp"] / (scores["tp"] + scores["fn"]) > 0.6  # mostly uncovered
     assert scores["f1"] > 0.5
+
+
+def test_plan_cli_refuses_misplaced_or_empty_inputs(tmp_path, model, capsys):
+    np.save(tmp_path / "c.npy", sheet())
+    np.save(tmp_path / "far.npy", sheet() + np.array([50.0, 0.0, 0.0]))  # a camera-frame cloud
+    (tmp_path / "p.json").write_text(
+        json.dumps({"pose": DEFAULT_POSE.tolist(), "body": DEFAULT_BODY.tolist()})
+    )
+    (tmp_path / "empty.json").write_text("")
+    save_model(model, tmp_path / "m.pt")
+    good = ["--target", "right_arm", "--model", str(tmp_path / "m.pt"), "--iterations", "1"]
+    cases = {
+        "not on the bed": [
+            "--cloud",
+            str(tmp_path / "far.npy"),
+            "--pose",
+            str(tmp_path / "p.json"),
+        ],
+        "the file is empty": ["--cloud", str(tmp_path / "c.npy"), "--pose", "/dev/null"],
+        "is empty": ["--cloud", str(tmp_path / "c.npy"), "--pose", str(tmp_path / "empty.json")],
+        "is a folder": ["--cloud", str(tmp_path), "--pose", str(tmp_path / "p.json")],
+    }
+    for needle, args in cases.items():
+        code = main(["plan", *args, *good])
+        err = capsys.readouterr().err
+        assert code == 2, (needle, err)
+        assert len(err.strip().splitlines()) == 1, err
+        assert needle in err
+    assert (
+        main(
+            ["plan", "--cloud", str(tmp_path / "c.npy"), "--pose", str(tmp_path / "p.json"), *good]
+        )
+        == 0
+    )
+    assert json.loads(capsys.readouterr().out)["model"] == str(tmp_path / "m.pt")

@@ -23,12 +23,52 @@ def _finite(arr: np.ndarray, path: Path, what: str) -> np.ndarray:
     return arr
 
 
+def _readable(path: str | Path) -> Path:
+    """``path`` if it names a file with something in it; else one line saying what it is."""
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: no such file")
+    if path.is_dir():
+        raise InputError(f"{path}: is a folder, not a file")
+    try:
+        with path.open("rb") as f:
+            empty = not f.read(1)
+    except OSError as err:
+        raise InputError(f"{path}: cannot be read: {err.strerror or err}") from err
+    if empty:
+        raise InputError(f"{path}: the file is empty")
+    return path
+
+
+#: A cloud in the bed frame lies over the mattress: most of its points within this margin (m)
+#: of the mattress top's footprint, and between these heights.
+BED_MARGIN = 0.5
+HEIGHTS = (0.0, 2.0)
+
+
+def check_on_bed(cloud: np.ndarray, path: str | Path = "the cloud") -> np.ndarray:
+    """``cloud`` if at least half its points lie over the bed (the bed frame: x across the
+    mattress, y along it, z up, metres, the mattress top at z = 0.58 centred on x = y = 0);
+    else one line saying where it is, the commonest mistake being a camera-frame cloud."""
+    from robe.geometry.bed import BED_X, BED_Y
+
+    x, y, z = cloud[:, 0], cloud[:, 1], cloud[:, 2]
+    over = (np.abs(x) <= BED_X + BED_MARGIN) & (np.abs(y) <= BED_Y + BED_MARGIN)
+    over &= (z >= HEIGHTS[0]) & (z <= HEIGHTS[1])
+    if over.mean() < 0.5:
+        centre = np.round(np.median(cloud, axis=0), 2).tolist()
+        raise InputError(
+            f"{path}: the cloud is not on the bed (median point {centre} m); give it in the "
+            "bed frame: x across the mattress, y along it, z up, metres, origin at the "
+            "mattress centre's floor point (mattress top at z = 0.58)"
+        )
+    return cloud
+
+
 def load_cloud(path: str | Path) -> np.ndarray:
     """An (N, 3) cloud in the bed frame (metres) from .npy, .npz (one array, or ``cloud``)
     or .ply (x, y, z vertex properties; ASCII or binary)."""
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{path}: no such file")
+    path = _readable(path)
     suffix = path.suffix.lower()
     try:
         if suffix == ".npy":
@@ -124,9 +164,7 @@ def load_person(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     ``pose`` may also be a mapping joint name -> [x, y] and ``body`` a mapping measurement
     name -> radius (names as ``robe.geometry.body.JOINTS`` and ``robe.geometry.body.MEASUREMENTS``).
     """
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{path}: no such file")
+    path = _readable(path)
     try:
         doc = json.loads(path.read_text())
     except (UnicodeDecodeError, json.JSONDecodeError) as err:

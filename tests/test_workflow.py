@@ -86,6 +86,7 @@ def test_bad_config_is_rejected(tmp_path):
 def copy_workflow(dest: Path) -> Path:
     """The workflow's files (Snakefile, rules, config, the robe package) in a folder of their
     own, so that a test can edit code without touching the checkout."""
+    dest.mkdir(parents=True)
     for name in ("Snakefile", "rules", "config", "robe", "report", "profiles"):
         src = ROOT / name
         if src.is_dir():

@@ -100,6 +100,8 @@ def test_setup_store_creates_experiment_and_writes_json(store, base):
     assert exp is not None
     assert exp.experiment_id == exp_id
     assert exp.artifact_location == cfg.resolved().artifact_root
+    # The UI opens it on the training runs (model-training mode), not the GenAI pages.
+    assert exp.tags["mlflow.experimentKind"] == "custom_model_development"
 
 
 def test_setup_store_is_idempotent(store, tmp_path):

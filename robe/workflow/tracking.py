@@ -17,6 +17,11 @@ from robe.files import write_json
 
 os.environ.setdefault("MLFLOW_DISABLE_TELEMETRY", "true")  # no internet on most nodes
 
+#: MLflow's experiment kind tag: "custom_model_development" opens the UI in model-training
+#: mode (runs, metrics, compare), not on its GenAI "first trace" page.
+EXPERIMENT_KIND_TAG = "mlflow.experimentKind"
+EXPERIMENT_KIND = "custom_model_development"
+
 
 @dataclass(frozen=True)
 class TrackingConfig:
@@ -60,6 +65,8 @@ def setup_store(cfg: TrackingConfig, out: str | Path) -> str:
         if exp
         else client.create_experiment(cfg.experiment, artifact_location=cfg.artifact_root)
     )
+    # The UI opens an experiment of this kind on its training runs, not on GenAI traces.
+    client.set_experiment_tag(exp_id, EXPERIMENT_KIND_TAG, EXPERIMENT_KIND)
     write_json(out, {"uri": cfg.uri, "experiment": cfg.experiment, "experiment_id": exp_id})
     return exp_id
 

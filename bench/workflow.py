@@ -2,10 +2,16 @@
 
 Every expensive rule has a ``benchmark:`` directive, so a finished run leaves one TSV per job
 under ``benchmarks/{rule}/``. This prints, per rule, the jobs, the summed and the longest
-wall-clock seconds, and core-seconds (wall x the rule's threads, given as RULE=N), and the
-total in core-hours. Resumed runs add up: each job's file is its last execution.
+wall-clock seconds, core-seconds (wall x the rule's threads, given as RULE=N) and CPU
+seconds (the jobs' own user + system time, which other load on the machine does not
+inflate), and the totals in core-hours. With ``--records`` it also divides the evaluation's
+CPU time by the rollouts recorded (a method's rollout, and a scene shared by a group), and it
+estimates the wall time on ``--cores`` cores from the stages' jobs (each stage waits for the
+one before; within a stage, jobs spread over the cores). Resumed runs add up: each job's
+file is its last execution.
 
     .venv/bin/python bench/workflow.py [--dir benchmarks] [--threads train_model=2]
+        [--records results/eval] [--cores 2 16]
 
 The last line is one JSON object.
 """
@@ -20,32 +26,87 @@ import platform
 import sys
 from pathlib import Path
 
+#: The workflow's stages in order (a stage's jobs wait for the one before), for the wall-time
+#: estimate; rules not listed count as one last stage.
+STAGES = (
+    ("demo_rollout", "collect_shard"),
+    ("merge_data",),
+    ("train_model", "train_ppo_sim"),
+    ("combine_ensemble", "train_ppo_model"),
+    ("evaluate",),
+    ("tables", "examples", "learning_curves", "ablation"),
+)
 
-def read_seconds(path: Path) -> float:
-    """Wall-clock seconds of the job (the first data row's ``s`` column)."""
+
+def read_times(path: Path) -> tuple[float, float]:
+    """(wall-clock seconds, CPU seconds) of the job: the ``s`` and ``cpu_time`` columns."""
     with path.open(newline="") as fh:
         rows = list(csv.DictReader(fh, delimiter="\t"))
     if not rows or "s" not in rows[0]:
         raise ValueError(f"{path}: not a Snakemake benchmark file (no 's' column)")
-    return float(rows[0]["s"])
+    wall = float(rows[0]["s"])
+    cpu = rows[0].get("cpu_time")
+    return wall, float(cpu) if cpu not in (None, "", "NA", "-") else wall
 
 
 def summarise(root: Path, threads: dict[str, int]) -> dict:
-    rules = {}
+    rules, cpu_jobs = {}, {}
     for rule_dir in sorted(p for p in root.iterdir() if p.is_dir()):
-        seconds = [read_seconds(f) for f in sorted(rule_dir.glob("*.tsv"))]
-        if not seconds:
+        times = [read_times(f) for f in sorted(rule_dir.glob("*.tsv"))]
+        if not times:
             continue
         n = threads.get(rule_dir.name, 1)
+        wall = [t[0] for t in times]
+        cpu_jobs[rule_dir.name] = [t[1] for t in times]
         rules[rule_dir.name] = {
-            "jobs": len(seconds),
-            "wall_s": round(sum(seconds), 1),
-            "max_s": round(max(seconds), 1),
+            "jobs": len(times),
+            "wall_s": round(sum(wall), 1),
+            "max_s": round(max(wall), 1),
             "threads": n,
-            "core_s": round(n * sum(seconds), 1),
+            "core_s": round(n * sum(wall), 1),
+            "cpu_s": round(sum(cpu_jobs[rule_dir.name]), 1),
         }
     total = sum(r["core_s"] for r in rules.values())
-    return {"rules": rules, "core_hours": round(total / 3600, 2), "machine": machine()}
+    cpu = sum(r["cpu_s"] for r in rules.values())
+    return {
+        "rules": rules,
+        "core_hours": round(total / 3600, 2),
+        "cpu_hours": round(cpu / 3600, 2),
+        "machine": machine(),
+        "_cpu_jobs": cpu_jobs,
+    }
+
+
+def estimate_wall_h(cpu_jobs: dict[str, list[float]], threads: dict[str, int], cores: int) -> float:
+    """Hours on ``cores`` cores: per stage the larger of its longest job and its CPU time
+    spread over the cores (jobs of a rule with N threads take N cores)."""
+    listed = {r for stage in STAGES for r in stage}
+    stages = [*STAGES, tuple(r for r in cpu_jobs if r not in listed)]
+    total = 0.0
+    for stage in stages:
+        jobs = [(t, threads.get(r, 1)) for r in stage for t in cpu_jobs.get(r, [])]
+        if jobs:
+            longest = max(t / min(n, cores) for t, n in jobs)
+            total += max(longest, sum(t for t, _ in jobs) / cores)
+    return round(total / 3600, 2)
+
+
+def rollout_costs(records: Path, cpu_s: float) -> dict:
+    """Evaluation CPU seconds per recorded rollout and per evaluated scene."""
+    import pandas as pd
+
+    files = sorted(records.rglob("*.parquet"))
+    if not files:
+        raise ValueError(f"{records}: no evaluation records")
+    frames = [pd.read_parquet(f, columns=["distribution", "scene_seed"]) for f in files]
+    rollouts = sum(len(f) for f in frames)
+    scenes = sum(len(f.drop_duplicates()) for f in frames)  # a group's job settles each once
+    return {
+        "rollouts": rollouts,
+        "scenes": scenes,
+        "cpu_s_per_rollout": round(cpu_s / rollouts, 2),
+        "cpu_s_per_scene": round(cpu_s / scenes, 2),
+    }
 
 
 def machine() -> str:
@@ -71,6 +132,14 @@ def main() -> None:
         default=["train_model=2"],
         help="RULE=N: threads per job of a multi-threaded rule",
     )
+    parser.add_argument("--records", type=Path, help="evaluation records (results/eval)")
+    parser.add_argument(
+        "--cores",
+        type=int,
+        nargs="*",
+        default=[2, 16],
+        help="core counts to estimate the wall time for",
+    )
     args = parser.parse_args()
     if not args.dir.is_dir():
         sys.exit(f"error: {args.dir} does not exist (run the workflow first)")
@@ -82,12 +151,33 @@ def main() -> None:
         summary = summarise(args.dir, threads)
     except ValueError as err:
         sys.exit(f"error: {err}")
+    cpu_jobs = summary.pop("_cpu_jobs")
+    summary["wall_h_estimate"] = {str(n): estimate_wall_h(cpu_jobs, threads, n) for n in args.cores}
+    if args.records is not None and "evaluate" in summary["rules"]:
+        try:
+            summary["evaluation"] = rollout_costs(
+                args.records, summary["rules"]["evaluate"]["cpu_s"]
+            )
+        except ValueError as err:
+            sys.exit(f"error: {err}")
     for rule, r in summary["rules"].items():
         print(
-            f"{rule:14s} {r['jobs']:4d} jobs  {r['wall_s'] / 60:8.1f} min wall "
-            f"(longest {r['max_s'] / 60:.1f})  {r['core_s'] / 3600:6.2f} core-h"
+            f"{rule:16s} {r['jobs']:4d} jobs  {r['wall_s'] / 60:8.1f} min wall "
+            f"(longest {r['max_s'] / 60:.1f})  {r['core_s'] / 3600:6.2f} core-h  "
+            f"{r['cpu_s'] / 3600:6.2f} CPU-h"
         )
-    print(f"total {summary['core_hours']:.2f} core-hours")
+    print(
+        f"total {summary['core_hours']:.2f} core-hours (wall x threads), "
+        f"{summary['cpu_hours']:.2f} CPU-hours"
+    )
+    for n, h in summary["wall_h_estimate"].items():
+        print(f"estimated wall time on {n} cores: {h:.2f} h")
+    if "evaluation" in summary:
+        e = summary["evaluation"]
+        print(
+            f"evaluation: {e['cpu_s_per_rollout']} CPU-s per rollout ({e['rollouts']}), "
+            f"{e['cpu_s_per_scene']} per scene ({e['scenes']})"
+        )
     print(json.dumps(summary))
 
 

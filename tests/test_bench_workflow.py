@@ -32,9 +32,13 @@ def test_sums_per_rule_with_threads(tmp_path):
         "max_s": 200.0,
         "threads": 1,
         "core_s": 300.0,
+        "cpu_s": 300.0,
     }
     assert summary["rules"]["train_model"]["core_s"] == 1800.0
     assert summary["core_hours"] == 0.58
+    # Two stages: collection (300 s CPU on 2 cores: 150 s, longest job 200 s), then training
+    # (900 s on 2 threads: 450 s).
+    assert summary["wall_h_estimate"]["2"] == round((200 + 450) / 3600, 2)
 
 
 def test_bad_input_is_one_line(tmp_path):

@@ -24,7 +24,7 @@ wildcard_constraints:
     distribution="|".join(DISTRIBUTIONS),
     shard=r"\d+",
     variant="|".join(VARIANTS),
-    group="|".join(["robe-[A-Za-z0-9_]+", "geometric", "ppo-sim", "ppo-model"]),
+    group="|".join(["robe-[A-Za-z0-9_]+", "robe_multi-[A-Za-z0-9_]+", "geometric", "ppo-sim", "ppo-model"]),
     target="|".join(TARGETS),
 
 

@@ -45,7 +45,7 @@ def pick_examples(
     df = df[
         (df["distribution"] == distribution)
         & (df["status"] == "ok")
-        & ((df["method"] != "robe") | (df["label"] == "RoBE"))
+        & (~df["method"].isin(["robe", "robe_multi"]) | (df["label"] == "RoBE"))
     ]
     labels = label_order(df["label"].unique())
     if not labels:

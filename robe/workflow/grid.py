@@ -4,9 +4,10 @@ The ``.smk`` files stay wiring: their input functions and target lists call thes
 
 Evaluation groups (one job per group x distribution x shard; ``robe.evaluation.rollouts``):
 ``robe-<variant>`` evaluates one trained model, under every planner reading of
-``evaluate.readings`` for the main variant and under the first for the others;
-``geometric``; ``ppo-sim`` and ``ppo-model`` the PPO policies trained in the simulator and
-on the learned model.
+``evaluate.readings`` for the main variant and under the first for the others (an ensemble
+also with each risk weight); ``robe_multi-<main variant>`` RoBE's closed loop; ``geometric``;
+``ppo-sim`` and ``ppo-model`` the PPO policies trained in the simulator and on the learned
+model. Each is its own job, so adding or changing one reruns nothing else.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from robe.planning.settings import planner_name
 from robe.sim.distributions import DISTRIBUTIONS
 
 #: Names of ``evaluate.methods``: robe_multi is RoBE in a closed loop of up to three actions,
-#: evaluated in the main variant's group.
+#: on the main variant.
 EVAL_METHODS = ("robe", "robe_multi", "geometric", "ppo_sim", "ppo_model")
 #: PPO training environments: the simulator, or the learned dynamics model.
 PPO_ENVS = ("sim", "model")
@@ -60,8 +61,7 @@ def eval_groups(config: dict) -> list[str]:
     """Evaluation groups: robe-{variant} per evaluated variant, then the baselines."""
     ev = config["evaluate"]
     groups = [f"robe-{v}" for v in ev["variants"]] if "robe" in ev["methods"] else []
-    if "robe_multi" in ev["methods"] and not groups:
-        groups = [f"robe-{ev['main_variant']}"]
+    groups += [f"robe_multi-{ev['main_variant']}"] if "robe_multi" in ev["methods"] else []
     groups += ["geometric"] if "geometric" in ev["methods"] else []
     return groups + [f"ppo-{env}" for env in PPO_ENVS if f"ppo_{env}" in ev["methods"]]
 
@@ -80,9 +80,9 @@ def group_methods(config: dict, group: str) -> list[dict]:
                 for k in ev["risks"]
                 if k > 0
             ]
-        if main and "robe_multi" in ev["methods"]:
-            out.append({"method": "robe_multi", "variant": variant, "planner": readings[0]})
         return out
+    if kind == "robe_multi":
+        return [{"method": "robe_multi", "variant": variant, "planner": ev["readings"][0]}]
     if kind == "ppo":
         return [{"method": "ppo", "variant": variant, "planner": ""}]
     return [{"method": kind, "variant": "", "planner": ""}]
@@ -90,9 +90,9 @@ def group_methods(config: dict, group: str) -> list[dict]:
 
 def group_shards(config: dict, group: str) -> int:
     """Shards of a group: every shard for the main rows, ``variant_shards`` for the other
-    RoBE variants (at least 50 rollouts per cell by default)."""
+    RoBE rows (at least 50 rollouts per cell by default)."""
     ev = config["evaluate"]
-    other = group.startswith("robe-") and group != f"robe-{ev['main_variant']}"
+    other = group.startswith("robe") and group != f"robe-{ev['main_variant']}"
     return min(ev["variant_shards"], ev["shards"]) if other else ev["shards"]
 
 
@@ -104,7 +104,7 @@ def ppo_policies(env: str) -> list[str]:
 def evaluation_inputs(group: str) -> dict[str, object]:
     """What one group needs: a model and its run (RoBE), or the ten policies (PPO)."""
     kind, _, variant = group.partition("-")
-    if kind == "robe":
+    if kind in ("robe", "robe_multi"):
         return {
             "model": f"results/models/{variant}/model.pt",
             "run": f"results/models/{variant}/run.json",
@@ -147,7 +147,8 @@ def example_inputs(config: dict) -> list[str]:
     """The records the example figure draws from: its distribution, for the main RoBE
     variant and the baselines (so a change to another variant does not redraw it)."""
     main = f"robe-{config['evaluate']['main_variant']}"
-    groups = [g for g in eval_groups(config) if not g.startswith("robe-") or g == main]
+    # One-action rows only: a multi-step rollout is not one action to replay.
+    groups = [g for g in eval_groups(config) if not g.startswith("robe") or g == main]
     dist = example_distribution(config)
     return [
         f"results/eval/{g}/{dist}/shard-{k}.parquet"

@@ -204,3 +204,16 @@ def test_killed_collection_job_is_completed_by_a_rerun(tmp_path):
     direct = tmp_path / "direct"
     collect_shard(CollectParams("training", 0, 3), direct / "s.npz", direct / "s.json")
     np.testing.assert_array_equal(np.load(direct / "s.npz")["cloth_final"], data["cloth_final"])
+
+
+def test_beyond_adds_the_ensemble_and_the_closed_loop_without_rerunning_the_rest(tmp_path):
+    """config/beyond.yaml on top of the CI sizes: the ensemble's four extra members train
+    (gnn2d is its first), one job combines them, and two evaluation groups are added."""
+    beyond = ROOT / "config" / "beyond.yaml"
+    base = job_counts(planned(snakemake(tmp_path, "-n")))
+    more = job_counts(
+        planned(snakemake(tmp_path, "-n", "--configfile", str(CI_CONFIG), str(beyond)))
+    )
+    assert more["train_model"] == base["train_model"] + 4
+    assert more["combine_ensemble"] == 1
+    assert more["evaluate"] == base["evaluate"] + 2 * 5  # robe-gnn2d_ens, robe_multi-gnn2d

@@ -1,0 +1,11 @@
+# Beyond one action, on top of the default configuration: an ensemble of five dynamics
+# models (gnn2d and four more seeds, one training job each) whose predicted F1 comes with a
+# calibrated interval, planned with the members' mean and with mean - 1 x spread; and RoBE in
+# a closed loop of up to three actions (robe_multi). Everything the default run made is kept:
+#   snakemake --cores 2 --configfile config/beyond.yaml
+# (lists replace the default's, so they are given whole).
+models:
+  gnn2d_ens: {ensemble_of: gnn2d, members: 5}
+evaluate:
+  methods: [robe, robe_multi, geometric, ppo_sim, ppo_model]
+  variants: [gnn2d, gnn3d, gnn2d_n100, gnn2d_ens]

@@ -21,6 +21,11 @@ def evaluate_tracked(
 ) -> list[dict]:
     """Evaluate one shard of a group and log it, as a child of the model's training run for a
     RoBE group; per method of the group its mean F1 and failure counts."""
+    import torch
+
+    # One core per job (the rule's threads), and a forked simulation child never inherits a
+    # busy thread pool.
+    torch.set_num_threads(1)
     records = evaluate_shard(params, model_path, policies)
     write_records(records, out)
     parent = json.loads(Path(parent_run).read_text())["run_id"] if parent_run else None

@@ -1,6 +1,9 @@
-"""Shared test helpers: a tiny untrained dynamics model and an in-place paper-fold world."""
+"""Shared test helpers: evaluation records, a tiny untrained dynamics model and an in-place
+paper-fold world."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import torch
@@ -9,6 +12,7 @@ from robe.baselines.ppo.standin import PaperFoldScene
 from robe.data.cloud import process_cloud
 from robe.data.dataset import normalisation_stats
 from robe.data.graph import build_graph
+from robe.evaluation.records import RECORD_COLUMNS
 from robe.model.network import ClothDynamics, ModelConfig
 
 
@@ -39,3 +43,44 @@ class World:
     def execute(self, action: np.ndarray) -> None:
         self.applied.append(np.array(action))
         self.scene._cloth = self.scene.apply(action).cloth
+
+
+def record(**fields) -> dict:
+    """One evaluation record with every column of ``RECORD_COLUMNS``: ``fields`` over
+    plain defaults (an ok one-action rollout of the training distribution)."""
+    rec = {
+        "method": "geometric",
+        "variant": "",
+        "planner": "",
+        "distribution": "training",
+        "shard": 0,
+        "rollout": 0,
+        "scene_seed": 1000,
+        "target": "right_arm",
+        "status": "ok",
+        "action_gx": 0.1,
+        "action_gy": 0.2,
+        "action_rx": 0.3,
+        "action_ry": 0.4,
+        "grasp_valid": True,
+        "tp": 3,
+        "fn": 1,
+        "fp": 0.5,
+        "f1": 0.5,
+        "f1_paper": 0.25,
+        "objective": -0.5,
+        "predicted_f1": math.nan,
+        "predicted_f1_low": math.nan,
+        "predicted_f1_high": math.nan,
+        "steps": 1,
+        "f1_step1": 0.5,
+        "f1_step2": math.nan,
+        "f1_step3": math.nan,
+        "planning_s": 1.5,
+    }
+    unknown = set(fields) - set(rec)
+    if unknown:
+        raise KeyError(f"not record columns: {sorted(unknown)}")
+    rec.update(fields)
+    assert list(rec) == list(RECORD_COLUMNS)
+    return rec

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import record
 
 from robe.evaluation import rollouts
 from robe.evaluation.examples import figure_examples, pick_examples
@@ -27,36 +28,27 @@ def synthetic(rows: list[tuple[str, str, int, str]]) -> pd.DataFrame:
     """Records from (method, variant, scene seed, target) with every column filled."""
     return pd.DataFrame(
         [
-            {
-                "method": m,
-                "variant": v,
-                "planner": "reference" if m == "robe" else "",
-                "distribution": "combo",
-                "shard": 0,
-                "rollout": k,
-                "scene_seed": s,
-                "target": t,
-                "status": "ok",
-                "action_gx": 0.0,
-                "action_gy": 0.0,
-                "action_rx": 0.0,
-                "action_ry": 0.0,
-                "grasp_valid": True,
-                "tp": 1,
-                "fn": 0,
-                "fp": 0.0,
-                "f1": 1.0,
-                "f1_paper": 1.0,
-                "objective": 0.0,
-                "predicted_f1": float("nan"),
-                "predicted_f1_low": float("nan"),
-                "predicted_f1_high": float("nan"),
-                "steps": 1,
-                "f1_step1": 1.0,
-                "f1_step2": float("nan"),
-                "f1_step3": float("nan"),
-                "planning_s": 0.0,
-            }
+            record(
+                method=m,
+                variant=v,
+                planner="reference" if m == "robe" else "",
+                distribution="combo",
+                rollout=k,
+                scene_seed=s,
+                target=t,
+                f1=1.0,
+                f1_paper=1.0,
+                tp=1,
+                fn=0,
+                fp=0.0,
+                objective=0.0,
+                f1_step1=1.0,
+                action_gx=0.0,
+                action_gy=0.0,
+                action_rx=0.0,
+                action_ry=0.0,
+                planning_s=0.0,
+            )
             for k, (m, v, s, t) in enumerate(rows)
         ]
     )

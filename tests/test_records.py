@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import record as make_record
 
 from robe.evaluation.records import (
     RECORD_COLUMNS,
@@ -25,39 +26,15 @@ MAIN = "gnn2d"
 def record(method: str, variant: str = "", planner: str = "", **over) -> dict:
     """One record with every column of ``RECORD_COLUMNS``."""
     seed = over.pop("scene_seed", 1000)
-    rec = {
-        "method": method,
-        "variant": variant,
-        "planner": planner,
-        "distribution": "training",
-        "shard": 0,
-        "rollout": 0,
-        "scene_seed": seed,
-        "target": TARGETS[seed % len(TARGETS)],
-        "status": "ok",
-        "action_gx": 0.1,
-        "action_gy": 0.2,
-        "action_rx": 0.3,
-        "action_ry": 0.4,
-        "grasp_valid": True,
-        "tp": 3,
-        "fn": 1,
-        "fp": 0.5,
-        "f1": 0.5,
-        "f1_paper": 0.25,
-        "objective": -0.5,
-        "predicted_f1": 0.5 if method == "robe" else math.nan,
-        "predicted_f1_low": math.nan,
-        "predicted_f1_high": math.nan,
-        "steps": 1,
-        "f1_step1": 0.5,
-        "f1_step2": math.nan,
-        "f1_step3": math.nan,
-        "planning_s": 1.5,
-    }
-    rec.update(over)
-    assert set(rec) == set(RECORD_COLUMNS)
-    return rec
+    return make_record(
+        method=method,
+        variant=variant,
+        planner=planner,
+        scene_seed=seed,
+        target=TARGETS[seed % len(TARGETS)],
+        predicted_f1=0.5 if method == "robe" else math.nan,
+        **over,
+    )
 
 
 def records_of(method: str, variant: str = "", planner: str = "", n: int = 4, **over):

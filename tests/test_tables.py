@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import record
 
 from robe.evaluation import records as rec
 from robe.evaluation import tables
@@ -46,36 +47,21 @@ def make_records(seed: int = 0) -> pd.DataFrame:
             for shard_method, (method, variant) in enumerate(METHODS):
                 f1 = float(np.clip(rng.uniform(0.0, 0.6) + offset[variant or method], 0.0, 1.0))
                 rows.append(
-                    {
-                        "method": method,
-                        "variant": variant,
-                        "planner": "reference" if method == "robe" else "",
-                        "distribution": dist,
-                        "shard": shard_method,
-                        "rollout": s,
-                        "scene_seed": scene_seed,
-                        "target": target,
-                        "status": "ok",
-                        "action_gx": 0.1,
-                        "action_gy": 0.2,
-                        "action_rx": 0.3,
-                        "action_ry": 0.4,
-                        "grasp_valid": True,
-                        "tp": 3,
-                        "fn": 1,
-                        "fp": 0.5,
-                        "f1": f1,
-                        "f1_paper": f1 / 2,
-                        "objective": -f1,
-                        "predicted_f1": f1 if method == "robe" else math.nan,
-                        "predicted_f1_low": math.nan,
-                        "predicted_f1_high": math.nan,
-                        "steps": 1,
-                        "f1_step1": f1,
-                        "f1_step2": math.nan,
-                        "f1_step3": math.nan,
-                        "planning_s": 1.5,
-                    }
+                    record(
+                        method=method,
+                        variant=variant,
+                        planner="reference" if method == "robe" else "",
+                        distribution=dist,
+                        shard=shard_method,
+                        rollout=s,
+                        scene_seed=scene_seed,
+                        target=target,
+                        f1=f1,
+                        f1_paper=f1 / 2,
+                        objective=-f1,
+                        predicted_f1=f1 if method == "robe" else math.nan,
+                        f1_step1=f1,
+                    )
                 )
     return pd.DataFrame(rows, columns=list(RECORD_COLUMNS))
 

@@ -2,18 +2,18 @@
 # up off the training distribution. Run on top of the default configuration:
 #   snakemake results/ablation/ablation.md --cores 2 --configfile config/ablation.yaml
 # Each variant is trained on the same training data and planned with on the same 50 scenes
-# per distribution (the first 5 evaluation shards); gnn2d_vertices, the reference's
-# observation (mesh vertices) with the paper's features, is the baseline row.
+# per distribution (the first 5 evaluation shards). gnn2d_vertices, the reference's
+# observation (mesh vertices) with the paper's features, is the baseline row; gnn2d is the
+# default configuration's main model.
 models:
   gnn2d_vertices: {mode: 2d, observation: vertices}
   gnn2d_relative: {mode: 2d, features: relative}
-  gnn2d_relative_vertices: {mode: 2d, observation: vertices, features: relative}
   gnn2d_relative_n300: {mode: 2d, features: relative, train_samples: 300}
 evaluate:
   methods: [robe]
-  variants: [gnn2d_vertices, gnn2d, gnn2d_relative, gnn2d_relative_vertices, gnn2d_relative_n300]
+  variants: [gnn2d_vertices, gnn2d, gnn2d_relative, gnn2d_relative_n300]
   main_variant: gnn2d_vertices
   readings: [reference]
-  distributions: [training, blanket, combo]
+  distributions: [blanket, combo]
   shards: 5
   variant_shards: 5

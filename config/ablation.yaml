@@ -3,15 +3,15 @@
 #   snakemake results/ablation/ablation.md --cores 2 --configfile config/ablation.yaml
 # Each variant is trained on the same training data and planned with on the same 50 scenes
 # per distribution (the first 5 evaluation shards). gnn2d_vertices, the reference's
-# observation (mesh vertices) with the paper's features, is the baseline row; gnn2d is the
-# default configuration's main model.
+# observation (mesh vertices) with the paper's features, is the baseline row.
 models:
   gnn2d_vertices: {mode: 2d, observation: vertices}
+  gnn2d_surface: {mode: 2d, observation: surface}
   gnn2d_relative: {mode: 2d, features: relative}
   gnn2d_relative_n300: {mode: 2d, features: relative, train_samples: 300}
 evaluate:
   methods: [robe]
-  variants: [gnn2d_vertices, gnn2d, gnn2d_relative, gnn2d_relative_n300]
+  variants: [gnn2d_vertices, gnn2d_surface, gnn2d_relative, gnn2d_relative_n300]
   main_variant: gnn2d_vertices
   readings: [reference]
   distributions: [blanket, combo]

@@ -38,8 +38,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
     if args.target not in TARGETS:
         raise UsageError(f"unknown target {args.target!r}; choose one of {', '.join(TARGETS)}")
-    if args.method != "geometric" and not args.model:
-        raise UsageError(f"--method {args.method} needs --model FILE")
+    if args.method == "ppo" and not args.model:
+        raise UsageError("--method ppo needs --model FILE (a policy.pt)")
+    if args.method == "robe" and not args.model:
+        from robe.planning.shipped import default_model
+
+        try:
+            args.model = str(default_model())
+        except FileNotFoundError as err:
+            raise UsageError(str(err)) from err
     cloud = check_on_bed(load_cloud(args.cloud), args.cloud)
     pose, body = load_person(args.pose)
     from robe.planning.methods import load_method, plan_with
@@ -122,7 +129,11 @@ def build_parser() -> argparse.ArgumentParser:
         help='JSON file {"pose": [28 numbers], "body": [9 radii]} (see README)',
     )
     pl.add_argument("--target", required=True, help="body part to uncover, e.g. right_arm")
-    pl.add_argument("--model", help="trained model.pt (RoBE) or policy.pt (PPO)")
+    pl.add_argument(
+        "--model",
+        help="trained model.pt (RoBE; default: the model shipped with "
+        "the package) or policy.pt (PPO)",
+    )
     pl.add_argument(
         "--method",
         choices=["robe", "geometric", "ppo"],

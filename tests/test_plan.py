@@ -169,12 +169,43 @@ def test_plan_cli(tmp_path, model, capsys):
         ["--target", "right_arm", "--model", str(tmp_path / "foreign.pt")],
         ["--target", "right_arm", "--model", str(tmp_path / "p.json")],
         ["--target", "right_arm", "--model", str(tmp_path / "none.pt")],
-        ["--target", "right_arm"],
+        ["--target", "upper_body", "--method", "ppo"],
     ):
         bad = _cli(*base, *args)
         assert bad.returncode == 2, (args, bad.stderr)
         assert "Traceback" not in bad.stderr
         assert len(bad.stderr.strip().splitlines()) == 1, bad.stderr
+
+
+def test_plan_cli_uses_the_shipped_model_by_default(tmp_path, model, capsys, monkeypatch):
+    from robe.planning import shipped
+
+    np.save(tmp_path / "c.npy", sheet())
+    (tmp_path / "p.json").write_text(
+        json.dumps({"pose": DEFAULT_POSE.tolist(), "body": DEFAULT_BODY.tolist()})
+    )
+    args = [
+        "plan",
+        "--cloud",
+        str(tmp_path / "c.npy"),
+        "--pose",
+        str(tmp_path / "p.json"),
+        "--target",
+        "right_arm",
+        "--iterations",
+        "1",
+    ]
+    save_model(model, tmp_path / "shipped.pt")
+    monkeypatch.setattr(shipped, "default_model", lambda: tmp_path / "shipped.pt")
+    assert main(args) == 0
+    assert json.loads(capsys.readouterr().out)["model"] == str(tmp_path / "shipped.pt")
+
+    def none():
+        raise FileNotFoundError("no model ships with this copy of robe: pass --model FILE")
+
+    monkeypatch.setattr(shipped, "default_model", none)
+    assert main(args) == 2
+    assert "no model ships" in capsys.readouterr().err
 
 
 TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"

@@ -1,0 +1,59 @@
+"""Copy a trained model into the package (robe/shipped/), named by the configuration hash.
+
+    .venv/bin/python docs/ship_model.py [--variant gnn2d] [--workdir .]
+
+The hash (12 hex digits of SHA-256) covers what made the model: the seed and the data, graph,
+train and models.<variant> sections of the configuration in effect (``robe config``), and the
+model file's own checksum goes into the metrics file beside it. Earlier shipped models of the
+variant are removed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import sys
+from pathlib import Path
+
+from robe.files import sha256, write_bytes, write_json
+from robe.workflow.config import effective_config
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def config_hash(config: dict, variant: str) -> str:
+    made_by = {k: config[k] for k in ("seed", "data", "graph", "train")}
+    made_by["model"] = config["models"][variant]
+    text = json.dumps(made_by, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--variant", default="gnn2d")
+    parser.add_argument("--workdir", type=Path, default=ROOT)
+    parser.add_argument("--configfile", nargs="*", default=[])
+    args = parser.parse_args()
+    model = args.workdir / "results" / "models" / args.variant / "model.pt"
+    metrics = model.with_name("metrics.json")
+    if not model.is_file() or not metrics.is_file():
+        sys.exit(f"error: {model} or its metrics.json is missing: run the workflow first")
+    if model.stat().st_size > 1 << 20:
+        sys.exit(f"error: {model} is over 1 MB; the package ships small models only")
+    config = effective_config(
+        [ROOT / "config" / "config.yaml", *args.configfile], ROOT / "config" / "schema.yaml"
+    )
+    stem = f"{args.variant}-{config_hash(config, args.variant)}"
+    out = ROOT / "robe" / "shipped"
+    for old in out.glob(f"{args.variant}-*"):
+        old.unlink()
+    write_bytes(out / f"{stem}.pt", model.read_bytes())
+    info = json.loads(metrics.read_text())
+    info["model_sha256"] = sha256(model)
+    write_json(out / f"{stem}.metrics.json", info)
+    print(out / f"{stem}.pt")
+
+
+if __name__ == "__main__":
+    main()

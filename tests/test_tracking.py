@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from robe.workflow.tracking import TrackingConfig, run, setup_store
+from robe.workflow.tracking import TrackingConfig, run, setup_store, ui_url
 
 
 @pytest.fixture(autouse=True)
@@ -189,3 +189,10 @@ def test_run_without_experiment_points_at_mlflow_setup(store):
     with pytest.raises(RuntimeError, match="mlflow_setup"), run(missing, "orphan"):
         pass  # pragma: no cover
     assert client(cfg).get_experiment_by_name("never-created") is None
+
+
+def test_artifact_uris_of_any_scheme_are_kept_and_the_ui_link_opens_the_runs():
+    for root in ("mlflow-artifacts:///robe", "s3://bucket/robe", "file:///data/robe"):
+        assert TrackingConfig("sqlite:///x.db", root).resolved().artifact_root == root
+    url = ui_url("http://127.0.0.1:5000/", "3")
+    assert url == "http://127.0.0.1:5000/#/experiments/3?workflowType=machine_learning"

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import subprocess
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,8 +18,9 @@ from robe.files import write_json
 
 os.environ.setdefault("MLFLOW_DISABLE_TELEMETRY", "true")  # no internet on most nodes
 
-#: MLflow's experiment kind tag: "custom_model_development" opens the UI in model-training
-#: mode (runs, metrics, compare), not on its GenAI "first trace" page.
+#: MLflow's experiment kind tag: "custom_model_development" marks the experiment as model
+#: training. MLflow 3.18's UI itself follows its ``workflowType`` URL parameter (else the
+#: browser's last choice, GenAI at first): ``ui_url`` links the runs view.
 EXPERIMENT_KIND_TAG = "mlflow.experimentKind"
 EXPERIMENT_KIND = "custom_model_development"
 
@@ -39,9 +41,17 @@ class TrackingConfig:
         if uri.startswith(prefix) and not uri.startswith(prefix + "/"):
             uri = prefix + str(workdir / uri[len(prefix) :])  # sqlite:////abs/path.db
         root = self.artifact_root
-        if "://" not in root:
+        if not _URI.match(root):  # a path, not a URI (file:, s3:, mlflow-artifacts:, ...)
             root = (workdir / root).resolve().as_uri()
         return TrackingConfig(uri, root, self.experiment)
+
+
+_URI = re.compile(r"^[A-Za-z][A-Za-z0-9+.-]*:")
+
+
+def ui_url(base: str, experiment_id: str) -> str:
+    """The MLflow UI's runs view of an experiment (model-training mode, not GenAI)."""
+    return f"{base.rstrip('/')}/#/experiments/{experiment_id}?workflowType=machine_learning"
 
 
 def _mlflow():
@@ -65,7 +75,6 @@ def setup_store(cfg: TrackingConfig, out: str | Path) -> str:
         if exp
         else client.create_experiment(cfg.experiment, artifact_location=cfg.artifact_root)
     )
-    # The UI opens an experiment of this kind on its training runs, not on GenAI traces.
     client.set_experiment_tag(exp_id, EXPERIMENT_KIND_TAG, EXPERIMENT_KIND)
     write_json(out, {"uri": cfg.uri, "experiment": cfg.experiment, "experiment_id": exp_id})
     return exp_id

@@ -156,10 +156,11 @@ SQL
 
 # --- 4. config files ------------------------------------------------------------------------
 # The node as slurmd sees it (CPUs, sockets, cores, threads), with 5% of its memory held
-# back, so that a small drift in what the kernel reports never drains the node.
+# back and the rest rounded down to 512 MB, so that a small drift in what the kernel reports
+# neither drains the node nor changes slurm.conf.
 NODE=$(slurmd -C | head -n 1 | sed 's/^NodeName=[^ ]* //')
 MEMORY=$(sed -n 's/.*RealMemory=\([0-9]*\).*/\1/p' <<<"$NODE")
-NODE=$(sed "s/RealMemory=[0-9]*/RealMemory=$((MEMORY * 95 / 100))/" <<<"$NODE")
+NODE=${NODE/RealMemory=$MEMORY/RealMemory=$((MEMORY * 95 / 100 / 512 * 512))}
 render() {
     sed -e "s|@CLUSTER@|$CLUSTER|g" -e "s|@HOST@|$HOST|g" -e "s|@NODE@|$NODE|g" \
         -e "s|@PARTITION@|$PARTITION|g" -e "s|@DATABASE@|$DATABASE|g" \

@@ -1,6 +1,16 @@
-# A Slurm cluster: `snakemake --profile profiles/slurm --configfile config/paper.yaml`.
+# A Slurm cluster:
+#   snakemake --profile profiles/slurm --workflow-profile none --configfile config/paper.yaml
+# `--workflow-profile none`: without it Snakemake also loads profiles/default (it sits where
+# a workflow profile is looked for), whose keys win over these: latency-wait 5, not 60, and
+# `cores: all`, which caps every rule's threads at the login node's cores.
 # Needs snakemake-executor-plugin-slurm (in environment.txt). Run it from a login node with
 # a shared filesystem; the tracking store should be an MLflow server there (see README).
+# A local one-node cluster to try it on, and the test that does: docs/cluster.md.
+#
+# Give the account and partition here or on the command line, never in the rules:
+#   --default-resources slurm_account=my-account slurm_partition=cpu
+# A command-line option replaces the profile's whole key (here: all of default-resources),
+# which loses nothing, since every submitted rule has its own runtime and mem_mb below.
 executor: slurm
 jobs: 200                  # jobs queued at once
 latency-wait: 60           # shared filesystems lag: wait for outputs to appear
@@ -9,9 +19,16 @@ retries: 1                 # one resubmission, e.g. after a pre-empted node
 default-resources:
   # slurm_account: "my-account"        # set yours here or with --default-resources
   # slurm_partition: "cpu"             # likewise; never in the rules
-  runtime: 60              # minutes
+  runtime: 60              # minutes; for a rule not listed below
   mem_mb: 4000
+# One entry per rule that is submitted (mlflow_setup is a localrule: it runs where
+# Snakemake runs). runtime in minutes at paper scale (config/paper.yaml); the rules without
+# a measured cost (demo_rollout, combine_ensemble, tables, examples, learning_curves,
+# ablation) have generous estimates.
 set-resources:
+  demo_rollout:
+    runtime: 30            # one simulated pick-and-place and its picture
+    mem_mb: 2000
   collect_shard:
     runtime: 120           # 50 samples x ~5-7 s, with margin
     mem_mb: 2000
@@ -19,14 +36,34 @@ set-resources:
     runtime: 60
     mem_mb: 16000          # 10,000 samples x 2 clouds in memory at paper scale
   train_model:
+    # The rule declares gpu=1, which the plugin turns into `--gpus=1`; name a GPU model with
+    # gpu_model: "a100" (gives --gpus=a100:1). The plugin refuses --gres and --gpus in
+    # slurm_extra: it sets them itself.
     runtime: 1440          # 250 epochs x 10,000 graphs on one GPU
     mem_mb: 32000
-    slurm_extra: "'--gres=gpu:1'"   # the rule declares gpu=1
-  train_ppo:
+  combine_ensemble:
+    runtime: 60            # loads the members, scores the held-out sets
+    mem_mb: 8000
+  train_ppo_sim:
     runtime: 2880          # simulator-bound: see README for core-hours per policy
+    mem_mb: 8000
+  train_ppo_model:
+    runtime: 2880          # the same script as train_ppo_sim, on the learned model
     mem_mb: 8000
   evaluate:
     runtime: 240
     mem_mb: 4000
+  tables:
+    runtime: 60            # bootstrap intervals over every record
+    mem_mb: 4000
+  examples:
+    runtime: 60            # re-simulates a few rollouts per method
+    mem_mb: 4000
+  learning_curves:
+    runtime: 30
+    mem_mb: 2000
+  ablation:
+    runtime: 60
+    mem_mb: 8000
 set-threads:
   train_model: 8           # data loading and CPU-side work next to the GPU

@@ -1,0 +1,189 @@
+"""The workflow on a real Slurm cluster through ``profiles/slurm``.
+
+The run needs a cluster: the one-node one of ``scripts/slurm-up.sh`` (partition ``local``,
+account ``robe``; other names through ROBE_SLURM_PARTITION and ROBE_SLURM_ACCOUNT). Without
+one it is skipped, saying why. Run it with ``pytest -m cluster tests/test_cluster.py``;
+docs/cluster.md has the numbers.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from robe.data.collect import CollectParams, collect_shard
+from robe.evaluation.records import DISTRIBUTION_NAMES
+from robe.files import sha256
+
+ROOT = Path(__file__).resolve().parents[1]
+CI_CONFIG = ROOT / "tests" / "config" / "ci.yaml"
+PROFILE = ROOT / "profiles" / "slurm"
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+PARTITION = os.environ.get("ROBE_SLURM_PARTITION", "local")
+ACCOUNT = os.environ.get("ROBE_SLURM_ACCOUNT", "robe")
+#: Shards collected again in the test, outside Slurm, to compare bytes with the cluster's.
+DIRECT_SHARDS = (("training", 1), ("combo", 0))
+
+
+def profile() -> dict:
+    return yaml.safe_load((PROFILE / "config.yaml").read_text())
+
+
+def workflow_rules() -> dict[str, str]:
+    """Every rule of rules/*.smk -> its body (up to the next rule)."""
+    rules = {}
+    for smk in sorted((ROOT / "rules").glob("*.smk")):
+        parts = re.split(r"^rule (\w+):$", smk.read_text(), flags=re.M)
+        rules.update(zip(parts[1::2], parts[2::2], strict=True))
+    return rules
+
+
+def test_profile_names_every_submitted_rule_and_only_rules():
+    """Stale names in set-resources are silently ignored by Snakemake: check them here."""
+    rules = workflow_rules()
+    submitted = {name for name, body in rules.items() if "localrule: True" not in body}
+    config = profile()
+    assert set(config["set-resources"]) == submitted
+    assert set(config.get("set-threads", {})) <= submitted
+    for name, resources in config["set-resources"].items():
+        assert {"runtime", "mem_mb"} <= set(resources), name
+        # The plugin refuses --gres/--gpus in slurm_extra (it sets them from gpu=...).
+        assert not re.search(r"--(gres|gpus)", str(resources.get("slurm_extra", ""))), name
+
+
+def _run(*cmd: str, timeout: float = 30) -> subprocess.CompletedProcess:
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, check=False)
+
+
+@pytest.fixture(scope="module")
+def node() -> dict[str, int]:
+    """The partition's node (CPUs, MB of memory), or a skip saying what is missing."""
+    if shutil.which("sinfo") is None:
+        pytest.skip("no Slurm here (sinfo not found): start one with scripts/slurm-up.sh")
+    try:
+        ping = _run("scontrol", "ping")
+        if ping.returncode != 0 or "UP" not in ping.stdout:
+            said = (ping.stdout + ping.stderr).strip().partition("\n")[0]
+            pytest.skip(f"slurmctld does not answer (scripts/slurm-up.sh): {said}")
+        info = _run("sinfo", "-h", "-p", PARTITION, "-o", "%a %c %m %T")
+        sacct = _run("sacct", "-X", "-n", "--starttime", "now-1hours")
+    except subprocess.TimeoutExpired as err:
+        pytest.skip(f"Slurm does not answer within 30 s: {err.cmd}")
+    fields = info.stdout.split()
+    if info.returncode != 0 or len(fields) < 4:
+        pytest.skip(f"no partition {PARTITION!r}: {info.stdout}{info.stderr}")
+    avail, cpus, memory, state = fields[:4]
+    if avail != "up" or not state.startswith(("idle", "mixed", "alloc", "compl")):
+        pytest.skip(f"partition {PARTITION!r} is {avail}, its node {state}")
+    if sacct.returncode != 0:
+        pytest.skip(f"sacct fails (accounting off?), the executor plugin needs it: {sacct.stderr}")
+    return {"cpus": int(cpus.rstrip("+")), "mem_mb": int(memory.rstrip("+"))}
+
+
+def one_node_overrides(node: dict[str, int]) -> list[str]:
+    """The profile's resources, with only what one small node needs changed, as command-line
+    options (each replaces the profile's whole key): our partition and account, memory capped
+    so that every CPU can hold a job, no GPU (train_model declares gpu=1), threads capped to
+    the node's CPUs, and no retry (a failure should show at once)."""
+    config = profile()
+    cap = node["mem_mb"] // node["cpus"]
+
+    def fit(resources: dict) -> dict:
+        return {**resources, "mem_mb": min(int(resources["mem_mb"]), cap)}
+
+    default = {**fit(config["default-resources"]), "slurm_partition": PARTITION}
+    default["slurm_account"] = ACCOUNT
+    per_rule = {rule: fit(resources) for rule, resources in config["set-resources"].items()}
+    per_rule["train_model"]["gpu"] = 0
+    threads = {rule: min(int(n), node["cpus"]) for rule, n in config["set-threads"].items()}
+    return [
+        "--default-resources",
+        *(f"{k}={v}" for k, v in default.items()),
+        "--set-resources",
+        *(f"{rule}:{k}={v}" for rule, res in per_rule.items() for k, v in res.items()),
+        "--set-threads",
+        *(f"{rule}={n}" for rule, n in threads.items()),
+        "--retries",
+        "0",
+    ]
+
+
+@pytest.mark.cluster
+@pytest.mark.slow
+def test_ci_workflow_on_slurm_matches_a_local_run(node, tmp_path):
+    """The CI configuration to the tables, every job but mlflow_setup through sbatch; its
+    shards are byte-identical to the same shards collected here, outside Slurm."""
+    work = tmp_path / "run"
+    work.mkdir()
+    cmd = [
+        SNAKEMAKE,
+        "-s",
+        str(ROOT / "Snakefile"),
+        "--directory",
+        str(work),
+        "--configfile",
+        str(CI_CONFIG),
+        "--profile",
+        str(PROFILE),
+        # Else Snakemake takes profiles/default as the workflow profile, over this one.
+        "--workflow-profile",
+        "none",
+        *one_node_overrides(node),
+        # Slurm's logs beside the run; first status check after 5 s, not the plugin's 40 s.
+        "--slurm-logdir",
+        str(work / "slurm_logs"),
+        "--slurm-init-seconds-before-status-checks",
+        "5",
+        "results/tables/table1.md",
+        "results/tables/table2.md",
+    ]
+    t0 = time.monotonic()
+    proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=5400, check=False)
+    elapsed = time.monotonic() - t0
+    text = proc.stdout + proc.stderr
+    (tmp_path / "snakemake.log").write_text(text)
+    assert proc.returncode == 0, f"{' '.join(cmd)} failed after {elapsed:.0f} s:\n{text[-6000:]}"
+    print(f"\nthe CI workflow to the tables on Slurm: {elapsed:.0f} s")
+    assert "workflow specific profile" not in text  # profiles/slurm alone, as documented
+
+    # Every job but the localrule went through Slurm, and sacct saw each one complete.
+    run_id = re.search(r"SLURM run ID: (\S+)", text)[1]
+    submitted = re.findall(r"has been submitted with SLURM jobid (\d+)", text)
+    finished = re.findall(r"Finished jobid: \d+ \(Rule: (\w+)\)", text)
+    assert len(submitted) == len(finished) - 1  # mlflow_setup ran here
+    assert finished.count("mlflow_setup") == 1
+    states = _run(
+        "sacct", "-X", "-n", "-P", "--starttime", "now-2days", "--name", run_id, "-o", "JobID,State"
+    ).stdout
+    assert dict(line.split("|") for line in states.split()) == dict.fromkeys(submitted, "COMPLETED")
+
+    # The shards: the sidecar's SHA-256 is the file's, and the same as a direct collection's.
+    direct = tmp_path / "direct"
+    for distribution, shard in DIRECT_SHARDS:
+        npz = work / f"results/data/{distribution}/shard-{shard}.npz"
+        meta = json.loads(npz.with_suffix(".json").read_text())
+        assert meta["samples"] == 3
+        assert sha256(npz) == meta["sha256"]
+        out = direct / f"{distribution}-{shard}.npz"
+        collect_shard(CollectParams(distribution, shard, 3), out, out.with_suffix(".json"))
+        assert sha256(out) == sha256(npz), (distribution, shard)
+
+    # The tables: one row per distribution in Table I, Table II down to its overall row.
+    tables = work / "results/tables"
+    table1 = (tables / "table1.md").read_text()
+    for name in DISTRIBUTION_NAMES.values():
+        assert re.search(rf"^\| {re.escape(name)} +\|", table1, re.M), name
+    long = pd.read_csv(tables / "table1.csv")
+    assert set(long["distribution"]) == set(DISTRIBUTION_NAMES)
+    assert "| Overall " in (tables / "table2.md").read_text()
+    assert len(list((work / "results/eval").glob("*/*/shard-*.parquet"))) == 30

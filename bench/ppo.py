@@ -163,7 +163,9 @@ def main() -> None:
     parser.add_argument("--pool", type=int, default=2)
     parser.add_argument("--steps", type=int, default=6)
     parser.add_argument("--update-timesteps", type=int, default=2000)
-    parser.add_argument("--timesteps", type=int, default=2000, help="budget to cost")
+    parser.add_argument(
+        "--timesteps", type=int, default=PPOConfig().timesteps, help="budget to cost"
+    )
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--model", default=str(DEFAULT_MODEL), help="trained model.pt")
     parser.add_argument("--model-steps", type=int, default=200)

@@ -127,3 +127,39 @@ def test_bad_radius_and_sample_raise():
         radius_edges(lattice(), -1.0)
     with pytest.raises(ValueError, match="final"):
         graph_from_sample(raw_blanket(), raw_blanket()[:10], ACTION)
+
+
+@pytest.mark.parametrize("yaw_deg", [0, 15, 30, 45])
+def test_surface_graphs_do_not_depend_on_the_mesh_orientation(yaw_deg):
+    """A flat blanket seen as surface points gives about the same graph at any yaw (nodes and
+    mean degree within 5% of the unrotated one); seen as mesh vertices it does not."""
+    from robe.geometry.blanket import grid_surface
+
+    nx, ny, width, length = 28, 38, 1.25, 1.70
+    xs = np.linspace(-width / 2, width / 2, nx)
+    ys = np.linspace(-length / 2, length / 2, ny)
+    gx, gy = np.meshgrid(xs, ys)
+    flat = np.stack([gx.ravel(), gy.ravel(), np.full(gx.size, BED_Z + 0.02)], axis=1)
+    samples = grid_surface(nx, ny, width, length)
+
+    def graph_of(cloud, nodes="centroid"):
+        g = graph_from_sample(cloud, cloud, np.zeros(4), nodes=nodes)
+        return g.num_nodes, g.num_edges / g.num_nodes
+
+    def rotated(points, deg):
+        c, s = np.cos(np.radians(deg)), np.sin(np.radians(deg))
+        out = points.copy()
+        out[:, 0], out[:, 1] = (
+            c * points[:, 0] - s * points[:, 1],
+            s * points[:, 0] + c * points[:, 1],
+        )
+        return out
+
+    nodes0, degree0 = graph_of(samples.points(flat))
+    nodes, degree = graph_of(samples.points(rotated(flat, yaw_deg)))
+    assert abs(nodes - nodes0) / nodes0 < 0.05
+    assert abs(degree - degree0) / degree0 < 0.05
+    if yaw_deg == 45:  # the mesh's own vertices: the graph follows the mesh's orientation
+        _, v_degree0 = graph_of(flat, "nearest")
+        _, v_degree = graph_of(rotated(flat, 45), "nearest")
+        assert abs(v_degree - v_degree0) / v_degree0 > 0.1

@@ -51,7 +51,7 @@ class LyingScene(PaperFoldScene):
 def _expected(scene: PaperFoldScene, target: str, metric: np.ndarray, final: np.ndarray):
     """O and F1 computed directly, as the evaluation scores an outcome: on the surface."""
     bp = body_points(scene.pose, scene.body)
-    pc = process_cloud(scene.surface, scene.samples.points(final))
+    pc = process_cloud(scene.surface, scene.samples.points(final), nodes="centroid")
     before = covered(bp.points, pc.initial)
     after = covered(bp.points, pc.final)
     terms = objective(bp.points, bp.segments, target, before, after, metric)

@@ -158,7 +158,7 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
         "examples": 1,
         "learning_curves": 1,
         "all": 1,
-        "total": 79,
+        "total": 69,
     }
     bed.write_text(original[bed])
     edit(tables)  # only the tables (and their figure) read it

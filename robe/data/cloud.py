@@ -150,24 +150,63 @@ def voxel_downsample(
     return order[starts].astype(np.int64)
 
 
+def voxel_groups(cloud: np.ndarray, voxel: float = 0.05, dims: int | None = None):
+    """(voxel number of each point (N,), number of occupied voxels): the points' voxels on a
+    grid aligned to the frame origin, numbered in the order ``voxel_downsample`` returns."""
+    pts = _as_cloud(cloud, dims=None)
+    dims = pts.shape[1] if dims is None else dims
+    if not (np.isfinite(voxel) and voxel > 0):
+        raise ValueError(f"voxel must be a positive finite size, got {voxel}")
+    keys = np.floor(pts[:, :dims] / voxel + _KEY_NUDGE).astype(np.int64)
+    keys -= keys.min(axis=0)
+    flat = np.ravel_multi_index(keys.T, tuple(keys.max(axis=0) + 1))
+    _, inverse = np.unique(flat, return_inverse=True)
+    return inverse.astype(np.int64), int(inverse.max()) + 1
+
+
+#: How a voxel becomes a node: ``"nearest"``, the real point nearest the voxel's centroid (the
+#: reference's, for mesh vertices: few points per voxel), or ``"centroid"``, the mean of the
+#: voxel's points (for a dense surface: ~10 points per voxel, so a node sits at the middle of
+#: the cloth in its voxel whatever the mesh's orientation, and the final node is the mean of
+#: the same points, so initial and final still correspond).
+NODES = ("nearest", "centroid")
+
+
 @dataclass(frozen=True)
 class ProcessedCloud:
     """A downsampled blanket cloud, ready to become graph nodes.
 
     Attributes:
-        indices: (M,) int64 indices of the kept vertices in the raw clouds.
-        initial: (M, D) kept initial positions; D = 2 (x, y) in mode "2d", 3 in mode "3d".
-        final: (M, D) the same vertices in the final cloud, or None at run time.
+        indices: (M,) int64 indices of the kept points in the raw clouds (``"nearest"``
+            nodes), or None.
+        initial: (M, D) node positions; D = 2 (x, y) in mode "2d", 3 in mode "3d".
+        final: (M, D) the same nodes in the final cloud, or None at run time.
+        groups: (N,) the node each raw point belongs to (``"centroid"`` nodes), or None.
+        mode: "2d" or "3d", as processed.
     """
 
-    indices: np.ndarray
+    indices: np.ndarray | None
     initial: np.ndarray
     final: np.ndarray | None = None
+    groups: np.ndarray | None = None
+    mode: str = "2d"
 
     @property
     def displacement(self) -> np.ndarray | None:
         """(M, D) final - initial, the dynamics model's target; None without a final cloud."""
         return None if self.final is None else self.final - self.initial
+
+    def read(self, cloud: np.ndarray) -> np.ndarray:
+        """(M, D) the nodes of another state of the same raw points (unfolded as processed)."""
+        pts = unfold_overhang(cloud) if self.mode == "2d" else _as_cloud(cloud)
+        return _nodes(pts, self.indices, self.groups, len(self.initial))[:, : self.initial.shape[1]]
+
+
+def _nodes(pts: np.ndarray, indices, groups, m: int) -> np.ndarray:
+    if indices is not None:
+        return pts[indices]
+    sums = np.stack([np.bincount(groups, weights=pts[:, d], minlength=m) for d in range(3)], 1)
+    return sums / np.bincount(groups, minlength=m)[:, None]
 
 
 def process_cloud(
@@ -176,15 +215,19 @@ def process_cloud(
     *,
     voxel: float = 0.05,
     mode: Mode = "2d",
+    nodes: str = "nearest",
 ) -> ProcessedCloud:
     """Turn raw (N, 3) blanket clouds into corresponding downsampled node positions.
 
     Mode "2d" (the paper's main model): unfold the overhang of both clouds, voxelise the
     unfolded initial cloud in 3D, and keep x, y (D = 2). Mode "3d": no unfolding (z keeps
-    the hanging geometry), a 3D voxel grid, and x, y, z kept (D = 3). The voxel choice is made
-    on the initial cloud only and read off the final cloud by vertex index, so `final` must
-    be the same vertices in the same order.
+    the hanging geometry), a 3D voxel grid, and x, y, z kept (D = 3). ``nodes`` (``NODES``):
+    a voxel's node is its point nearest the centroid, or the mean of its points. The voxels
+    are chosen on the initial cloud and read off the final cloud by point, so `final` must be
+    the same points in the same order.
     """
+    if nodes not in NODES:
+        raise ValueError(f"nodes must be one of {NODES}, got {nodes!r}")
     _check_mode(mode)
     init = _as_cloud(initial, "initial")
     fin = None if final is None else _as_cloud(final, "final")
@@ -198,18 +241,23 @@ def process_cloud(
         # and lose ~10% of the nodes and a third of the edges.
         init = unfold_overhang(init)
         fin = None if fin is None else unfold_overhang(fin)
-        idx = voxel_downsample(init, voxel, dims=3)
-        return ProcessedCloud(
-            indices=idx,
-            initial=init[idx, :2],
-            final=None if fin is None else fin[idx, :2],
-        )
-    idx = voxel_downsample(init, voxel)
-    return ProcessedCloud(indices=idx, initial=init[idx], final=None if fin is None else fin[idx])
+    d = 2 if mode == "2d" else 3
+    if nodes == "nearest":
+        idx, groups, m = voxel_downsample(init, voxel, dims=3), None, None
+    else:
+        idx, (groups, m) = None, voxel_groups(init, voxel, dims=3)
+    m = len(idx) if m is None else m
+    return ProcessedCloud(
+        indices=idx,
+        initial=_nodes(init, idx, groups, m)[:, :d],
+        final=None if fin is None else _nodes(fin, idx, groups, m)[:, :d],
+        groups=groups,
+        mode=mode,
+    )
 
 
 def process_observation(
-    cloud: np.ndarray, voxel: float = 0.05, mode: Mode = "2d"
+    cloud: np.ndarray, voxel: float = 0.05, mode: Mode = "2d", nodes: str = "nearest"
 ) -> ProcessedCloud:
     """Process a run-time observation (no final cloud): `process_cloud(cloud, None, ...)`."""
-    return process_cloud(cloud, None, voxel=voxel, mode=mode)
+    return process_cloud(cloud, None, voxel=voxel, mode=mode, nodes=nodes)

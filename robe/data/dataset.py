@@ -32,6 +32,9 @@ SPLITS = ("train", "val", "test")
 
 
 OBSERVATIONS = ("surface", "vertices")
+#: How a voxel of each observation becomes a node (``robe.data.cloud.NODES``): the mean of a
+#: dense surface's points in it, or the mesh vertex nearest its centroid (the reference's).
+NODES_OF = {"surface": "centroid", "vertices": "nearest"}
 
 
 @dataclass(frozen=True)
@@ -43,6 +46,10 @@ class GraphSettings:
     radius: float = 0.06
     mode: str = "2d"
     observation: str = "surface"
+
+    @property
+    def nodes(self) -> str:
+        return NODES_OF[self.observation]
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
@@ -124,6 +131,7 @@ def _graphs(arrays: dict, settings: GraphSettings, rows=None, mesh: Mesh | None 
                 voxel=settings.voxel,
                 radius=settings.radius,
                 mode=settings.mode,
+                nodes=settings.nodes,
             )
         )
     return out

@@ -117,11 +117,12 @@ def graph_from_sample(
     voxel: float = 0.05,
     radius: float = 0.06,
     mode: Mode = "2d",
+    nodes: str = "nearest",
 ) -> Data:
     """Training graph from one raw (N, 3) initial/final cloud pair and its action.
 
     `process_cloud` chooses the nodes on the initial cloud; `y` is the displacement of the
     same vertices to the final cloud. See `build_graph` for the fields.
     """
-    pc = process_cloud(cloth_initial, cloth_final, voxel=voxel, mode=mode)
+    pc = process_cloud(cloth_initial, cloth_final, voxel=voxel, mode=mode, nodes=nodes)
     return build_graph(pc.initial, action, radius=radius, target=pc.displacement)

@@ -2,7 +2,8 @@
 
 One scorer for every consumer (the evaluation, the PPO environments, the example figure), so
 a simulated outcome is scored the same way wherever it is scored. Coverage is read on the
-voxelised 2D cloud (``robe.data.cloud.process_cloud``): the voxel points are chosen on the
+voxelised 2D cloud (``robe.data.cloud.process_cloud``; by default the blanket's surface points,
+a node the mean of a voxel's points): the voxels are chosen on the
 initial cloud and the same points are read off the final cloud.
 """
 
@@ -12,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robe.data.cloud import process_cloud, unfold_overhang
+from robe.data.cloud import process_cloud
 from robe.geometry.body import body_points, head_mask, target_mask
 from robe.geometry.objective import (
     COVER_RADIUS,
@@ -89,21 +90,21 @@ class Scorer:
         voxel: float = 0.05,
         cover_radius: float = COVER_RADIUS,
         reading: str = DEFAULT_READING,
+        nodes: str = "centroid",
     ) -> None:
         self.target = target
         self.cover_radius = float(cover_radius)
         self.reading = reading
-        proc = process_cloud(cloth_initial, voxel=voxel)
-        self.indices = proc.indices
-        self.nodes_before = proc.initial
+        self._proc = process_cloud(cloth_initial, voxel=voxel, nodes=nodes)
+        self.nodes_before = self._proc.initial
         tp = TargetPoints.of(pose, body, target)
         self.points, self.roles = tp.points, tp.roles
         self.target_mask, self.head_mask = tp.target_mask, tp.head_mask
         self.covered_before = covered(tp.points, self.nodes_before, self.cover_radius)
 
     def final_nodes(self, cloth_final: np.ndarray) -> np.ndarray:
-        """(M, 2) the initial cloud's voxel points, read off a final cloud."""
-        return unfold_overhang(cloth_final)[self.indices, :2]
+        """(M, 2) the initial cloud's voxel nodes, read off a final cloud."""
+        return self._proc.read(cloth_final)
 
     def score(self, cloth_final: np.ndarray, action: np.ndarray) -> OutcomeScore:
         """Scores of a final cloud (the same points as the initial one, in order)."""

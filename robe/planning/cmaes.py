@@ -16,6 +16,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robe.data.cloud import process_observation
+from robe.data.dataset import NODES_OF
 from robe.data.graph import build_graph
 from robe.geometry.bed import GRASP_RADIUS, scale_action
 from robe.geometry.objective import (
@@ -103,13 +104,20 @@ class Problem:
         voxel, radius, mode); default 5 cm voxels, 6 cm edges, 2D. ``covered_before``: the
         body points' coverage the objective counts from (default: under this cloud; a
         multi-step episode passes its start's)."""
-        graph = {"voxel": 0.05, "radius": 0.06, "mode": "2d", **(graph or {})}
+        graph = {
+            "voxel": 0.05,
+            "radius": 0.06,
+            "mode": "2d",
+            "observation": "surface",
+            **(graph or {}),
+        }
         voxel, radius, mode = float(graph["voxel"]), float(graph["radius"]), graph["mode"]
+        nodes = NODES_OF[graph["observation"]]
         self.cfg = cfg
         self.target = target
         self.low, self.high = cfg.space()
         cloud = np.asarray(cloud, dtype=float)
-        proc = process_observation(cloud, voxel, mode)
+        proc = process_observation(cloud, voxel, mode, nodes)
         self.nodes = proc.initial  # (M, D)
         self.nodes_2d = self.nodes[:, :2]
         self.radius = radius

@@ -23,8 +23,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from robe.data.cloud import process_observation
+from robe.data.dataset import NODES_OF
 from robe.geometry.objective import covered, f_score
 from robe.geometry.outcome import TargetPoints
+from robe.model.network import graph_settings
 from robe.planning.cmaes import PlanResult, plan
 from robe.planning.settings import PlanConfig
 
@@ -71,10 +73,12 @@ def uncover(
     cfg = cfg or PlanConfig()
     t0 = time.perf_counter()
     points = TargetPoints.of(pose, body, target)
-    voxel = float(getattr(model, "graph", {}).get("voxel", 0.05))
+    graph = graph_settings(model)
 
     def coverage(cloud: np.ndarray) -> np.ndarray:
-        nodes = process_observation(np.asarray(cloud, dtype=float), voxel).initial
+        nodes = process_observation(
+            np.asarray(cloud, dtype=float), graph["voxel"], nodes=NODES_OF[graph["observation"]]
+        ).initial
         return covered(points.points, nodes[:, :2], cfg.cover_radius)
 
     cloud = observe()

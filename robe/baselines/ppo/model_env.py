@@ -24,6 +24,7 @@ from scipy.spatial import cKDTree
 
 from robe.baselines.ppo.env import check_episode, pick_slot
 from robe.baselines.ppo.spaces import pose_observation, spaces
+from robe.data.dataset import NODES_OF
 from robe.data.graph import build_graph
 from robe.geometry.bed import GRASP_RADIUS, scale_action
 from robe.geometry.objective import COVER_RADIUS, DEFAULT_READING
@@ -110,6 +111,7 @@ class ModelBeddingEnv(gym.Env):
                 voxel=self._graph["voxel"],
                 cover_radius=self.cover_radius,
                 reading=self.reading,
+                nodes=NODES_OF[self._graph["observation"]],
             )
             graph = build_graph(scorer.nodes_before, np.zeros(4), self._graph["radius"])
             slot = _Slot(

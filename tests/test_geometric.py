@@ -313,10 +313,16 @@ def test_a_grasp_with_no_cloth_under_it_moves_along_the_pull_to_the_cloth() -> N
 @pytest.mark.slow
 def test_geometric_grasps_hold_cloth_on_every_distribution() -> None:
     """20 settled scenes x 10 targets on each of the five distributions: the simulator finds
-    cloth under >= 99% of the geometric grasps, and arm pulls stop near the body's midline."""
+    cloth under >= 99% of the geometric grasps, and an arm's edge is the mattress-top edge,
+    not the hanging flap that unfolding lays out at |x| ~ 0.71.
+
+    The release is the edge mirrored through the arm's midpoint (the reference's rule), so it
+    passes the body's midline by (edge - 2 * arm midpoint) measured from it: 6-24 cm for arms
+    lying beside the body (their midpoint 0.11-0.19 m out, the edge at 0.45), up to 41 cm for
+    arms raised beside the head. What the rule bounds, and what is asserted, is that distance."""
     from robe.sim.distributions import DISTRIBUTIONS, make_scene
 
-    valid, total, arm_overshoot = 0, 0, []
+    valid, total, arm_edges, arm_overshoot = 0, 0, [], []
     for dist in DISTRIBUTIONS:
         for seed in range(20):
             with make_scene(dist, 1000 + seed) as scene:
@@ -331,8 +337,12 @@ def test_geometric_grasps_hold_cloth_on_every_distribution() -> None:
                         bottom = (joints[J["right_hip"]] + joints[J["left_hip"]]) / 2
                         axis = (bottom - top) / np.linalg.norm(bottom - top)
                         side = np.array([axis[1], -axis[0]])  # the person's right
-                        arm_overshoot.append(-sign * float((plan.release - top) @ side))
+                        edge = sign * float((plan.edge - top) @ side)
+                        mid = sign * float((plan.midpoint - top) @ side)
+                        past = -sign * float((plan.release - top) @ side)
+                        arm_edges.append(edge)
+                        arm_overshoot.append(past - (edge - 2 * mid))
     assert valid / total >= 0.99, f"{valid}/{total} grasps on the cloth"
-    assert max(arm_overshoot) < 0.08, (
-        f"arm releases up to {max(arm_overshoot):.3f} m past the midline"
-    )
+    assert max(arm_edges) < BED_X + 0.05, f"an arm's edge {max(arm_edges):.3f} m out: the flap"
+    # Clipping into the action space only ever shortens the mirrored pull.
+    assert max(arm_overshoot) < 0.01, f"releases {max(arm_overshoot):.3f} m past the mirror"

@@ -5,7 +5,7 @@ VENV ?= .venv
 CORES ?= all
 BIN := $(VENV)/bin
 
-.PHONY: env run test test-fast lint format clean
+.PHONY: env browser run test test-fast lint format clean
 
 env: $(VENV)/.installed
 
@@ -19,8 +19,15 @@ $(VENV)/.installed: environment.txt pyproject.toml
 run: env
 	$(BIN)/snakemake --cores $(CORES) --printshellcmds
 
+# Headless Chromium for the page tests and docs/screenshots.py: Debian's package, installed
+# when missing and this runs as root with apt-get; otherwise those tests skip, saying why.
+browser:
+	@command -v chromium >/dev/null || { [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null \
+		&& apt-get update -qq && apt-get install -y -qq chromium >/dev/null; } \
+		|| echo "no chromium: the page tests will skip (apt-get install chromium)"
+
 # Lint and format check, unit tests, the workflow's dry run and lint, a small end-to-end run.
-test: env lint
+test: env lint browser
 	$(BIN)/pytest
 
 # The unit tests only (no simulator rollouts, no workflow run): about a minute.

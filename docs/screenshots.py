@@ -110,15 +110,21 @@ def mlflow_server(store: Path, scratch: Path) -> Iterator[int]:
                 time.sleep(0.5)
         yield port
     finally:
-        if proc.poll() is None:
-            proc.terminate()
-            try:
-                proc.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait(timeout=30)
-        with contextlib.suppress(ProcessLookupError):
-            os.killpg(proc.pid, signal.SIGKILL)  # a worker left behind in its group
+        stop(proc)
+
+
+def stop(proc: subprocess.Popen) -> None:
+    """Stop a server by its process id: SIGTERM (mlflow forwards it to its uvicorn workers),
+    then SIGKILL to its whole process group (its own session) if anything lingers."""
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(timeout=30)
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(proc.pid, signal.SIGKILL)  # a worker left behind in its group
 
 
 def rest(port: int, endpoint: str, body: dict | None = None, **params) -> dict:

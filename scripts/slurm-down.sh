@@ -5,42 +5,11 @@
 # the job state and the accounting database, so slurm-up.sh brings the same cluster back.
 set -euo pipefail
 
-STATE=/run/robe-slurm
-
-say() { printf '==> %s\n' "$*"; }
-run() {
-    printf '    $ %s\n' "$*"
-    "$@"
-}
-die() {
-    printf 'slurm-down: error: %s\n' "$*" >&2
-    exit 1
-}
+NAME=slurm-down
+# shellcheck source=scripts/slurm-lib.sh
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/slurm-lib.sh"
 
 [ "$(id -u)" = 0 ] || die "must run as root"
-
-pid_of() { # pidfile name
-    local pid
-    [ -s "$1" ] || return 1
-    pid=$(cat "$1")
-    [ -r "/proc/$pid/comm" ] && [ "$(cat "/proc/$pid/comm")" = "$2" ] || return 1
-    echo "$pid"
-}
-
-stop_daemon() { # pidfile name
-    local pid
-    if ! pid=$(pid_of "$1" "$2"); then
-        say "$2 is not running"
-        return 0
-    fi
-    say "stopping $2 (pid $pid)"
-    run kill -TERM "$pid"
-    for _ in $(seq 60); do
-        kill -0 "$pid" 2>/dev/null || return 0
-        sleep 0.5
-    done
-    die "$2 (pid $pid) did not stop within 30 s"
-}
 
 if pid_of /run/slurmctld.pid slurmctld >/dev/null; then
     jobs=$(squeue -h -o %i 2>/dev/null | tr '\n' ' ')

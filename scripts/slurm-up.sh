@@ -20,41 +20,13 @@ ACCOUNT=${ROBE_SLURM_ACCOUNT:-robe}
 DATABASE=slurm_acct_db
 DBUSER=slurm
 ETC=/etc/slurm
-STATE=/run/robe-slurm # one line per service this script started, for slurm-down.sh
 PACKAGES=(slurm-wlm slurmdbd munge mariadb-server)
 
-say() { printf '==> %s\n' "$*"; }
-run() {
-    printf '    $ %s\n' "$*"
-    "$@"
-}
-die() {
-    printf 'slurm-up: error: %s\n' "$*" >&2
-    exit 1
-}
+NAME=slurm-up
+# shellcheck source=scripts/slurm-lib.sh
+source "$HERE/slurm-lib.sh"
 
 [ "$(id -u)" = 0 ] || die "must run as root (it installs packages and starts daemons)"
-
-# The process whose pid a daemon's pidfile names, if that process is alive and is that daemon.
-pid_of() { # pidfile name
-    local pid
-    [ -s "$1" ] || return 1
-    pid=$(cat "$1")
-    [ -r "/proc/$pid/comm" ] && [ "$(cat "/proc/$pid/comm")" = "$2" ] || return 1
-    echo "$pid"
-}
-
-stop_daemon() { # pidfile name
-    local pid
-    pid=$(pid_of "$1" "$2") || return 0
-    say "stopping $2 (pid $pid)"
-    run kill -TERM "$pid"
-    for _ in $(seq 60); do
-        kill -0 "$pid" 2>/dev/null || return 0
-        sleep 0.5
-    done
-    die "$2 (pid $pid) did not stop within 30 s"
-}
 
 wait_for() { # seconds description command...
     local seconds=$1 what=$2

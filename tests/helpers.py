@@ -3,7 +3,10 @@ paper-fold world."""
 
 from __future__ import annotations
 
+import importlib.util
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -84,3 +87,24 @@ def record(**fields) -> dict:
     rec.update(fields)
     assert list(rec) == list(RECORD_COLUMNS)
     return rec
+
+
+ROOT = Path(__file__).resolve().parents[1]
+CI_CONFIG = ROOT / "tests" / "config" / "ci.yaml"
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+
+
+def workflow_cmd(work: Path, *args: str) -> list[str]:
+    """The snakemake command that runs this checkout's workflow in ``work`` on the CI
+    configuration, with ``args`` (more config files first, then options and targets)."""
+    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(work)]
+    return [*cmd, "--configfile", str(CI_CONFIG), *args]
+
+
+def load_screenshots():
+    """docs/screenshots.py (a script, not a package module): its server, browser and report
+    helpers are what the page and server tests drive."""
+    spec = importlib.util.spec_from_file_location("screenshots", ROOT / "docs" / "screenshots.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

@@ -13,22 +13,18 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 import time
-from pathlib import Path
 
 import pandas as pd
 import pytest
 import yaml
+from helpers import ROOT, workflow_cmd
 
 from robe.data.collect import CollectParams, collect_shard
 from robe.evaluation.records import DISTRIBUTION_NAMES
 from robe.files import sha256
 
-ROOT = Path(__file__).resolve().parents[1]
-CI_CONFIG = ROOT / "tests" / "config" / "ci.yaml"
 PROFILE = ROOT / "profiles" / "slurm"
-SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 PARTITION = os.environ.get("ROBE_SLURM_PARTITION", "local")
 ACCOUNT = os.environ.get("ROBE_SLURM_ACCOUNT", "robe")
 #: Shards collected again in the test, outside Slurm, to compare bytes with the cluster's.
@@ -125,14 +121,8 @@ def test_ci_workflow_on_slurm_matches_a_local_run(node, tmp_path):
     shards are byte-identical to the same shards collected here, outside Slurm."""
     work = tmp_path / "run"
     work.mkdir()
-    cmd = [
-        SNAKEMAKE,
-        "-s",
-        str(ROOT / "Snakefile"),
-        "--directory",
-        str(work),
-        "--configfile",
-        str(CI_CONFIG),
+    cmd = workflow_cmd(
+        work,
         "--profile",
         str(PROFILE),
         # Else Snakemake takes profiles/default as the workflow profile, over this one.
@@ -146,7 +136,7 @@ def test_ci_workflow_on_slurm_matches_a_local_run(node, tmp_path):
         "5",
         "results/tables/table1.md",
         "results/tables/table2.md",
-    ]
+    )
     t0 = time.monotonic()
     proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=5400, check=False)
     elapsed = time.monotonic() - t0

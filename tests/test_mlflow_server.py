@@ -8,11 +8,9 @@ through the REST API alone, as any other client of the server would.
 
 from __future__ import annotations
 
-import contextlib
 import json
 import multiprocessing
 import os
-import signal
 import socket
 import subprocess
 import sys
@@ -26,12 +24,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+from helpers import load_screenshots, workflow_cmd
 
 from robe.workflow.tracking import TrackingConfig, run, setup_store
 
-ROOT = Path(__file__).resolve().parents[1]
-CI_CONFIG = ROOT / "tests" / "config" / "ci.yaml"
-SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 MLFLOW = str(Path(sys.executable).with_name("mlflow"))
 STARTUP_S = 180  # ~8 s on an idle machine; minutes when every core is busy
 
@@ -43,16 +39,7 @@ TARGETS = [f"results/models/{v}/run.json" for v in VARIANTS] + [
 ]
 
 
-@pytest.fixture(autouse=True)
-def _isolated_mlflow(monkeypatch):
-    """No telemetry, and ``run``'s global tracking URI does not leak into other tests."""
-    import mlflow
-
-    monkeypatch.setenv("MLFLOW_DISABLE_TELEMETRY", "true")
-    monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
-    mlflow.set_tracking_uri(None)
-    yield
-    mlflow.set_tracking_uri(None)
+pytestmark = pytest.mark.usefixtures("isolated_mlflow")
 
 
 # --------------------------------------------------------------------------- the server
@@ -86,18 +73,7 @@ def wait_until_up(url: str, proc: subprocess.Popen, log: Path, timeout: float) -
     raise AssertionError(f"mlflow server not up after {timeout} s:\n{tail(log)}")
 
 
-def stop(proc: subprocess.Popen) -> None:
-    """Stop the server by its process id: SIGTERM (it forwards it to its uvicorn workers),
-    then SIGKILL to its whole process group (its own session) if it lingers."""
-    if proc.poll() is None:
-        proc.terminate()
-        try:
-            proc.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(timeout=30)
-    with contextlib.suppress(ProcessLookupError):
-        os.killpg(proc.pid, signal.SIGKILL)  # any worker left behind in its group
+stop = load_screenshots().stop  # by its process id, then its whole process group
 
 
 def tail(path: Path, n: int = 3000) -> str:
@@ -213,19 +189,13 @@ def test_workflow_logs_to_a_tracking_server(server, tmp_path):
         "  artifact_root: mlflow-artifacts:///robe\n"
         "  experiment: robe\n"
     )
-    cmd = [
-        SNAKEMAKE,
-        "-s",
-        str(ROOT / "Snakefile"),
-        "--directory",
-        str(work),
-        "--configfile",
-        str(CI_CONFIG),
+    cmd = workflow_cmd(
+        work,
         str(override),
         "--cores",
         "2",  # two jobs at a time: both trainings, then both evaluations, log at once
         *TARGETS,
-    ]
+    )
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=1800)
     assert proc.returncode == 0, f"{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
 

@@ -8,13 +8,13 @@ the README's set-up installs Debian's ``chromium``; without it these tests skip.
 
 from __future__ import annotations
 
-import importlib.util
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from helpers import load_screenshots
 
 from robe.workflow.tracking import TrackingConfig, run, setup_store
 
@@ -29,16 +29,7 @@ needs_chromium = pytest.mark.skipif(
 )
 
 
-def _load_screenshots():
-    """docs/screenshots.py (a script, not a package module): its server, browser and report
-    helpers are what these tests drive."""
-    spec = importlib.util.spec_from_file_location("screenshots", ROOT / "docs" / "screenshots.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-shots = _load_screenshots()
+shots = load_screenshots()
 
 VARIANTS = {"gnn2d": 1.0, "gnn3d": 1.6}  # variant -> scale of its made-up losses
 EPOCHS = 5

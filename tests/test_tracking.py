@@ -9,17 +9,7 @@ import pytest
 
 from robe.workflow.tracking import TrackingConfig, run, setup_store, ui_url
 
-
-@pytest.fixture(autouse=True)
-def _isolated_mlflow(monkeypatch):
-    """No telemetry, and ``run``'s global tracking URI does not leak into other tests."""
-    import mlflow
-
-    monkeypatch.setenv("MLFLOW_DISABLE_TELEMETRY", "true")
-    monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
-    mlflow.set_tracking_uri(None)
-    yield
-    mlflow.set_tracking_uri(None)
+pytestmark = pytest.mark.usefixtures("isolated_mlflow")
 
 
 @pytest.fixture(scope="module")

@@ -3,7 +3,7 @@
 import logging
 from pathlib import Path
 
-from robe.evaluation.figures import figure_learning_curves
+from robe.evaluation.curves import figure_learning_curves
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
 # results/ppo/{env}/{target}/policy.pt

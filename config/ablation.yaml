@@ -8,10 +8,9 @@ models:
   gnn2d_vertices: {mode: 2d, observation: vertices}
   gnn2d_surface: {mode: 2d, observation: surface}
   gnn2d_relative: {mode: 2d, features: relative}
-  gnn2d_relative_n300: {mode: 2d, features: relative, train_samples: 300}
 evaluate:
   methods: [robe]
-  variants: [gnn2d_vertices, gnn2d_surface, gnn2d_relative, gnn2d_relative_n300]
+  variants: [gnn2d_vertices, gnn2d_surface, gnn2d_relative]
   main_variant: gnn2d_vertices
   readings: [reference]
   distributions: [blanket, combo]

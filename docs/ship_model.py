@@ -1,11 +1,14 @@
 """Copy a trained model into the package (robe/shipped/), named by the configuration hash.
 
-    .venv/bin/python docs/ship_model.py [--variant gnn2d] [--workdir .]
+    .venv/bin/python docs/ship_model.py [--variant gnn2d] [--workdir .] [--trained-as NAME]
+        [--configfile extra.yaml ...]
 
 The hash (12 hex digits of SHA-256) covers what made the model: the seed and the data, graph,
 train and models.<variant> sections of the configuration in effect (``robe config``), and the
 model file's own checksum goes into the metrics file beside it. Earlier shipped models of the
-variant are removed.
+variant are removed. ``--trained-as NAME`` ships the file a run trained under another variant
+name (for example the ablation's ``gnn2d_surface``) when that variant's settings, defaults
+filled in, are exactly the shipped variant's; anything else is refused.
 """
 
 from __future__ import annotations
@@ -34,8 +37,10 @@ def main() -> None:
     parser.add_argument("--variant", default="gnn2d")
     parser.add_argument("--workdir", type=Path, default=ROOT)
     parser.add_argument("--configfile", nargs="*", default=[])
+    parser.add_argument("--trained-as", help="the variant name the run trained it under")
     args = parser.parse_args()
-    model = args.workdir / "results" / "models" / args.variant / "model.pt"
+    source = args.trained_as or args.variant
+    model = args.workdir / "results" / "models" / source / "model.pt"
     metrics = model.with_name("metrics.json")
     if not model.is_file() or not metrics.is_file():
         sys.exit(f"error: {model} or its metrics.json is missing: run the workflow first")
@@ -44,6 +49,12 @@ def main() -> None:
     config = effective_config(
         [ROOT / "config" / "config.yaml", *args.configfile], ROOT / "config" / "schema.yaml"
     )
+    models = config["models"]
+    if source not in models or models[source] != models[args.variant]:
+        sys.exit(
+            f"error: {source}'s settings {models.get(source)} are not {args.variant}'s "
+            f"{models[args.variant]}"
+        )
     stem = f"{args.variant}-{config_hash(config, args.variant)}"
     out = ROOT / "robe" / "shipped"
     for old in out.glob(f"{args.variant}-*"):

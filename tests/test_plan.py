@@ -266,3 +266,24 @@ def test_plan_cli_refuses_misplaced_or_empty_inputs(tmp_path, model, capsys):
         == 0
     )
     assert json.loads(capsys.readouterr().out)["model"] == str(tmp_path / "m.pt")
+
+
+def test_the_shipped_model_plans_the_example_scene(tmp_path, capsys):
+    """What the README's first command runs: the packaged model (with its metrics, whose
+    checksum is the file's) plans the example scene and draws it, with no --model."""
+    from robe.files import sha256
+    from robe.planning.shipped import default_model
+
+    shipped = default_model()
+    info = json.loads(shipped.with_suffix(".metrics.json").read_text())
+    assert info["model_sha256"] == sha256(shipped)
+    assert shipped.stat().st_size < 1 << 20
+    examples = Path(__file__).resolve().parents[1] / "examples"
+    png = tmp_path / "plan.png"
+    args = ["plan", "--cloud", str(examples / "cloud.npy"), "--pose"]
+    args += [str(examples / "person.json"), "--target", "right_arm", "--iterations", "2"]
+    assert main([*args, "--png", str(png)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["model"] == str(shipped)
+    assert len(out["action"]) == 4
+    assert png.stat().st_size > 10_000

@@ -98,8 +98,8 @@ def ablation_long(
 
 
 def _display(long: pd.DataFrame, variants: list[str], baseline: str):
-    dists = distribution_order(long.loc[long["measure"] == "planned_f1", "distribution"].unique())
-    dists = [d for d in dists if d in set(long["distribution"])]
+    planned = set(long.loc[long["measure"] == "planned_f1", "distribution"])
+    dists = [d for d in distribution_order(planned) if d in planned]  # the evaluated ones
     header = ["Variant"]
     header += [
         f"{s}: |pred - sim| / corr / bias" for s in AGREEMENT if s in set(long["distribution"])
@@ -126,7 +126,7 @@ def _display(long: pd.DataFrame, variants: list[str], baseline: str):
             row.append(
                 "—"
                 if r is None
-                else f"{r.value:.2f} ± {r.std:.2f} (n={r.n}; {val(v, 'planned_bias', d):+.2f})"
+                else f"{r.value:.2f} ± {r.std:.2f} (n={int(r.n)}; {val(v, 'planned_bias', d):+.2f})"
             )
         for d in dists:
             r = get.get((v, "planned_f1_minus_baseline", d))

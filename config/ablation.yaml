@@ -3,7 +3,8 @@
 #   snakemake results/ablation/ablation.md --cores 2 --configfile config/ablation.yaml
 # Each variant is trained on the same training data and planned with on the same 50 scenes
 # per distribution (the first 5 evaluation shards). gnn2d_vertices, the reference's
-# observation (mesh vertices) with the paper's features, is the baseline row.
+# observation (mesh vertices) with the paper's features, is the baseline row; gnn2d_relative
+# has the default gnn2d's settings.
 models:
   gnn2d_vertices: {mode: 2d, observation: vertices}
   gnn2d_surface: {mode: 2d, observation: surface}

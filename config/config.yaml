@@ -50,12 +50,14 @@ train:
   threads: 2
 
 # Model variants trained side by side (results/models/{variant}/). Keys per variant:
-# mode (2d/3d), train_samples (null = all), hidden, steps (message passing), and any key of
-# `train` to override it.
+# mode (2d/3d), observation (surface/vertices), features (absolute/relative), train_samples
+# (null = all), hidden, steps (message passing), and any key of `train` to override it.
+# The 2D models see nodes from the grasp (features: relative): in the model ablation
+# (config/ablation.yaml, README) that planned best off the training distribution.
 models:
-  gnn2d: {mode: 2d}
+  gnn2d: {mode: 2d, features: relative}
   gnn3d: {mode: 3d}
-  gnn2d_n100: {mode: 2d, train_samples: 100}
+  gnn2d_n100: {mode: 2d, features: relative, train_samples: 100}
 
 # PPO baseline: one policy per target (paper Sec. IV-B: 1,000,000 timesteps, [100, 100]).
 # One timestep is one simulated pick-and-place, so the default budget (200 timesteps) is

@@ -132,11 +132,7 @@ def voxel_downsample(
     if org.shape != (dims,) or not np.isfinite(org).all():
         raise ValueError(f"origin must be a finite ({dims},) array, got {org.shape}")
 
-    keys = np.floor((p - org) / voxel + _KEY_NUDGE).astype(np.int64)
-    keys -= keys.min(axis=0)
-    # One scalar key per voxel; row-major so sorting it sorts the voxel coordinates lexically.
-    flat = np.ravel_multi_index(keys.T, tuple(keys.max(axis=0) + 1))
-    _, inverse, counts = np.unique(flat, return_inverse=True, return_counts=True)
+    inverse, counts = _voxel_index(p, org, voxel)
     centroids = (
         np.stack(
             [np.bincount(inverse, weights=p[:, d], minlength=counts.size) for d in range(dims)],
@@ -150,6 +146,16 @@ def voxel_downsample(
     return order[starts].astype(np.int64)
 
 
+def _voxel_index(p: np.ndarray, org: np.ndarray, voxel: float) -> tuple[np.ndarray, np.ndarray]:
+    """(voxel number of each point, points per voxel), voxels numbered in key order."""
+    keys = np.floor((p - org) / voxel + _KEY_NUDGE).astype(np.int64)
+    keys -= keys.min(axis=0)
+    # One scalar key per voxel; row-major so sorting it sorts the voxel coordinates lexically.
+    flat = np.ravel_multi_index(keys.T, tuple(keys.max(axis=0) + 1))
+    _, inverse, counts = np.unique(flat, return_inverse=True, return_counts=True)
+    return inverse.astype(np.int64), counts
+
+
 def voxel_groups(cloud: np.ndarray, voxel: float = 0.05, dims: int | None = None):
     """(voxel number of each point (N,), number of occupied voxels): the points' voxels on a
     grid aligned to the frame origin, numbered in the order ``voxel_downsample`` returns."""
@@ -157,11 +163,8 @@ def voxel_groups(cloud: np.ndarray, voxel: float = 0.05, dims: int | None = None
     dims = pts.shape[1] if dims is None else dims
     if not (np.isfinite(voxel) and voxel > 0):
         raise ValueError(f"voxel must be a positive finite size, got {voxel}")
-    keys = np.floor(pts[:, :dims] / voxel + _KEY_NUDGE).astype(np.int64)
-    keys -= keys.min(axis=0)
-    flat = np.ravel_multi_index(keys.T, tuple(keys.max(axis=0) + 1))
-    _, inverse = np.unique(flat, return_inverse=True)
-    return inverse.astype(np.int64), int(inverse.max()) + 1
+    inverse, counts = _voxel_index(pts[:, :dims], np.zeros(dims), voxel)
+    return inverse, len(counts)
 
 
 #: How a voxel becomes a node: ``"nearest"``, the real point nearest the voxel's centroid (the

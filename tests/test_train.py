@@ -163,3 +163,18 @@ def test_train_config_validation_and_schedule():
     assert cfg.lr_at(1) > cfg.lr_at(3) > cfg.lr_at(5)
     assert TrainConfig(lr=2e-4).lr_at(7) == 2e-4
     assert resolve_device("cpu") == torch.device("cpu")
+
+
+def test_initial_weights_come_from_the_training_seed_not_the_process():
+    from robe.workflow.train_model import VariantParams, initial_model
+
+    def weights(seed: int, noise: int) -> dict:
+        torch.manual_seed(noise)  # whatever state the global generator is in
+        torch.rand(noise + 1)
+        params = VariantParams.from_config("v", {"mode": "2d"}, {"seed": seed})
+        return initial_model(params).state_dict()
+
+    a, b, other = weights(0, 1), weights(0, 7), weights(1, 1)
+    for k, v in a.items():
+        assert torch.equal(v, b[k]), k
+    assert any(not torch.equal(v, other[k]) for k, v in a.items())

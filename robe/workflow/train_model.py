@@ -20,7 +20,7 @@ from robe.files import write_json
 from robe.model.network import ClothDynamics, ModelConfig, save_model
 from robe.model.quality import quality
 from robe.model.settings import TrainConfig
-from robe.model.training import train
+from robe.model.training import seed_everything, train
 from robe.workflow.tracking import TrackingConfig, run
 
 log = logging.getLogger(__name__)
@@ -69,6 +69,15 @@ class VariantParams:
         return ModelConfig.from_dict({**cfg.to_dict(), **over})
 
 
+def initial_model(params: VariantParams) -> ClothDynamics:
+    """The variant's untrained network, its weights drawn from the training seed.
+
+    torch seeds its global generator differently in every process, so weights drawn without
+    this would make two runs of one configuration train different models."""
+    seed_everything(params.train.seed)
+    return ClothDynamics(params.model_config())
+
+
 def train_variant(
     params: VariantParams,
     manifest: str | Path,
@@ -92,7 +101,7 @@ def train_variant(
         len(test_set),
         params.mode,
     )
-    model = ClothDynamics(params.model_config())
+    model = initial_model(params)
     # Normalisation statistics of this variant's own training graphs and node features.
     model.set_normalisation(normalisation_stats(list(train_set), model.feature_map))
 

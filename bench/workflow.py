@@ -3,15 +3,17 @@
 Every expensive rule has a ``benchmark:`` directive, so a finished run leaves one TSV per job
 under ``benchmarks/{rule}/``. This prints, per rule, the jobs, the summed and the longest
 wall-clock seconds, core-seconds (wall x the rule's threads, given as RULE=N) and CPU
-seconds (the jobs' own user + system time, which other load on the machine does not
-inflate), and the totals in core-hours. With ``--records`` it also divides the evaluation's
-CPU time by the rollouts recorded (a method's rollout, and a scene shared by a group), and it
+seconds (the job's own user + system time as Snakemake samples it: other load does not
+inflate it, but processes a job forks and reaps between samples are missed, so quote
+core-seconds), and the totals in core-hours. With ``--records`` it also divides the evaluation's
+core-seconds by the rollouts recorded (a method's rollout, and a scene shared by a group), and it
 estimates the wall time on ``--cores`` cores from the stages' jobs (each stage waits for the
 one before; within a stage, jobs spread over the cores). Resumed runs add up: each job's
-file is its last execution.
+file is its last execution. ``--exclude`` leaves out jobs of another configuration that
+share the directory (say the ablation's variants: ``--exclude '*gnn2d_relative*'``).
 
     .venv/bin/python bench/workflow.py [--dir benchmarks] [--threads train_model=2]
-        [--records results/eval] [--cores 2 16]
+        [--records results/eval] [--cores 2 16] [--exclude GLOB ...]
 
 The last line is one JSON object.
 """
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import fnmatch
 import json
 import os
 import platform
@@ -49,22 +52,29 @@ def read_times(path: Path) -> tuple[float, float]:
     return wall, float(cpu) if cpu not in (None, "", "NA", "-") else wall
 
 
-def summarise(root: Path, threads: dict[str, int]) -> dict:
-    rules, cpu_jobs = {}, {}
+def excluded(path: Path, patterns: list[str]) -> bool:
+    """Whether a benchmark file (matched as RULE/JOB, without .tsv) is left out."""
+    name = f"{path.parent.name}/{path.stem}"
+    return any(fnmatch.fnmatch(name, p) or fnmatch.fnmatch(path.stem, p) for p in patterns)
+
+
+def summarise(root: Path, threads: dict[str, int], exclude: list[str] = ()) -> dict:
+    rules, core_jobs = {}, {}
     for rule_dir in sorted(p for p in root.iterdir() if p.is_dir()):
-        times = [read_times(f) for f in sorted(rule_dir.glob("*.tsv"))]
+        files = [f for f in sorted(rule_dir.glob("*.tsv")) if not excluded(f, list(exclude))]
+        times = [read_times(f) for f in files]
         if not times:
             continue
         n = threads.get(rule_dir.name, 1)
         wall = [t[0] for t in times]
-        cpu_jobs[rule_dir.name] = [t[1] for t in times]
+        core_jobs[rule_dir.name] = [n * w for w in wall]
         rules[rule_dir.name] = {
             "jobs": len(times),
             "wall_s": round(sum(wall), 1),
             "max_s": round(max(wall), 1),
             "threads": n,
             "core_s": round(n * sum(wall), 1),
-            "cpu_s": round(sum(cpu_jobs[rule_dir.name]), 1),
+            "cpu_s": round(sum(t[1] for t in times), 1),
         }
     total = sum(r["core_s"] for r in rules.values())
     cpu = sum(r["cpu_s"] for r in rules.values())
@@ -73,29 +83,40 @@ def summarise(root: Path, threads: dict[str, int]) -> dict:
         "core_hours": round(total / 3600, 2),
         "cpu_hours": round(cpu / 3600, 2),
         "machine": machine(),
-        "_cpu_jobs": cpu_jobs,
+        "_core_jobs": core_jobs,
     }
 
 
-def estimate_wall_h(cpu_jobs: dict[str, list[float]], threads: dict[str, int], cores: int) -> float:
-    """Hours on ``cores`` cores: per stage the larger of its longest job and its CPU time
-    spread over the cores (jobs of a rule with N threads take N cores)."""
+def estimate_wall_h(
+    core_jobs: dict[str, list[float]], threads: dict[str, int], cores: int
+) -> float:
+    """Hours on ``cores`` cores: per stage the larger of its longest job and its
+    core-seconds spread over the cores (jobs of a rule with N threads take N cores)."""
     listed = {r for stage in STAGES for r in stage}
-    stages = [*STAGES, tuple(r for r in cpu_jobs if r not in listed)]
+    stages = [*STAGES, tuple(r for r in core_jobs if r not in listed)]
     total = 0.0
     for stage in stages:
-        jobs = [(t, threads.get(r, 1)) for r in stage for t in cpu_jobs.get(r, [])]
+        jobs = [(t, threads.get(r, 1)) for r in stage for t in core_jobs.get(r, [])]
         if jobs:
             longest = max(t / min(n, cores) for t, n in jobs)
             total += max(longest, sum(t for t, _ in jobs) / cores)
     return round(total / 3600, 2)
 
 
-def rollout_costs(records: Path, cpu_s: float) -> dict:
-    """Evaluation CPU seconds per recorded rollout and per evaluated scene."""
+def rollout_costs(records: Path, core_s: float, exclude: list[str] = ()) -> dict:
+    """Evaluation core-seconds per recorded rollout and per evaluated scene; the records
+    of results/eval/{group}/{distribution}/shard-{k} match ``--exclude`` as the job
+    evaluate/{group}-{distribution}-{k}."""
     import pandas as pd
 
-    files = sorted(records.rglob("*.parquet"))
+    files = [
+        f
+        for f in sorted(records.rglob("*.parquet"))
+        if not excluded(
+            Path("evaluate") / f"{f.parent.parent.name}-{f.parent.name}-{f.stem[6:]}",
+            list(exclude),
+        )
+    ]
     if not files:
         raise ValueError(f"{records}: no evaluation records")
     frames = [pd.read_parquet(f, columns=["distribution", "scene_seed"]) for f in files]
@@ -104,8 +125,8 @@ def rollout_costs(records: Path, cpu_s: float) -> dict:
     return {
         "rollouts": rollouts,
         "scenes": scenes,
-        "cpu_s_per_rollout": round(cpu_s / rollouts, 2),
-        "cpu_s_per_scene": round(cpu_s / scenes, 2),
+        "core_s_per_rollout": round(core_s / rollouts, 2),
+        "core_s_per_scene": round(core_s / scenes, 2),
     }
 
 
@@ -140,6 +161,12 @@ def main() -> None:
         default=[2, 16],
         help="core counts to estimate the wall time for",
     )
+    parser.add_argument(
+        "--exclude",
+        nargs="*",
+        default=[],
+        help="GLOB: leave out jobs whose RULE/JOB name (or JOB name) matches",
+    )
     args = parser.parse_args()
     if not args.dir.is_dir():
         sys.exit(f"error: {args.dir} does not exist (run the workflow first)")
@@ -148,15 +175,17 @@ def main() -> None:
     except ValueError:
         sys.exit("error: --threads takes RULE=N entries, e.g. train_model=2")
     try:
-        summary = summarise(args.dir, threads)
+        summary = summarise(args.dir, threads, args.exclude)
     except ValueError as err:
         sys.exit(f"error: {err}")
-    cpu_jobs = summary.pop("_cpu_jobs")
-    summary["wall_h_estimate"] = {str(n): estimate_wall_h(cpu_jobs, threads, n) for n in args.cores}
+    core_jobs = summary.pop("_core_jobs")
+    summary["wall_h_estimate"] = {
+        str(n): estimate_wall_h(core_jobs, threads, n) for n in args.cores
+    }
     if args.records is not None and "evaluate" in summary["rules"]:
         try:
             summary["evaluation"] = rollout_costs(
-                args.records, summary["rules"]["evaluate"]["cpu_s"]
+                args.records, summary["rules"]["evaluate"]["core_s"], args.exclude
             )
         except ValueError as err:
             sys.exit(f"error: {err}")
@@ -175,8 +204,8 @@ def main() -> None:
     if "evaluation" in summary:
         e = summary["evaluation"]
         print(
-            f"evaluation: {e['cpu_s_per_rollout']} CPU-s per rollout ({e['rollouts']}), "
-            f"{e['cpu_s_per_scene']} per scene ({e['scenes']})"
+            f"evaluation: {e['core_s_per_rollout']} core-s per rollout ({e['rollouts']}), "
+            f"{e['core_s_per_scene']} per scene ({e['scenes']})"
         )
     print(json.dumps(summary))
 

@@ -36,9 +36,31 @@ def test_sums_per_rule_with_threads(tmp_path):
     }
     assert summary["rules"]["train_model"]["core_s"] == 1800.0
     assert summary["core_hours"] == 0.58
-    # Two stages: collection (300 s CPU on 2 cores: 150 s, longest job 200 s), then training
-    # (900 s on 2 threads: 450 s).
-    assert summary["wall_h_estimate"]["2"] == round((200 + 450) / 3600, 2)
+    # Two stages: collection (300 core-s on 2 cores: 150 s, but the longest job takes 200 s),
+    # then training (900 s wall on its 2 threads, 1800 core-s).
+    assert summary["wall_h_estimate"]["2"] == round((200 + 900) / 3600, 2)
+
+
+def test_exclude_leaves_out_another_configurations_jobs(tmp_path):
+    import pandas as pd
+
+    (tmp_path / "bench" / "evaluate").mkdir(parents=True)
+    for job, seconds in (("geometric-combo-0", 90.0), ("robe-gnn2d_relative-combo-0", 300.0)):
+        row = f"{seconds}\t0:00:00\t1\t1\t1\t1\t0\t0\t90\t10\n"
+        (tmp_path / "bench" / "evaluate" / f"{job}.tsv").write_text(HEADER + row)
+        group = job.rsplit("-", 2)[0]
+        (tmp_path / "eval" / group / "combo").mkdir(parents=True)
+        records = pd.DataFrame({"distribution": ["combo"] * 10, "scene_seed": range(10)})
+        records.to_parquet(tmp_path / "eval" / group / "combo" / "shard-0.parquet")
+    args = ("--dir", str(tmp_path / "bench"), "--records", str(tmp_path / "eval"))
+    proc = run(*args, "--exclude", "*gnn2d_relative*")
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads(proc.stdout.splitlines()[-1])
+    assert summary["rules"]["evaluate"]["jobs"] == 1
+    assert summary["evaluation"]["rollouts"] == 10
+    assert summary["evaluation"]["core_s_per_rollout"] == 9.0
+    everything = json.loads(run(*args).stdout.splitlines()[-1])
+    assert everything["evaluation"]["core_s_per_rollout"] == round(390 / 20, 2)
 
 
 def test_bad_input_is_one_line(tmp_path):

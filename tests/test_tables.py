@@ -170,16 +170,16 @@ def test_table1_matches_pandas(records):
     assert list(wide.index) == list(DISTRIBUTIONS)
     assert list(wide.columns) == [
         "RoBE",
-        "RoBE (paper)",
+        "RoBE (paper's table)",
         "RoBE (gnn3d)",
         "PPO (sim)",
-        "PPO (paper)",
+        "PPO (paper's table)",
         "Geometric",
-        "Geometric (paper)",
+        "Geometric (paper's table)",
     ]
     m, s = expected.loc[("combo", "RoBE"), ["mean", "std"]]
     assert wide.loc["combo", "RoBE"] == f"{m:.2f} ± {s:.2f} (n={N_SEEDS})"
-    assert wide.loc["combo", "RoBE (paper)"] == "0.65 ± 0.30"
+    assert wide.loc["combo", "RoBE (paper's table)"] == "0.65 ± 0.30"
     assert wide.loc["body", "PPO (sim)"] == "—"
 
 
@@ -194,10 +194,10 @@ def test_table2_per_target(records):
     assert long.loc["upper_body", "paper_mean"] == 0.87
     assert math.isnan(long.loc["left_arm", "paper_mean"])
     wide = table2(records, MAIN)
-    assert list(wide.columns) == ["RoBE", "RoBE (paper)"]
+    assert list(wide.columns) == ["RoBE", "RoBE (paper's table)"]
     assert wide.index[-1] == "overall"
-    assert wide.loc["entire_body", "RoBE (paper)"] == "0.96 ± 0.09"
-    assert wide.loc["left_leg", "RoBE (paper)"] == "—"
+    assert wide.loc["entire_body", "RoBE (paper's table)"] == "0.96 ± 0.09"
+    assert wide.loc["left_leg", "RoBE (paper's table)"] == "—"
 
 
 def test_table_functions_require_columns(records):

@@ -174,13 +174,13 @@ def _has_paper(long: pd.DataFrame, label: str) -> bool:
 
 def _wide(long: pd.DataFrame, row: str) -> pd.DataFrame:
     """Wide frame: index = ``row`` values; per label its formatted cells, and for the paper's
-    methods a "<label> (paper)" column beside them."""
+    methods a "<label> (paper's table)" column beside them."""
     out = {}
     for label in dict.fromkeys(long["label"]):
         part = long[long["label"] == label].set_index(row)
         out[label] = part["formatted"]
         if _has_paper(long, label):
-            out[f"{PAPER_NAMES[label]} (paper)"] = pd.Series(
+            out[f"{PAPER_NAMES[label]} (paper's table)"] = pd.Series(
                 [
                     format_cell(m, s)
                     for m, s in zip(part["paper_mean"], part["paper_std"], strict=True)
@@ -194,9 +194,9 @@ def _wide(long: pd.DataFrame, row: str) -> pd.DataFrame:
 
 
 def table1(df: pd.DataFrame, main_variant: str, main_planner: str = "reference") -> pd.DataFrame:
-    """Table I: index = distribution (paper order), columns "RoBE", "RoBE (paper)", other RoBE
-    variants, "PPO", "PPO (paper)", "Geometric", "Geometric (paper)"; our cells read
-    "mean ± std (n=N)". Numeric values: ``table1_long``."""
+    """Table I: index = distribution (paper order), columns "RoBE", "RoBE (paper's table)",
+    other RoBE variants, "PPO", "PPO (paper's table)", "Geometric", "Geometric (paper's
+    table)"; our cells read "mean ± std (n=N)". Numeric values: ``table1_long``."""
     return _wide(table1_long(df, main_variant, main_planner), "distribution")
 
 
@@ -228,7 +228,7 @@ def table2_long(
 
 def table2(df: pd.DataFrame, main_variant: str, distribution: str = "combo") -> pd.DataFrame:
     """Table II: index = target (paper's seven, the other three, "overall"), columns "RoBE"
-    ("mean ± std (n=N)") and "RoBE (paper)" ("—" where the paper has no value)."""
+    ("mean ± std (n=N)") and "RoBE (paper's table)" ("—" where the paper has no value)."""
     return _wide(table2_long(df, main_variant, distribution), "target")
 
 
@@ -238,7 +238,7 @@ def _display_tables(long: pd.DataFrame, row: str, names: Mapping[str, str]):
     with_paper = [_has_paper(long, x) for x in labels]
     header = [row.capitalize()]
     for label, paper in zip(labels, with_paper, strict=True):
-        header += [f"{label} (ours)", f"{PAPER_NAMES[label]} (paper)"] if paper else [label]
+        header += [f"{label} (ours)", f"{PAPER_NAMES[label]} (paper's table)"] if paper else [label]
     md_rows, tex_rows = [], []
     for key in dict.fromkeys(long[row]):
         part = long[long[row] == key].set_index("label")

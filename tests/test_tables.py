@@ -272,6 +272,24 @@ def test_all_paired_differences(records):
     assert (diffs["n"] == N_SEEDS).all()
 
 
+def test_other_readings_of_the_main_model_meet_the_baselines_too(records):
+    paper = records[(records["method"] == "robe") & (records["variant"] == MAIN)].copy()
+    paper["planner"] = "paper"
+    diffs = all_paired_differences(pd.concat([records, paper]), MAIN, n_boot=100)
+    pairs = list(dict.fromkeys(zip(diffs["a"], diffs["b"], strict=True)))
+    assert pairs == [
+        ("RoBE", "PPO (sim)"),
+        ("RoBE", "Geometric"),
+        ("RoBE", "RoBE (gnn3d)"),
+        ("RoBE", "RoBE (paper objective)"),
+        ("RoBE (paper objective)", "PPO (sim)"),
+        ("RoBE (paper objective)", "Geometric"),
+    ]
+    same = diffs[(diffs["a"] == "RoBE (paper objective)") & (diffs["b"] == "Geometric")]
+    main = diffs[(diffs["a"] == "RoBE") & (diffs["b"] == "Geometric")]
+    assert same["mean_diff"].tolist() == pytest.approx(main["mean_diff"].tolist())
+
+
 # --------------------------------------------------------------------------- writers, figure
 
 

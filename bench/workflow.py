@@ -27,6 +27,7 @@ import json
 import os
 import platform
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 #: The workflow's stages in order (a stage's jobs wait for the one before), for the wall-time
@@ -52,16 +53,16 @@ def read_times(path: Path) -> tuple[float, float]:
     return wall, float(cpu) if cpu not in (None, "", "NA", "-") else wall
 
 
-def excluded(path: Path, patterns: list[str]) -> bool:
+def excluded(path: Path, patterns: Sequence[str]) -> bool:
     """Whether a benchmark file (matched as RULE/JOB, without .tsv) is left out."""
     name = f"{path.parent.name}/{path.stem}"
     return any(fnmatch.fnmatch(name, p) or fnmatch.fnmatch(path.stem, p) for p in patterns)
 
 
-def summarise(root: Path, threads: dict[str, int], exclude: list[str] = ()) -> dict:
+def summarise(root: Path, threads: dict[str, int], exclude: Sequence[str] = ()) -> dict:
     rules, core_jobs = {}, {}
     for rule_dir in sorted(p for p in root.iterdir() if p.is_dir()):
-        files = [f for f in sorted(rule_dir.glob("*.tsv")) if not excluded(f, list(exclude))]
+        files = [f for f in sorted(rule_dir.glob("*.tsv")) if not excluded(f, exclude)]
         times = [read_times(f) for f in files]
         if not times:
             continue
@@ -103,7 +104,7 @@ def estimate_wall_h(
     return round(total / 3600, 2)
 
 
-def rollout_costs(records: Path, core_s: float, exclude: list[str] = ()) -> dict:
+def rollout_costs(records: Path, core_s: float, exclude: Sequence[str] = ()) -> dict:
     """Evaluation core-seconds per recorded rollout and per evaluated scene; the records
     of results/eval/{group}/{distribution}/shard-{k} match ``--exclude`` as the job
     evaluate/{group}-{distribution}-{k}."""
@@ -113,8 +114,9 @@ def rollout_costs(records: Path, core_s: float, exclude: list[str] = ()) -> dict
         f
         for f in sorted(records.rglob("*.parquet"))
         if not excluded(
-            Path("evaluate") / f"{f.parent.parent.name}-{f.parent.name}-{f.stem[6:]}",
-            list(exclude),
+            Path("evaluate")
+            / f"{f.parent.parent.name}-{f.parent.name}-{f.stem.removeprefix('shard-')}",
+            exclude,
         )
     ]
     if not files:

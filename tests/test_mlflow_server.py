@@ -1,9 +1,10 @@
 """MLflow beyond one process: the workflow logging to a tracking server, and concurrent jobs
-on the default SQLite store.
+on the server and on the default SQLite store.
 
-The server test starts ``mlflow server`` (SQLite backend, proxied artifacts) on a free port,
-runs part of the CI workflow against it with two jobs at a time, and reads the runs back
-through the REST API alone, as any other client of the server would.
+The server tests start ``mlflow server`` (SQLite backend, proxied artifacts) on a free port.
+One runs part of the CI workflow against it with two jobs at a time and reads the runs back
+through the REST API alone, as any other client of the server would; the barrier tests hold
+four processes at a barrier so their runs open at the same moment.
 """
 
 from __future__ import annotations
@@ -193,7 +194,7 @@ def test_workflow_logs_to_a_tracking_server(server, tmp_path):
         work,
         str(override),
         "--cores",
-        "2",  # two jobs at a time: both trainings, then both evaluations, log at once
+        "2",  # two jobs at a time: the trainings, then the evaluations, may log at once
         *TARGETS,
     )
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=1800)
@@ -239,11 +240,8 @@ def test_workflow_logs_to_a_tracking_server(server, tmp_path):
         metrics = {m["key"] for m in r["data"]["metrics"]}
         assert f"robe_{variant}_reference.f1_mean" in metrics
 
-    # Two jobs logged at once: the two training runs were open at the same time.
-    a, b = (runs[f"train-{v}"]["info"] for v in VARIANTS)
-    assert max(int(a["start_time"]), int(b["start_time"])) < min(
-        int(a["end_time"]), int(b["end_time"])
-    ), (a, b)
+    # Whether the two trainings' runs overlapped is up to the scheduler (one can finish before
+    # the other starts); runs open at once for certain are the barrier test below.
     assert "database is locked" not in server.log.read_text()
 
 
@@ -269,13 +267,9 @@ def log_job(cfg: TrackingConfig, index: int, barrier, errors: Path) -> None:
         raise
 
 
-@pytest.mark.slow
-def test_sqlite_store_takes_four_jobs_logging_at_once(tmp_path):
-    cfg = TrackingConfig(
-        uri=f"sqlite:///{tmp_path / 'mlflow' / 'mlflow.db'}",
-        artifact_root=str(tmp_path / "mlflow" / "artifacts"),
-        experiment="robe",
-    )
+def assert_jobs_log_at_once(cfg: TrackingConfig, tmp_path: Path) -> None:
+    """``JOBS`` spawned processes, held at a barrier so their runs open at the same moment,
+    each log ``METRICS`` metrics; every run and every step must arrive."""
     exp_id = setup_store(cfg, tmp_path / "experiment.json")  # once, before the jobs
     ctx = multiprocessing.get_context("spawn")
     barrier = ctx.Barrier(JOBS)
@@ -305,3 +299,22 @@ def test_sqlite_store_takes_four_jobs_logging_at_once(tmp_path):
         assert r.info.status == "FINISHED"
         steps = [m.step for m in client.get_metric_history(r.info.run_id, "loss")]
         assert sorted(steps) == list(range(METRICS))
+
+
+@pytest.mark.slow
+def test_sqlite_store_takes_four_jobs_logging_at_once(tmp_path):
+    cfg = TrackingConfig(
+        uri=f"sqlite:///{tmp_path / 'mlflow' / 'mlflow.db'}",
+        artifact_root=str(tmp_path / "mlflow" / "artifacts"),
+        experiment="robe",
+    )
+    assert_jobs_log_at_once(cfg, tmp_path)
+
+
+@pytest.mark.slow
+def test_tracking_server_takes_four_jobs_logging_at_once(server, tmp_path):
+    cfg = TrackingConfig(
+        uri=server.url, artifact_root="mlflow-artifacts:///robe", experiment="robe"
+    )
+    assert_jobs_log_at_once(cfg, tmp_path)
+    assert "database is locked" not in server.log.read_text()

@@ -268,7 +268,12 @@ def test_paired_differences_errors(records):
 def test_all_paired_differences(records):
     diffs = all_paired_differences(records, MAIN, n_boot=100)
     pairs = list(dict.fromkeys(zip(diffs["a"], diffs["b"], strict=True)))
-    assert pairs == [("RoBE", "PPO (sim)"), ("RoBE", "Geometric"), ("RoBE", "RoBE (gnn3d)")]
+    assert pairs == [
+        ("RoBE", "PPO (sim)"),
+        ("RoBE", "Geometric"),
+        ("RoBE", "RoBE (gnn3d)"),
+        ("Geometric", "PPO (sim)"),
+    ]
     assert (diffs["n"] == N_SEEDS).all()
 
 
@@ -284,10 +289,25 @@ def test_other_readings_of_the_main_model_meet_the_baselines_too(records):
         ("RoBE", "RoBE (paper objective)"),
         ("RoBE (paper objective)", "PPO (sim)"),
         ("RoBE (paper objective)", "Geometric"),
+        ("Geometric", "PPO (sim)"),
     ]
     same = diffs[(diffs["a"] == "RoBE (paper objective)") & (diffs["b"] == "Geometric")]
     main = diffs[(diffs["a"] == "RoBE") & (diffs["b"] == "Geometric")]
     assert same["mean_diff"].tolist() == pytest.approx(main["mean_diff"].tolist())
+
+
+def test_the_multi_step_row_is_given_as_its_gain_over_single_step_robe(records):
+    multi = records[(records["method"] == "robe") & (records["variant"] == MAIN)].copy()
+    multi["method"] = "robe_multi"
+    multi["f1"] = np.clip(multi["f1"] + 0.1, 0.0, 1.0)
+    diffs = all_paired_differences(pd.concat([records, multi]), MAIN, n_boot=100)
+    pairs = list(dict.fromkeys(zip(diffs["a"], diffs["b"], strict=True)))
+    assert ("RoBE multi-step", "RoBE") in pairs
+    assert ("RoBE", "RoBE multi-step") not in pairs
+    gain = diffs[(diffs["a"] == "RoBE multi-step") & (diffs["b"] == "RoBE")]
+    assert (gain["mean_diff"] > 0).all()
+    assert (gain["n"] == N_SEEDS).all()
+    assert ("RoBE multi-step", "Geometric") in pairs
 
 
 # --------------------------------------------------------------------------- writers, figure
@@ -331,7 +351,7 @@ def test_write_tables_deterministic(tmp_path, records):
     back = pd.read_csv(first["table1.csv"])
     assert {"distribution", "label", "n", "mean", "std", "paper_mean"} <= set(back.columns)
     diffs = pd.read_csv(first["differences.csv"])
-    assert len(diffs) == 3 * len(DISTS)
+    assert len(diffs) == 4 * len(DISTS)  # RoBE - three rows, Geometric - PPO
 
 
 def test_write_tables_overwrites_atomically(tmp_path, records):

@@ -90,19 +90,23 @@ def all_paired_differences(
     main_planner: str = "reference",
 ) -> pd.DataFrame:
     """RoBE against every other row present (the baselines first, then the other RoBE
-    rows), then each other row of the main variant (another objective reading, the
-    multi-step loop) against the baselines: whether a RoBE setting beats a baseline is asked
-    of that setting, not only of the main row."""
+    rows; a multi-step row is given as its gain over RoBE), then each other row of the
+    main variant (another objective reading, the multi-step loop) against the baselines:
+    whether a RoBE setting beats a baseline is asked of that setting, not only of the main
+    row. Last, each baseline against the ones before it in the table (Geometric minus PPO),
+    for the paper's ordering of the baselines."""
     df = with_labels(df, main_variant, main_planner)
     labels = label_order(df["label"].unique())
     columns = ["a", "b", "distribution", "n", "mean_a", "mean_b", "mean_diff", "ci_low", "ci_high"]
     if "RoBE" not in labels:
         return pd.DataFrame(columns=columns)
     baselines = [x for x in labels if not x.startswith("RoBE")]
-    others = baselines + [x for x in labels if x.startswith("RoBE (")]
+    multi = [x for x in labels if x.startswith("RoBE multi-step")]
+    pairs = [("RoBE", b) for b in baselines + [x for x in labels if x.startswith("RoBE (")]]
+    pairs += [(m, "RoBE") for m in multi]
     main_rows = set(df.loc[df["variant"] == main_variant, "label"]) - {"RoBE"}
-    pairs = [("RoBE", b) for b in others]
     pairs += [(a, b) for a in labels if a in main_rows for b in baselines]
+    pairs += [(b, earlier) for i, b in enumerate(baselines) for earlier in baselines[:i]]
     parts = [paired_differences(df, a, b, n_boot, seed) for a, b in pairs]
     parts = [p for p in parts if len(p)]
     if not parts:

@@ -310,6 +310,18 @@ def test_the_multi_step_row_is_given_as_its_gain_over_single_step_robe(records):
     assert ("RoBE multi-step", "Geometric") in pairs
 
 
+def test_a_risk_averse_ensemble_row_is_set_against_the_same_ensemble_planned_with_the_mean(records):
+    mean = records[(records["method"] == "robe") & (records["variant"] == "gnn3d")].copy()
+    mean["variant"] = "gnn2d_ens"
+    risky = mean.assign(planner="reference-risk1", f1=np.clip(mean["f1"] - 0.1, 0.0, 1.0))
+    diffs = all_paired_differences(pd.concat([records, mean, risky]), MAIN, n_boot=100)
+    pair = ("RoBE (gnn2d_ens, mean - 1 x spread)", "RoBE (gnn2d_ens)")
+    assert pair in set(zip(diffs["a"], diffs["b"], strict=True))
+    gain = diffs[(diffs["a"] == pair[0]) & (diffs["b"] == pair[1])]
+    assert (gain["mean_diff"] < 0).all()
+    assert (gain["n"] == N_SEEDS).all()
+
+
 # --------------------------------------------------------------------------- writers, figure
 
 

@@ -7,7 +7,14 @@ import zlib
 import numpy as np
 import pandas as pd
 
-from robe.evaluation.records import distribution_order, label_order, labels_of, with_labels
+from robe.evaluation.records import (
+    distribution_order,
+    label_order,
+    labels_of,
+    method_label,
+    with_labels,
+)
+from robe.planning.settings import planner_settings
 
 _KEY = ["distribution", "scene_seed"]
 
@@ -82,6 +89,19 @@ def paired_differences(
     return pd.DataFrame(rows, columns=columns).astype({"n": "int64"})
 
 
+def _risk_pairs(df: pd.DataFrame, main_variant: str, main_planner: str) -> list[tuple[str, str]]:
+    """(risk-averse row, the same model's row under the plain reading), per risk planner."""
+    keys = ["method", "variant", "planner"]
+    risky = df.loc[df["planner"].str.contains("-risk", regex=False), keys].drop_duplicates()
+    pairs = []
+    for method, variant, planner in sorted(risky.itertuples(index=False)):
+        plain = planner_settings(planner)["reading"]
+        pairs.append(
+            tuple(method_label(method, variant, p, main_variant, main_planner) for p in (planner, plain))
+        )
+    return pairs
+
+
 def all_paired_differences(
     df: pd.DataFrame,
     main_variant: str,
@@ -94,7 +114,8 @@ def all_paired_differences(
     main variant (another objective reading, the multi-step loop) against the baselines:
     whether a RoBE setting beats a baseline is asked of that setting, not only of the main
     row. Last, each baseline against the ones before it in the table (Geometric minus PPO),
-    for the paper's ordering of the baselines."""
+    for the paper's ordering of the baselines. An ensemble's risk-averse planner (mean - k x
+    spread) is also set against the same ensemble planned with the members' mean."""
     df = with_labels(df, main_variant, main_planner)
     labels = label_order(df["label"].unique())
     columns = ["a", "b", "distribution", "n", "mean_a", "mean_b", "mean_diff", "ci_low", "ci_high"]
@@ -107,6 +128,7 @@ def all_paired_differences(
     main_rows = set(df.loc[df["variant"] == main_variant, "label"]) - {"RoBE"}
     pairs += [(a, b) for a in labels if a in main_rows for b in baselines]
     pairs += [(b, earlier) for i, b in enumerate(baselines) for earlier in baselines[:i]]
+    pairs += [p for p in _risk_pairs(df, main_variant, main_planner) if p[1] in labels]
     parts = [paired_differences(df, a, b, n_boot, seed) for a, b in pairs]
     parts = [p for p in parts if len(p)]
     if not parts:

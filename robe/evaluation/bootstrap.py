@@ -96,9 +96,9 @@ def _risk_pairs(df: pd.DataFrame, main_variant: str, main_planner: str) -> list[
     pairs = []
     for method, variant, planner in sorted(risky.itertuples(index=False)):
         plain = planner_settings(planner)["reading"]
-        pairs.append(
-            tuple(method_label(method, variant, p, main_variant, main_planner) for p in (planner, plain))
-        )
+        risk_row = method_label(method, variant, planner, main_variant, main_planner)
+        mean_row = method_label(method, variant, plain, main_variant, main_planner)
+        pairs.append((risk_row, mean_row))
     return pairs
 
 

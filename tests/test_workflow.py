@@ -217,3 +217,26 @@ def test_beyond_adds_the_ensemble_and_the_closed_loop_without_rerunning_the_rest
     assert more["train_model"] == base["train_model"] + 4
     assert more["combine_ensemble"] == 1
     assert more["evaluate"] == base["evaluate"] + 2 * 5  # robe-gnn2d_ens, robe_multi-gnn2d
+
+
+def test_beyond_small_plans_the_laptop_size_comparison(tmp_path):
+    """config/beyond_small.yaml on top of beyond.yaml (as its header runs it): 8 + 4 data
+    shards, the five ensemble members and their combination, and three RoBE groups of two
+    shards per distribution; no baseline, no other model variant."""
+    config = ROOT / "config"
+    proc = snakemake(
+        tmp_path,
+        "-n",
+        "results/tables/table1.md",
+        "results/models/gnn2d_ens/model.pt",
+        "--configfile",
+        str(config / "beyond.yaml"),
+        str(config / "beyond_small.yaml"),
+    )
+    counts = job_counts(planned(proc))
+    assert counts["collect_shard"] == 8 + 4
+    assert counts["train_model"] == 5
+    assert counts["combine_ensemble"] == 1
+    assert counts["evaluate"] == 3 * 5 * 2  # robe-gnn2d, robe-gnn2d_ens, robe_multi-gnn2d
+    assert not [rule for rule in counts if rule.startswith("train_ppo")]
+    assert "results/models/gnn3d/model.pt" not in planned(proc)

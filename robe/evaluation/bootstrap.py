@@ -14,7 +14,6 @@ from robe.evaluation.records import (
     method_label,
     with_labels,
 )
-from robe.planning.settings import planner_settings
 
 _KEY = ["distribution", "scene_seed"]
 
@@ -95,7 +94,9 @@ def _risk_pairs(df: pd.DataFrame, main_variant: str, main_planner: str) -> list[
     risky = df.loc[df["planner"].str.contains("-risk", regex=False), keys].drop_duplicates()
     pairs = []
     for method, variant, planner in sorted(risky.itertuples(index=False)):
-        plain = planner_settings(planner)["reading"]
+        # The planner name is "<reading>-risk<k>" (robe.planning.settings); parsed here so
+        # that the tables do not import, and rerun on, planner code.
+        plain = planner.partition("-risk")[0]
         risk_row = method_label(method, variant, planner, main_variant, main_planner)
         mean_row = method_label(method, variant, plain, main_variant, main_planner)
         pairs.append((risk_row, mean_row))

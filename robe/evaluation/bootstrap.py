@@ -12,6 +12,7 @@ from robe.evaluation.records import (
     label_order,
     labels_of,
     method_label,
+    planner_parts,
     with_labels,
 )
 
@@ -94,9 +95,7 @@ def _risk_pairs(df: pd.DataFrame, main_variant: str, main_planner: str) -> list[
     risky = df.loc[df["planner"].str.contains("-risk", regex=False), keys].drop_duplicates()
     pairs = []
     for method, variant, planner in sorted(risky.itertuples(index=False)):
-        # The planner name is "<reading>-risk<k>" (robe.planning.settings); parsed here so
-        # that the tables do not import, and rerun on, planner code.
-        plain = planner.partition("-risk")[0]
+        plain = planner_parts(planner)[0]
         risk_row = method_label(method, variant, planner, main_variant, main_planner)
         mean_row = method_label(method, variant, plain, main_variant, main_planner)
         pairs.append((risk_row, mean_row))

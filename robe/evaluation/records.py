@@ -153,10 +153,18 @@ PPO_ENVIRONMENTS = {"sim": "PPO (sim)", "model": "PPO (model)"}
 PLANNER_NAMES = {"paper": "paper objective", "reference": "reference objective"}
 
 
+def planner_parts(planner: str) -> tuple[str, str]:
+    """(objective reading, risk weight as written or "") of a record's planner name, the
+    "<reading>[-risk<k>]" of ``robe.planning.settings.planner_name``; read here so that the
+    tables need no planner code."""
+    reading, _, risk = planner.partition("-risk")
+    return reading, risk
+
+
 def _planner_label(planner: str, main_planner: str) -> list[str]:
     """Label parts of a planner name ("reference", "paper-risk1"): the reading when it is
     not the main one, and the ensemble's risk weight."""
-    reading, _, risk = planner.partition("-risk")
+    reading, risk = planner_parts(planner)
     parts = [PLANNER_NAMES.get(reading, reading)] if reading and reading != main_planner else []
     return parts + ([f"mean - {risk} x spread"] if risk else [])
 

@@ -9,6 +9,7 @@
 #   results/ppo/{env}/{target}/policy.pt|run.json             PPO policies (env: sim, model)
 #   results/eval/{group}/{distribution}/shard-{shard}.parquet per-rollout records
 #   results/tables/table1|table2|differences.{csv,md,tex}     the paper's tables, ours beside
+#   results/tables/readings.{csv,md}                          objective readings vs their ceiling
 #   results/figures/*.png                                     figures for the report
 #   logs/{rule}/{wildcards}.log                           every rule's log
 #   benchmarks/{rule}/{wildcards}.tsv                     heavy rules' benchmarks
@@ -41,5 +42,6 @@ rule all:
         expand("results/models/{variant}/model.pt", variant=VARIANTS),
         "results/tables/table1.md",
         "results/tables/table2.md",
+        grid.readings_outputs(config),
         "results/figures/examples.png",
         "results/figures/ppo_learning_curves.png",

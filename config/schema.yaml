@@ -120,6 +120,7 @@ properties:
       properties:
         mode: {type: string, enum: [2d, 3d], default: 2d, description: 2D graphs (the paper's main model) or 3D.}
         observation: {type: string, enum: [surface, vertices], default: surface, description: "What the model observes of the blanket: its surface points (as a depth camera) or the simulator's mesh vertices (the reference's way)."}
+        file: {type: string, description: "A model file (robe plan's format) to evaluate instead of training one: copied in and logged as its own run, with the metrics.json beside it if there is one; no other keys."}
         ensemble_of: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "An ensemble variant: the base variant whose settings its members share (the base, then the base with seeds train.seed + 1, ...); no other keys."}
         members: {type: integer, minimum: 1, maximum: 20, description: "An ensemble's number of members K (one training job each)."}
         features: {type: string, enum: [absolute, relative], default: absolute, description: "Node inputs: positions in the bed frame (the paper's) or seen from the grasp (robe.model.features)."}
@@ -168,6 +169,7 @@ properties:
       sigma0: {type: number, exclusiveMinimum: 0, description: "Initial step size in the normalised [-1, 1]^4 space."}
       stop_at: {type: number, description: Stop once the best objective reaches this.}
       reading: {type: string, x-robe-names: readings, description: Reading of the objective (robe.geometry.objective).}
+      start: {type: string, enum: [reference, geometric], description: "Where CMA-ES starts: the reference's mean per target region, or the geometric baseline's action (scored first)."}
       risk: {type: number, minimum: 0, description: "With an ensemble model: score candidates by the members' mean objective minus risk times their spread."}
   multistep:
     description: RoBE in a closed loop (method robe_multi; robe.planning.multistep.uncover).
@@ -195,11 +197,32 @@ properties:
         default: [gnn2d]
       main_variant: {type: string, default: gnn2d, description: The variant reported as "RoBE" in the tables.}
       readings:
-        description: "RoBE's planner objective readings (robe.geometry.objective), evaluated on the main variant without retraining; the first is the main RoBE row, and the only one for the other variants."
+        description: "RoBE's planners, evaluated on the main variant without retraining: an objective reading (robe.geometry.objective: reference, paper, fscore), optionally with -warm (CMA-ES starts from the geometric action, scored first); the first is the main RoBE row, and the only one for the other variants."
         type: array
         minItems: 1
-        items: {type: string, x-robe-names: readings}
+        items: &planner {type: string, pattern: "^(reference|paper|fscore)(-warm)?$"}
         default: [reference, paper]
+      ceiling:
+        description: "Upper bound per planner (method ceiling, robe.evaluation.ceiling): CMA-ES with every candidate simulated instead of predicted, what a perfect model would give. On the first shards of the main rows' scenes."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          readings: {type: array, items: *planner, default: [reference, paper, fscore], description: Planners whose ceiling is measured (one job group each).}
+          distributions: {type: array, items: {type: string, x-robe-names: distributions}, default: [training, combo], description: Distributions measured.}
+          shards: {type: integer, minimum: 1, default: 2, description: Shards per cell (at most evaluate.shards).}
+          iterations: {type: integer, minimum: 1, default: 6, description: CMA-ES iterations (each population simulated).}
+          population: {type: integer, minimum: 2, default: 8, description: CMA-ES population.}
+      headroom:
+        description: "Upper bound of the main variant's own search (method headroom): its best distinct candidates by predicted objective, each simulated; the F1 a perfect ranking of them reaches."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          readings: {type: array, items: *planner, default: [reference], description: Planners of the main variant measured.}
+          distributions: {type: array, items: {type: string, x-robe-names: distributions}, default: [training, blanket, combo], description: Distributions measured.}
+          shards: {type: integer, minimum: 1, default: 5, description: Shards per cell (at most evaluate.shards).}
+          candidates: {type: integer, minimum: 1, default: 8, description: Candidates simulated per plan.}
       risks:
         description: "Ensemble variants are also evaluated with the planner scoring the members' mean objective minus k times their spread, for each k > 0 listed."
         type: array

@@ -12,7 +12,8 @@ prepare(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
 
 VARIANTS = list(config["models"])
 ENSEMBLES = [v for v in VARIANTS if "ensemble_of" in config["models"][v]]
-TRAINED = [v for v in VARIANTS if v not in ENSEMBLES]
+IMPORTED = [v for v in VARIANTS if "file" in config["models"][v]]
+TRAINED = [v for v in VARIANTS if v not in ENSEMBLES + IMPORTED]
 
 
 def constraint(names):
@@ -24,7 +25,7 @@ wildcard_constraints:
     distribution="|".join(DISTRIBUTIONS),
     shard=r"\d+",
     variant="|".join(VARIANTS),
-    group="|".join(["robe-[A-Za-z0-9_]+", "robe_multi-[A-Za-z0-9_]+", "geometric", "ppo-sim", "ppo-model"]),
+    group="|".join(["robe-[A-Za-z0-9_]+", "robe_multi-[A-Za-z0-9_]+", "geometric", "ppo-sim", "ppo-model", "ceiling-[a-z-]+", "headroom-[A-Za-z0-9_]+"]),
     target="|".join(TARGETS),
 
 
@@ -54,6 +55,11 @@ def ppo_settings(section):
 def ensemble_members(wildcards):
     """An input function: the model files of an ensemble's members."""
     return [f"results/models/{m}/model.pt" for m in grid.ensemble_members(config, wildcards.variant)]
+
+
+def model_file(wildcards):
+    """An input function: the file an imported model variant is read from."""
+    return config["models"][wildcards.variant]["file"]
 
 
 def group_methods(wildcards):

@@ -18,6 +18,7 @@ rule evaluate:
         action_space=config["evaluate"]["action_space"],
         plan=config["plan"],
         multistep=config["multistep"],
+        diagnostics=grid.diagnostics(config),
         sim=config["sim"],
         tracking=config["mlflow"],
         code=script_hash("evaluate"),

@@ -3,7 +3,7 @@
 
 rule tables:
     input:
-        grid.evaluation_outputs(config),
+        grid.method_outputs(config),
     output:
         table1=report("results/tables/table1.md", caption="../report/table1.rst", category="Tables"),
         table2=report("results/tables/table2.md", caption="../report/table2.rst", category="Tables"),
@@ -60,3 +60,21 @@ rule learning_curves:
     threads: 1
     script:
         "scripts/learning_curves.py"
+
+
+rule readings:
+    input:
+        grid.readings_inputs(config),
+    output:
+        table=report("results/tables/readings.md", caption="../report/readings.rst", category="Tables"),
+        csv="results/tables/readings.csv",
+    log:
+        "logs/tables/readings.log",
+    params:
+        main_variant=config["evaluate"]["main_variant"],
+        main_planner=config["evaluate"]["readings"][0],
+        seed=config["seed"],
+        code=script_hash("readings"),
+    threads: 1
+    script:
+        "scripts/readings.py"

@@ -1,5 +1,6 @@
 # Dynamics models: one tracking store, then one training job per configured variant; an
-# ensemble variant combines its members (ordinary variants, one job each).
+# ensemble variant combines its members (ordinary variants, one job each); a variant with a
+# `file` is read from it instead of trained.
 
 
 rule mlflow_setup:
@@ -64,3 +65,23 @@ rule combine_ensemble:
     threads: 1
     script:
         "scripts/combine_ensemble.py"
+
+
+rule import_model:
+    wildcard_constraints:
+        variant=constraint(IMPORTED),
+    input:
+        model=model_file,
+        store="results/mlflow/experiment.json",
+    output:
+        model="results/models/{variant}/model.pt",
+        run="results/models/{variant}/run.json",
+        metrics="results/models/{variant}/metrics.json",
+    log:
+        "logs/import_model/{variant}.log",
+    params:
+        tracking=config["mlflow"],
+        code=script_hash("import_model"),
+    threads: 1
+    script:
+        "scripts/import_model.py"

@@ -4,7 +4,6 @@ paper-fold world."""
 from __future__ import annotations
 
 import importlib.util
-import math
 import sys
 from pathlib import Path
 
@@ -15,7 +14,7 @@ from robe.baselines.ppo.standin import PaperFoldScene
 from robe.data.cloud import process_cloud
 from robe.data.dataset import normalisation_stats
 from robe.data.graph import build_graph
-from robe.evaluation.records import RECORD_COLUMNS
+from robe.evaluation.records import RECORD_DEFAULTS
 from robe.model.network import ClothDynamics, ModelConfig
 
 
@@ -52,15 +51,11 @@ def record(**fields) -> dict:
     """One evaluation record with every column of ``RECORD_COLUMNS``: ``fields`` over
     plain defaults (an ok one-action rollout of the training distribution)."""
     rec = {
+        **RECORD_DEFAULTS,
         "method": "geometric",
-        "variant": "",
-        "planner": "",
         "distribution": "training",
-        "shard": 0,
-        "rollout": 0,
         "scene_seed": 1000,
         "target": "right_arm",
-        "status": "ok",
         "action_gx": 0.1,
         "action_gy": 0.2,
         "action_rx": 0.3,
@@ -72,20 +67,14 @@ def record(**fields) -> dict:
         "f1": 0.5,
         "f1_paper": 0.25,
         "objective": -0.5,
-        "predicted_f1": math.nan,
-        "predicted_f1_low": math.nan,
-        "predicted_f1_high": math.nan,
         "steps": 1,
         "f1_step1": 0.5,
-        "f1_step2": math.nan,
-        "f1_step3": math.nan,
         "planning_s": 1.5,
     }
     unknown = set(fields) - set(rec)
     if unknown:
         raise KeyError(f"not record columns: {sorted(unknown)}")
     rec.update(fields)
-    assert list(rec) == list(RECORD_COLUMNS)
     return rec
 
 

@@ -44,6 +44,9 @@ set-resources:
   combine_ensemble:
     runtime: 60            # loads the members, scores the held-out sets
     mem_mb: 8000
+  import_model:
+    runtime: 10            # copies a model file in and logs it
+    mem_mb: 2000
   train_ppo_sim:
     runtime: 2880          # simulator-bound: see README for core-hours per policy
     mem_mb: 8000
@@ -55,6 +58,9 @@ set-resources:
     mem_mb: 4000
   tables:
     runtime: 60            # bootstrap intervals over every record
+    mem_mb: 4000
+  readings:
+    runtime: 30            # the readings table: a few bootstrap intervals
     mem_mb: 4000
   examples:
     runtime: 60            # re-simulates a few rollouts per method

@@ -12,8 +12,8 @@ from robe.evaluation.records import (
     label_order,
     labels_of,
     method_label,
-    planner_parts,
     with_labels,
+    without_risk,
 )
 
 _KEY = ["distribution", "scene_seed"]
@@ -95,7 +95,7 @@ def _risk_pairs(df: pd.DataFrame, main_variant: str, main_planner: str) -> list[
     risky = df.loc[df["planner"].str.contains("-risk", regex=False), keys].drop_duplicates()
     pairs = []
     for method, variant, planner in sorted(risky.itertuples(index=False)):
-        plain = planner_parts(planner)[0]
+        plain = without_risk(planner)
         risk_row = method_label(method, variant, planner, main_variant, main_planner)
         mean_row = method_label(method, variant, plain, main_variant, main_planner)
         pairs.append((risk_row, mean_row))

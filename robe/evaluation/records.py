@@ -18,37 +18,45 @@ import pandas as pd
 from robe.geometry.body import TARGETS
 from robe.sim.distributions import DISTRIBUTIONS
 
-#: Columns of a record file, written by the evaluation and required by the tables.
-RECORD_COLUMNS: tuple[str, ...] = (
-    "method",
-    "variant",
-    "planner",
-    "distribution",
-    "shard",
-    "rollout",
-    "scene_seed",
-    "target",
-    "status",
-    "action_gx",
-    "action_gy",
-    "action_rx",
-    "action_ry",
-    "grasp_valid",
-    "tp",
-    "fn",
-    "fp",
-    "f1",
-    "f1_paper",
-    "objective",
-    "predicted_f1",
-    "predicted_f1_low",
-    "predicted_f1_high",
-    "steps",
-    "f1_step1",
-    "f1_step2",
-    "f1_step3",
-    "planning_s",
-)
+_NAN = float("nan")
+#: The one record schema: every column of a record file, in order, with the value a rollout
+#: starts from before anything is measured (a missing number is NaN, a count 0). Written by
+#: the evaluation and required by the tables; ``RECORD_COLUMNS`` is its keys.
+RECORD_DEFAULTS: dict[str, object] = {
+    "method": "",
+    "variant": "",
+    "planner": "",
+    "distribution": "",
+    "shard": 0,
+    "rollout": 0,
+    "scene_seed": 0,
+    "target": "",
+    "status": "ok",
+    "action_gx": _NAN,
+    "action_gy": _NAN,
+    "action_rx": _NAN,
+    "action_ry": _NAN,
+    "grasp_valid": False,
+    "tp": 0,
+    "fn": 0,
+    "fp": 0.0,
+    "f1": 0.0,
+    "f1_paper": 0.0,
+    "objective": _NAN,
+    "predicted_f1": _NAN,
+    "predicted_f1_low": _NAN,
+    "predicted_f1_high": _NAN,
+    "steps": 0,
+    "f1_step1": _NAN,
+    "f1_step2": _NAN,
+    "f1_step3": _NAN,
+    "planning_s": _NAN,
+    # Upper bounds (``robe.evaluation.ceiling``): the best F1 among the candidates
+    # simulated, and how many were.
+    "f1_best_seen": _NAN,
+    "simulated": 0,
+}
+RECORD_COLUMNS: tuple[str, ...] = tuple(RECORD_DEFAULTS)
 
 #: What happened to a rollout: scored normally, the planner raised, the cloth exploded (the
 #: last two count with F1 0).
@@ -65,7 +73,10 @@ DISTRIBUTION_NAMES: dict[str, str] = {
     "combo": "Combo. Dist.",
 }
 
-METHODS: tuple[str, ...] = ("robe", "robe_multi", "ppo", "geometric")
+METHODS: tuple[str, ...] = ("robe", "robe_multi", "ppo", "geometric", "ceiling", "headroom")
+#: Upper bounds measured in the simulator (``robe.evaluation.ceiling``): diagnostic rows,
+#: kept out of the method tables.
+UPPER_BOUNDS: tuple[str, ...] = ("ceiling", "headroom")
 
 #: Display names of targets (and of Table II's overall row).
 OVERALL = "overall"
@@ -150,30 +161,46 @@ def load_records(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> pd.D
 #: Display names of the PPO policies' training environments.
 PPO_ENVIRONMENTS = {"sim": "PPO (sim)", "model": "PPO (model)"}
 #: Display suffixes of RoBE's planner readings other than the main one.
-PLANNER_NAMES = {"paper": "paper objective", "reference": "reference objective"}
+PLANNER_NAMES = {
+    "paper": "paper objective",
+    "reference": "reference objective",
+    "fscore": "F-score objective",
+}
 
 
-def planner_parts(planner: str) -> tuple[str, str]:
-    """(objective reading, risk weight as written or "") of a record's planner name, the
-    "<reading>[-risk<k>]" of ``robe.planning.settings.planner_name``; read here so that the
-    tables need no planner code."""
-    reading, _, risk = planner.partition("-risk")
-    return reading, risk
+def planner_parts(planner: str) -> tuple[str, str, bool]:
+    """(objective reading, risk weight as written or "", warm start) of a record's planner
+    name, the "<reading>[-risk<k>][-warm]" of ``robe.planning.settings.planner_name``; read
+    here so that the tables need no planner code."""
+    reading, *tokens = planner.split("-")
+    risk = next((t.removeprefix("risk") for t in tokens if t.startswith("risk")), "")
+    return reading, risk, "warm" in tokens
+
+
+def without_risk(planner: str) -> str:
+    """The planner name with its ensemble risk weight taken out: the same planner scoring the
+    members' mean."""
+    return "-".join(t for t in planner.split("-") if not t.startswith("risk"))
 
 
 def _planner_label(planner: str, main_planner: str) -> list[str]:
-    """Label parts of a planner name ("reference", "paper-risk1"): the reading when it is
-    not the main one, and the ensemble's risk weight."""
-    reading, risk = planner_parts(planner)
-    parts = [PLANNER_NAMES.get(reading, reading)] if reading and reading != main_planner else []
-    return parts + ([f"mean - {risk} x spread"] if risk else [])
+    """Label parts of a planner name ("reference", "paper-risk1", "fscore-warm"), where it
+    differs from the main planner: the reading, the ensemble's risk weight, the start."""
+    reading, risk, warm = planner_parts(planner)
+    main_reading, _, main_warm = planner_parts(main_planner)
+    parts = [PLANNER_NAMES.get(reading, reading)] if reading and reading != main_reading else []
+    parts += [f"mean - {risk} x spread"] if risk else []
+    if reading and warm != main_warm:
+        parts.append("warm start" if warm else "reference start")
+    return parts
 
 
 def method_label(
     method: str, variant: str, planner: str, main_variant: str, main_planner: str = "reference"
 ) -> str:
     """Display label: "RoBE" (main variant, main planner reading), "RoBE (<variant>)",
-    "RoBE (paper objective)", "RoBE multi-step", "PPO (sim)", "PPO (model)" or "Geometric"."""
+    "RoBE (paper objective)", "RoBE multi-step", "PPO (sim)", "PPO (model)", "Geometric", or
+    an upper bound's "Ceiling (simulator, <reading>)" / "Headroom (<variant>, <reading>)"."""
     if method in ("robe", "robe_multi"):
         if not variant:
             raise ValueError("a RoBE record needs a variant name")
@@ -185,6 +212,11 @@ def method_label(
         return PPO_ENVIRONMENTS.get(variant, f"PPO ({variant})" if variant else "PPO")
     if method == "geometric":
         return "Geometric"
+    if method in UPPER_BOUNDS:
+        reading, _, warm = planner_parts(planner)
+        parts = [PLANNER_NAMES.get(reading, reading)] + (["warm start"] if warm else [])
+        what = "Ceiling (simulator" if method == "ceiling" else f"Headroom ({variant}"
+        return f"{what}, {', '.join(parts)})"
     raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
 
 
@@ -215,7 +247,8 @@ def label_order(labels: Iterable[str]) -> list[str]:
     variants = multi + sorted(x for x in labels if x.startswith("RoBE ("))
     ppo = [x for x in (*PPO_ENVIRONMENTS.values(), "PPO") if x in labels]
     ppo += sorted(x for x in labels if x.startswith("PPO (") and x not in ppo)
-    order = ["RoBE", *variants, *ppo, "Geometric"]
+    bounds = sorted(x for x in labels if x.startswith(("Ceiling (", "Headroom (")))
+    order = ["RoBE", *variants, *ppo, "Geometric", *bounds]
     return [x for x in order if x in labels]
 
 

@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from robe.evaluation.records import RECORD_COLUMNS
+from robe.evaluation.records import RECORD_COLUMNS, RECORD_DEFAULTS
 from robe.files import write_parquet
 from robe.geometry.body import TARGETS
 from robe.geometry.outcome import Scorer
@@ -42,6 +42,8 @@ from robe.sim.scene import ClothExplodedError
 
 log = logging.getLogger(__name__)
 
+#: Methods that plan on the group's dynamics model.
+MODEL_METHODS = ("robe", "robe_multi", "headroom")
 #: Scenes tried for one rollout before the shard gives up (a settle explodes rarely).
 MAX_SCENE_ATTEMPTS = 10
 
@@ -72,6 +74,9 @@ class EvalParams:
     sim: dict = field(default_factory=dict)
     #: robe_multi's loop: max_steps, min_gain (``robe.planning.multistep.uncover``).
     multistep: dict = field(default_factory=dict)
+    #: The upper-bound rows (``robe.evaluation.ceiling``): the ceiling's CMA-ES budget
+    #: (iterations, population) and the headroom's simulated candidates.
+    diagnostics: dict = field(default_factory=dict)
 
 
 def rollout_plan(base_seed: int, distribution: str, shard: int, n: int) -> list[tuple[int, str]]:
@@ -110,11 +115,11 @@ def load_group(
     """(method, target) -> what ``plan_with`` needs: the group's dynamics model (robe), the
     target's policy (ppo) or nothing (geometric); each file is read once."""
     kinds = {m.method for m in methods}
-    model = load_method("robe", model_path) if kinds & {"robe", "robe_multi"} else None
+    model = load_method("robe", model_path) if kinds & set(MODEL_METHODS) else None
     loaded = {t: load_method("ppo", p) for t, p in policies.items()} if "ppo" in kinds else {}
 
     def get(spec: MethodSpec, target: str):
-        if spec.method in ("robe", "robe_multi"):
+        if spec.method in MODEL_METHODS:
             return model
         if spec.method == "ppo":
             return loaded[target]
@@ -126,7 +131,7 @@ def load_group(
 def _observation(spec: MethodSpec, artifact: Any, scene) -> np.ndarray:
     """What the method sees of the blanket: the surface points, or the mesh vertices for a
     model trained on them."""
-    if spec.method in ("robe", "robe_multi"):
+    if spec.method in MODEL_METHODS:
         from robe.model.network import graph_settings
 
         if graph_settings(artifact)["observation"] == "vertices":
@@ -186,6 +191,7 @@ def _rollout(
 ) -> dict:
     """One method on one settled scene: plan, execute (forked), score; one record."""
     record = {
+        **RECORD_DEFAULTS,
         "method": spec.method,
         "variant": spec.variant,
         "planner": spec.planner,
@@ -193,27 +199,13 @@ def _rollout(
         "shard": params.shard,
         "scene_seed": seed,
         "target": target,
-        "status": "ok",
-        "grasp_valid": False,
-        "tp": 0,
         "fn": int(scorer.target_mask.sum()),
-        "fp": 0.0,
-        "f1": 0.0,
-        "f1_paper": 0.0,
-        "objective": float("nan"),
-        "predicted_f1": float("nan"),
-        "predicted_f1_low": float("nan"),
-        "predicted_f1_high": float("nan"),
-        "steps": 0,
-        "f1_step1": float("nan"),
-        "f1_step2": float("nan"),
-        "f1_step3": float("nan"),
-        "planning_s": float("nan"),
-        **{f"action_{c}": float("nan") for c in ("gx", "gy", "rx", "ry")},
     }
     cfg = replace(base_plan, **planner_settings(spec.planner)) if spec.planner else base_plan
     if spec.method == "robe_multi":
         return _multistep(params, spec, artifact, scene, scorer, target, seed, cfg, record)
+    if spec.method in ("ceiling", "headroom"):
+        return _upper_bound(params, spec, artifact, scene, scorer, target, seed, cfg, record)
     t0 = time.perf_counter()
     try:
         result = plan_with(
@@ -256,6 +248,42 @@ def _rollout(
     score = scorer.score(scene.samples.points(outcome.cloth), a)
     record.update(steps=1, f1_step1=score.f1)
     return {**record, **score.record(), "grasp_valid": bool(outcome.grasp_valid)}
+
+
+def _upper_bound(
+    params: EvalParams,
+    spec: MethodSpec,
+    model: Any,
+    scene,
+    scorer: Scorer,
+    target: str,
+    seed: int,
+    cfg: PlanConfig,
+    record: dict,
+) -> dict:
+    """A ceiling or headroom row (``robe.evaluation.ceiling``) on the settled scene."""
+    from robe.evaluation import ceiling
+
+    diag = params.diagnostics
+    cfg = replace(cfg, action_space=params.action_space, seed=seed % 2**31)
+    t0 = time.perf_counter()
+    try:
+        if spec.method == "ceiling":
+            budget = {
+                "iterations": int(diag.get("iterations", ceiling.CEILING_ITERATIONS)),
+                "population": int(diag.get("population", ceiling.CEILING_POPULATION)),
+            }
+            row = ceiling.ceiling_row(scene, scorer, target, replace(cfg, **budget))
+        else:
+            k = int(diag.get("candidates", ceiling.HEADROOM_CANDIDATES))
+            obs = _observation(spec, model, scene)
+            row = ceiling.headroom_row(model, scene, scorer, obs, target, cfg, k)
+    except Exception as err:  # recorded and counted, never dropped
+        log.warning(
+            "scene %d, %s: failed: %s\n%s", seed, _name(record), err, traceback.format_exc()
+        )
+        return {**record, "status": "plan_failed", "planning_s": time.perf_counter() - t0}
+    return {**record, **row}
 
 
 def _multistep(

@@ -32,6 +32,13 @@ over non-target points (head excluded) covered before and uncovered after, N_all
 |chi_h| (its Xi with |chi_t| cancelled by a division by |chi_t|); O_h = -2 alpha * (head points
 covered after but not before) / |chi_h|; O_d = -150 when ||a_r - a_g|| >= 1.5 m.
 
+``"fscore"``: plan on what the tables measure. O_t = alpha * F1, the reference evaluation's
+F-score of the outcome (below), computed from the coverage exactly as the tables compute it;
+O_n = 0 (F1 already charges every non-target point the action uncovers); O_h and O_d as in the
+reference reading, so the planner still never covers the face or overreaches. Best value 100.
+Measured by CMA-ES over the simulator itself (a perfect model), maximising the reference O does
+not maximise F1 (``robe.evaluation.ceiling``); this reading does by construction.
+
 F-score (Sec. IV-A): TP = target points uncovered after, FN = |chi_t| - TP, FP = gamma(rho_n)
 = sum over i = 1..rho_n of min(w i, 1), F1 = TP / (TP + (FP + FN) / 2). Two readings:
 
@@ -57,7 +64,7 @@ from robe.geometry.body import target_mask as _target_mask
 #: Cover radius (m) for the 5 cm-voxelised cloud; see the module docstring.
 COVER_RADIUS = 0.05
 
-READINGS = ("paper", "reference")
+READINGS = ("paper", "reference", "fscore")
 #: The planner follows the authors' code by default: its objective produced the paper's tables.
 DEFAULT_READING = "reference"
 
@@ -221,9 +228,9 @@ def objective_terms_batch(
     actions = np.asarray(actions, dtype=float)
     if actions.shape != (len(after), 4):
         raise ValueError(f"actions must have shape ({len(after)}, 4), got {actions.shape}")
-    if reading == "reference" or covered_before is not None:
+    if reading != "paper" or covered_before is not None:
         if covered_before is None:
-            raise ValueError("the reference reading needs covered_before")
+            raise ValueError(f"the {reading} reading needs covered_before")
         before = _bool_array(covered_before, (n,), "covered_before")
 
     n_t, n_h = roles.target.sum(), roles.head.sum()
@@ -231,7 +238,11 @@ def objective_terms_batch(
     bare = ~after
     o_t = alpha * (bare & roles.target).sum(axis=1) / n_t
     # (0.0 - x keeps a zero penalty at +0.0.)
-    if reading == "paper":
+    if reading == "fscore":
+        o_t = alpha * f1_batch(roles.target, before, after, roles.head)
+        penalised, scale = np.zeros_like(bare), 0.0
+        head_count = (after & ~before & roles.head).sum(axis=1)
+    elif reading == "paper":
         xi = n_t / (XI_DISTANCE * n_other) if n_other else 0.0  # Xi
         penalised, scale = bare & roles.nontarget, phi / 100 * xi
         head_count = (after & roles.head).sum(axis=1)
@@ -319,6 +330,26 @@ def gamma(rho: Any, w: float) -> Any:
     k = np.minimum(rho, k_max)
     out = w * k * (k + 1) / 2 + (rho - k)
     return float(out) if out.ndim == 0 else out
+
+
+def f1_batch(
+    target_mask: Any, covered_before: Any, covered_after: Any, head_mask: Any
+) -> np.ndarray:
+    """(B,) F1 of the reference reading (``f_score``) for a population: masks (P,) bool,
+    ``covered_after`` (B, P) bool; the same numbers as ``f_score`` outcome by outcome."""
+    t = _bool_array(target_mask, ("P",), "target_mask")
+    n = len(t)
+    before = _bool_array(covered_before, (n,), "covered_before")
+    after = _bool_array(covered_after, ("B", n), "covered_after")
+    h = _bool_array(head_mask, (n,), "head_mask")
+    nontarget = ~t & ~h
+    n_t = int(t.sum())
+    covered_nontarget = int((before & nontarget).sum())
+    w = n_t / (n_t + covered_nontarget) if n_t + covered_nontarget else 0.0
+    tp = (~after & t).sum(axis=1)
+    fp = np.asarray(gamma((~after & before & nontarget).sum(axis=1), w), dtype=float)
+    denom = tp + 0.5 * (fp + (n_t - tp))
+    return np.divide(tp, denom, out=np.zeros(len(after)), where=denom > 0)
 
 
 def f_score(

@@ -18,7 +18,7 @@ from scipy.spatial import cKDTree
 from robe.data.cloud import process_observation
 from robe.data.dataset import NODES_OF
 from robe.data.graph import build_graph
-from robe.geometry.bed import GRASP_RADIUS, scale_action
+from robe.geometry.bed import GRASP_RADIUS, scale_action, unscale_action
 from robe.geometry.objective import (
     covered,
     covered_batch,
@@ -63,6 +63,8 @@ class PlanResult:
     #: The calibrated interval of an ensemble's members' predicted F1 (NaN for one model).
     predicted_f1_low: float = float("nan")
     predicted_f1_high: float = float("nan")
+    #: Every candidate CMA-ES tried (``plan(..., keep_search=True)``), else None.
+    search: Search | None = None
 
     def to_json(self) -> dict[str, Any]:
         interval = {}
@@ -118,6 +120,7 @@ class Problem:
         self.low, self.high = cfg.space()
         cloud = np.asarray(cloud, dtype=float)
         proc = process_observation(cloud, voxel, mode, nodes)
+        self._proc = proc
         self.nodes = proc.initial  # (M, D)
         self.nodes_2d = self.nodes[:, :2]
         self.radius = radius
@@ -135,6 +138,11 @@ class Problem:
         self.head = joints[JOINTS.index("head")]
         self.neck = joints[JOINTS.index("upper_chest")]
         self.head_radius = float(np.asarray(body, dtype=float)[8])
+
+    def read(self, cloud: np.ndarray) -> np.ndarray:
+        """(M, D) this problem's nodes read off a later cloud of the same points (an outcome
+        simulated instead of predicted)."""
+        return self._proc.read(np.asarray(cloud, dtype=float))
 
     def to_metric(self, z: np.ndarray) -> np.ndarray:
         """[-1, 1]^4 -> metres."""
@@ -205,28 +213,51 @@ def _population_objective(
     return totals.mean(axis=0) - risk * totals.std(axis=0)
 
 
-def plan(
-    model,
-    cloud,
-    pose,
-    body,
-    target: str,
-    cfg: PlanConfig | None = None,
-    *,
-    batched: bool = True,
-    covered_before: np.ndarray | None = None,
-) -> PlanResult:
-    """Optimise the action for ``target``; returns the best action found and its prediction.
+@dataclass(frozen=True)
+class Search:
+    """One CMA-ES run: every candidate it tried (normalised ``zs`` (E, 4), metric
+    ``actions`` (E, 4), objective ``values`` (E,), in the order tried), the index of the best,
+    the iterations run and whether it stopped at ``stop_at``."""
 
-    ``model`` is a dynamics model or an ensemble (``robe.model.ensemble``); ``covered_before``
-    as ``Problem``'s."""
+    zs: np.ndarray
+    actions: np.ndarray
+    values: np.ndarray
+    best: int
+    iterations: int
+    stopped_early: bool
+
+    def top(self, k: int, min_distance: float = 0.05) -> np.ndarray:
+        """Indices of up to ``k`` best candidates, each at least ``min_distance`` (in the
+        normalised space) from every better one kept: the best distinct actions tried."""
+        kept: list[int] = []
+        for i in np.argsort(-self.values, kind="stable"):
+            if len(kept) == k:
+                break
+            if all(np.linalg.norm(self.zs[i] - self.zs[j]) >= min_distance for j in kept):
+                kept.append(int(i))
+        return np.array(kept, dtype=int)
+
+
+def start_point(problem: Problem, cloud, pose, target: str, cfg: PlanConfig) -> np.ndarray:
+    """Where CMA-ES starts, in [-1, 1]^4: the reference's mean for the target's region, or
+    the geometric baseline's action (``cfg.start``)."""
+    if cfg.start == "reference":
+        return np.asarray(START_MEANS[target], dtype=float)
+    from robe.baselines.geometric import geometric_action
+
+    # The rule's action in the sim space, clipped into this plan's (which may be smaller).
+    action = np.clip(geometric_action(pose, cloud, target).action, problem.low, problem.high)
+    return np.clip(unscale_action(action, (problem.low, problem.high)), -1.0, 1.0)
+
+
+def search(evaluate, problem: Problem, start, cfg: PlanConfig, *, try_start: bool = False):
+    """CMA-ES over the problem's normalised action space from ``start`` (4,), maximising
+    ``evaluate(actions (B, 4) metric) -> (B,)``: the planner's loop, whatever scores the
+    candidates (the learned model, or the simulator itself for the ceiling). With
+    ``try_start`` the start itself is scored first (one more evaluation), so the result is
+    never worse than it by the evaluator's measure. Returns a ``Search``."""
     import cma
 
-    cfg = cfg or PlanConfig()
-    if target not in START_MEANS:
-        raise ValueError(f"unknown target {target!r}; choose one of {', '.join(START_MEANS)}")
-    t0 = time.perf_counter()
-    problem = Problem(cloud, pose, body, target, cfg, graph_settings(model), covered_before)
     opts = {
         "popsize": cfg.population,
         "bounds": [-1, 1],
@@ -237,24 +268,73 @@ def plan(
         "tolx": 0,
         "tolflatfitness": cfg.iterations + 1,
     }
-    es = cma.CMAEvolutionStrategy(list(START_MEANS[target]), cfg.sigma0, opts)
-    best = (-np.inf, None, None)
-    evaluations = iterations = 0
-    stopped = False
-    while iterations < cfg.iterations:
+    es = cma.CMAEvolutionStrategy(list(start), cfg.sigma0, opts)
+    zs_all, acts_all, vals_all = [], [], []
+    if try_start:
+        z0 = np.asarray(start, dtype=float)[None]
+        zs_all.append(z0)
+        acts_all.append(problem.to_metric(z0))
+        vals_all.append(np.asarray(evaluate(acts_all[0]), dtype=float))
+    iterations = 0
+    stopped = bool(vals_all) and vals_all[0].max() >= cfg.stop_at
+    while iterations < cfg.iterations and not stopped:
         zs = np.asarray(es.ask())
         actions = problem.to_metric(zs)
-        disp = predict_population(model, problem, actions, batched)
-        total = _population_objective(problem, actions, disp, cfg.risk)
+        total = np.asarray(evaluate(actions), dtype=float)
         es.tell(list(zs), list(-total))  # CMA minimises
-        evaluations += len(zs)
+        zs_all.append(zs)
+        acts_all.append(actions)
+        vals_all.append(total)
         iterations += 1
-        k = int(np.argmax(total))
-        if total[k] > best[0]:
-            best = (float(total[k]), actions[k], disp[..., k, :, :])
-        if best[0] >= cfg.stop_at:
+        if np.max(np.concatenate(vals_all)) >= cfg.stop_at:
             stopped = True
             break
+    values = np.concatenate(vals_all)
+    return Search(
+        np.concatenate(zs_all),
+        np.concatenate(acts_all),
+        values,
+        int(np.argmax(values)),  # the first of equal best values, as the loop kept it
+        iterations,
+        stopped,
+    )
+
+
+def plan(
+    model,
+    cloud,
+    pose,
+    body,
+    target: str,
+    cfg: PlanConfig | None = None,
+    *,
+    batched: bool = True,
+    covered_before: np.ndarray | None = None,
+    keep_search: bool = False,
+) -> PlanResult:
+    """Optimise the action for ``target``; returns the best action found and its prediction.
+
+    ``model`` is a dynamics model or an ensemble (``robe.model.ensemble``); ``covered_before``
+    as ``Problem``'s; ``keep_search`` keeps every candidate tried (``PlanResult.search``)."""
+    cfg = cfg or PlanConfig()
+    if target not in START_MEANS:
+        raise ValueError(f"unknown target {target!r}; choose one of {', '.join(START_MEANS)}")
+    t0 = time.perf_counter()
+    problem = Problem(cloud, pose, body, target, cfg, graph_settings(model), covered_before)
+    best: list = [-np.inf, None]
+
+    def evaluate(actions: np.ndarray) -> np.ndarray:
+        disp = predict_population(model, problem, actions, batched)
+        total = _population_objective(problem, actions, disp, cfg.risk)
+        k = int(np.argmax(total))
+        if total[k] > best[0]:
+            best[:] = [float(total[k]), disp[..., k, :, :]]
+        return total
+
+    start = start_point(problem, cloud, pose, target, cfg)
+    found = search(evaluate, problem, start, cfg, try_start=cfg.start == "geometric")
+    best = (best[0], found.actions[found.best], best[1])
+    evaluations, iterations, stopped = len(found.values), found.iterations, found.stopped_early
     objective, action, disp = best
     low = high = float("nan")
     if disp.ndim == 3:  # an ensemble: the members' F1, their mean and calibrated interval
@@ -287,4 +367,5 @@ def plan(
         stopped_early=stopped,
         target=target,
         terms={k: float(np.asarray(v)[0]) for k, v in asdict(terms).items()},
+        search=found if keep_search else None,
     )

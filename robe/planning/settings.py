@@ -9,6 +9,11 @@ import numpy as np
 from robe.geometry.bed import action_space_bounds
 from robe.geometry.objective import ALPHA, COVER_RADIUS, DEFAULT_READING, PHI
 
+#: CMA-ES starting points (``PlanConfig.start``).
+STARTS = ("reference", "geometric")
+#: The planner-name token of the geometric start.
+WARM = "warm"
+
 
 @dataclass(frozen=True)
 class PlanConfig:
@@ -31,6 +36,14 @@ class PlanConfig:
     #: With an ensemble: candidates score the members' mean O minus ``risk`` times their
     #: standard deviation (0 = the mean; one model ignores it).
     risk: float = 0.0
+    #: Where CMA-ES starts: "reference" (the reference's mean per target region) or
+    #: "geometric" (the geometric baseline's action, scored first, so the plan keeps it
+    #: unless a candidate predicts better: RoBE then refines the rule).
+    start: str = "reference"
+
+    def __post_init__(self) -> None:
+        if self.start not in STARTS:
+            raise ValueError(f"plan start must be one of {', '.join(STARTS)}, got {self.start!r}")
 
     def space(self) -> tuple[np.ndarray, np.ndarray]:
         if self.bounds is not None:
@@ -41,13 +54,23 @@ class PlanConfig:
         return action_space_bounds(self.action_space)
 
 
-def planner_name(reading: str, risk: float = 0.0) -> str:
+def planner_name(reading: str, risk: float = 0.0, start: str = "reference") -> str:
     """A record's planner: the objective reading, with "-risk<k>" for an ensemble planner
-    that scores the members' mean O minus k times their spread."""
-    return reading if risk == 0 else f"{reading}-risk{risk:g}"
+    that scores the members' mean O minus k times their spread and "-warm" for CMA-ES started
+    from the geometric action."""
+    name = reading if risk == 0 else f"{reading}-risk{risk:g}"
+    return f"{name}-{WARM}" if start == "geometric" else name
 
 
 def planner_settings(planner: str) -> dict:
     """PlanConfig overrides of a planner name (``planner_name``'s inverse)."""
-    reading, _, risk = planner.partition("-risk")
-    return {"reading": reading, **({"risk": float(risk)} if risk else {})}
+    reading, *tokens = planner.split("-")
+    out: dict = {"reading": reading}
+    for token in tokens:
+        if token == WARM:
+            out["start"] = "geometric"
+        elif token.startswith("risk"):
+            out["risk"] = float(token.removeprefix("risk"))
+        else:
+            raise ValueError(f"planner {planner!r}: unknown part {token!r}")
+    return out

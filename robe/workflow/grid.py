@@ -17,8 +17,11 @@ from robe.planning.settings import planner_name
 from robe.sim.distributions import DISTRIBUTIONS
 
 #: Names of ``evaluate.methods``: robe_multi is RoBE in a closed loop of up to three actions,
-#: on the main variant.
-EVAL_METHODS = ("robe", "robe_multi", "geometric", "ppo_sim", "ppo_model")
+#: on the main variant; ceiling and headroom are upper bounds measured in the simulator
+#: (``robe.evaluation.ceiling``), configured under ``evaluate.ceiling`` / ``evaluate.headroom``.
+EVAL_METHODS = ("robe", "robe_multi", "geometric", "ppo_sim", "ppo_model", "ceiling", "headroom")
+#: Upper-bound methods: each has its own section of planners, distributions and shards.
+UPPER_BOUNDS = ("ceiling", "headroom")
 #: PPO training environments: the simulator, or the learned dynamics model.
 PPO_ENVS = ("sim", "model")
 
@@ -63,7 +66,12 @@ def eval_groups(config: dict) -> list[str]:
     groups = [f"robe-{v}" for v in ev["variants"]] if "robe" in ev["methods"] else []
     groups += [f"robe_multi-{ev['main_variant']}"] if "robe_multi" in ev["methods"] else []
     groups += ["geometric"] if "geometric" in ev["methods"] else []
-    return groups + [f"ppo-{env}" for env in PPO_ENVS if f"ppo_{env}" in ev["methods"]]
+    groups += [f"ppo-{env}" for env in PPO_ENVS if f"ppo_{env}" in ev["methods"]]
+    if "ceiling" in ev["methods"]:  # one group per planner: shorter jobs, resumed apart
+        groups += [f"ceiling-{p}" for p in ev["ceiling"]["readings"]]
+    if "headroom" in ev["methods"]:
+        groups += [f"headroom-{ev['main_variant']}"]
+    return groups
 
 
 def group_methods(config: dict, group: str) -> list[dict]:
@@ -85,6 +93,13 @@ def group_methods(config: dict, group: str) -> list[dict]:
         return [{"method": "robe_multi", "variant": variant, "planner": ev["readings"][0]}]
     if kind == "ppo":
         return [{"method": "ppo", "variant": variant, "planner": ""}]
+    if kind == "ceiling":
+        return [{"method": "ceiling", "variant": "", "planner": variant}]
+    if kind == "headroom":
+        return [
+            {"method": "headroom", "variant": variant, "planner": p}
+            for p in ev["headroom"]["readings"]
+        ]
     return [{"method": kind, "variant": "", "planner": ""}]
 
 
@@ -92,8 +107,26 @@ def group_shards(config: dict, group: str) -> int:
     """Shards of a group: every shard for the main rows, ``variant_shards`` for the other
     RoBE rows (at least 50 rollouts per cell by default)."""
     ev = config["evaluate"]
+    kind = group.partition("-")[0]
+    if kind in UPPER_BOUNDS:
+        return min(ev[kind]["shards"], ev["shards"])  # on the main rows' scenes
     other = group.startswith("robe") and group != f"robe-{ev['main_variant']}"
     return min(ev["variant_shards"], ev["shards"]) if other else ev["shards"]
+
+
+def group_distributions(config: dict, group: str) -> list[str]:
+    """Distributions a group is evaluated on: the grid's, or an upper bound's own."""
+    ev = config["evaluate"]
+    kind = group.partition("-")[0]
+    dists = ev[kind]["distributions"] if kind in UPPER_BOUNDS else ev["distributions"]
+    return [d for d in ev["distributions"] if d in dists]
+
+
+def diagnostics(config: dict) -> dict:
+    """The upper bounds' budgets (``robe.evaluation.rollouts.EvalParams.diagnostics``)."""
+    ev = config["evaluate"]
+    keys = {"ceiling": ("iterations", "population"), "headroom": ("candidates",)}
+    return {k: ev[kind][k] for kind, names in keys.items() for k in names}
 
 
 def ppo_policies(env: str) -> list[str]:
@@ -104,7 +137,7 @@ def ppo_policies(env: str) -> list[str]:
 def evaluation_inputs(group: str) -> dict[str, object]:
     """What one group needs: a model and its run (RoBE), or the ten policies (PPO)."""
     kind, _, variant = group.partition("-")
-    if kind in ("robe", "robe_multi"):
+    if kind in ("robe", "robe_multi", "headroom"):
         return {
             "model": f"results/models/{variant}/model.pt",
             "run": f"results/models/{variant}/run.json",
@@ -116,13 +149,42 @@ def evaluation_inputs(group: str) -> dict[str, object]:
 
 def evaluation_outputs(config: dict) -> list[str]:
     """Every record file of the grid."""
-    ev = config["evaluate"]
     return [
         f"results/eval/{g}/{d}/shard-{k}.parquet"
         for g in eval_groups(config)
-        for d in ev["distributions"]
+        for d in group_distributions(config, g)
         for k in range(group_shards(config, g))
     ]
+
+
+def method_outputs(config: dict) -> list[str]:
+    """The record files of the methods' tables (every group but the upper bounds)."""
+    return [
+        f
+        for f in evaluation_outputs(config)
+        if f.split("/")[2].partition("-")[0] not in UPPER_BOUNDS
+    ]
+
+
+def readings_inputs(config: dict) -> list[str]:
+    """The records the readings table compares: the upper bounds, the main variant's RoBE
+    rows and geometric, on the upper bounds' distributions."""
+    ev = config["evaluate"]
+    groups = [g for g in eval_groups(config) if g.partition("-")[0] in UPPER_BOUNDS]
+    dists = sorted({d for g in groups for d in group_distributions(config, g)})
+    main = [g for g in (f"robe-{ev['main_variant']}", "geometric") if g in eval_groups(config)]
+    return [f for f in evaluation_outputs(config) if f.split("/")[2] in groups] + [
+        f"results/eval/{g}/{d}/shard-{k}.parquet"
+        for g in main
+        for d in dists
+        for k in range(group_shards(config, g))
+    ]
+
+
+def readings_outputs(config: dict) -> list[str]:
+    """The readings table, when an upper bound is evaluated."""
+    methods = config["evaluate"]["methods"]
+    return ["results/tables/readings.md"] if set(methods) & set(UPPER_BOUNDS) else []
 
 
 def robe_outputs(config: dict) -> list[str]:

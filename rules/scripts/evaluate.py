@@ -19,6 +19,7 @@ params = EvalParams(
     plan=dict(snakemake.params.plan),
     sim=dict(snakemake.params.sim),
     multistep=dict(snakemake.params.multistep),
+    diagnostics=dict(snakemake.params.diagnostics),
 )
 inputs = snakemake.input
 evaluate_tracked(

@@ -1,0 +1,174 @@
+"""The planner's objective readings judged by their ceiling: one table, per distribution x
+planner, of what the model-planned RoBE reaches, what a perfect model would reach under the
+same reading (the ceiling, ``robe.evaluation.ceiling``) and how far the model misleads the
+planner, each set against the geometric baseline on the same scenes.
+
+Columns (F1 means over the paired scenes; differences with bootstrap 95% intervals from
+``robe.evaluation.bootstrap.paired_differences``): ``planned`` RoBE's simulated F1 under the
+planner, ``bias`` its mean predicted minus simulated F1, ``ceiling`` the F1 of the ceiling's
+best-objective action, ``best_seen`` the best F1 among the ceiling's candidates, ``headroom``
+the best simulated of RoBE's own top candidates, ``geometric``; then ceiling - geometric,
+planned - geometric and headroom - geometric.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from robe.evaluation.bootstrap import paired_differences
+from robe.evaluation.formats import to_csv, to_markdown
+from robe.evaluation.records import (
+    DISTRIBUTION_NAMES,
+    distribution_order,
+    method_label,
+    with_labels,
+)
+from robe.files import write_text
+
+_COLUMNS = [
+    "distribution",
+    "planner",
+    "n",
+    "planned",
+    "bias",
+    "ceiling",
+    "best_seen",
+    "headroom",
+    "geometric",
+    *(
+        f"{x}_minus_geometric{e}"
+        for x in ("ceiling", "planned", "headroom")
+        for e in ("", "_lo", "_hi")
+    ),
+]
+
+
+def _diff(df: pd.DataFrame, a: str, b: str, dist: str, n_boot: int, seed: int) -> tuple:
+    labels = set(df["label"])
+    if a not in labels or b not in labels:
+        return (math.nan,) * 3
+    d = paired_differences(df, a, b, n_boot, seed)
+    d = d[d["distribution"] == dist]
+    if d.empty:
+        return (math.nan,) * 3
+    row = d.iloc[0]
+    return float(row["mean_diff"]), float(row["ci_low"]), float(row["ci_high"])
+
+
+def _mean(df: pd.DataFrame, label: str, dist: str, column: str = "f1") -> float:
+    x = df.loc[(df["label"] == label) & (df["distribution"] == dist), column].to_numpy(float)
+    x = np.sort(x[np.isfinite(x)])  # sorted: the sum does not depend on row order
+    return float(x.mean()) if len(x) else math.nan
+
+
+def readings_long(
+    df: pd.DataFrame,
+    main_variant: str,
+    main_planner: str = "reference",
+    n_boot: int = 2000,
+    seed: int = 0,
+) -> pd.DataFrame:
+    """One row per (distribution, planner) that has a ceiling or headroom row."""
+    df = with_labels(df, main_variant, main_planner)
+    bounds = df[df["method"].isin(["ceiling", "headroom"])]
+    planners = sorted(set(bounds["planner"]), key=lambda p: (p != main_planner, p))
+    best = df.copy()
+    best["f1"] = best["f1_best_seen"]
+    best["label"] = best["label"] + " best seen"
+    both = pd.concat([df, best[best["method"] == "ceiling"]], ignore_index=True)
+    rows = []
+    for dist in distribution_order(bounds["distribution"].unique()):
+        if dist not in set(bounds["distribution"]):
+            continue
+        for planner in planners:
+            robe = method_label("robe", main_variant, planner, main_variant, main_planner)
+            ceil = method_label("ceiling", "", planner, main_variant, main_planner)
+            head = method_label("headroom", main_variant, planner, main_variant, main_planner)
+            mine = bounds[(bounds["distribution"] == dist) & (bounds["planner"] == planner)]
+            if mine.empty:
+                continue
+            row = {
+                "distribution": dist,
+                "planner": planner,
+                "n": int(mine.groupby("method").size().max()),
+                "planned": _mean(df, robe, dist),
+                "bias": _mean(df.assign(f1=df["predicted_f1"] - df["f1"]), robe, dist),
+                "ceiling": _mean(df, ceil, dist),
+                "best_seen": _mean(best, f"{ceil} best seen", dist),
+                "headroom": _mean(df, head, dist),
+                "geometric": _mean(df, "Geometric", dist),
+            }
+            for name, label in (("ceiling", ceil), ("planned", robe), ("headroom", head)):
+                d = _diff(both, label, "Geometric", dist, n_boot, seed)
+                for suffix, v in zip(("", "_lo", "_hi"), d, strict=True):
+                    row[f"{name}_minus_geometric{suffix}"] = v
+            rows.append(row)
+    return pd.DataFrame(rows, columns=_COLUMNS).astype({"n": "int64"})
+
+
+def _f(x: float, signed: bool = False) -> str:
+    if not math.isfinite(x):
+        return "—"
+    return f"{x:+.3f}" if signed else f"{x:.3f}"
+
+
+def _ci(row: pd.Series, name: str) -> str:
+    m = row[f"{name}_minus_geometric"]
+    if not math.isfinite(m):
+        return "—"
+    lo, hi = row[f"{name}_minus_geometric_lo"], row[f"{name}_minus_geometric_hi"]
+    return f"{m:+.3f} [{lo:+.3f}, {hi:+.3f}]"
+
+
+def readings_markdown(long: pd.DataFrame) -> str:
+    header = [
+        "Distribution",
+        "Planner",
+        "n",
+        "RoBE planned",
+        "bias",
+        "Ceiling",
+        "best seen",
+        "Headroom",
+        "Geometric",
+        "Ceiling - Geometric",
+        "Planned - Geometric",
+        "Headroom - Geometric",
+    ]
+    rows = [
+        [
+            DISTRIBUTION_NAMES.get(r["distribution"], r["distribution"]),
+            r["planner"],
+            str(r["n"]),
+            _f(r["planned"]),
+            _f(r["bias"], signed=True),
+            _f(r["ceiling"]),
+            _f(r["best_seen"]),
+            _f(r["headroom"]),
+            _f(r["geometric"]),
+            _ci(r, "ceiling"),
+            _ci(r, "planned"),
+            _ci(r, "headroom"),
+        ]
+        for _, r in long.iterrows()
+    ]
+    return to_markdown(header, rows, left=2)
+
+
+def write_readings(
+    df: pd.DataFrame,
+    main_variant: str,
+    out_md: str | Path,
+    out_csv: str | Path,
+    main_planner: str = "reference",
+    seed: int = 0,
+) -> pd.DataFrame:
+    """Write the readings table as Markdown and CSV (atomically, byte-identical on reruns)."""
+    long = readings_long(df, main_variant, main_planner, seed=seed)
+    write_text(out_md, readings_markdown(long))
+    write_text(out_csv, to_csv(long))
+    return long

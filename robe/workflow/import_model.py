@@ -1,0 +1,50 @@
+"""The tracked job of a model variant read from a file (``models.<name>.file``) instead of
+trained: the shipped model, or one trained elsewhere, evaluated like any variant.
+
+The file is checked by loading it (``robe.model.network.load_model``: ours, or a one-line
+error), copied in byte for byte and logged as its own MLflow run, so evaluation runs link to
+it as to a trained variant. Its metrics are those of the ``<stem>.metrics.json`` beside it
+(``robe/shipped/`` keeps one per model), or empty.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+from pathlib import Path
+
+from robe.files import write_bytes, write_json
+from robe.model.network import load_model
+from robe.workflow.tracking import TrackingConfig, run
+
+log = logging.getLogger(__name__)
+
+
+def import_model(
+    name: str,
+    source: str | Path,
+    tracking: TrackingConfig,
+    out_model: str | Path,
+    out_run: str | Path,
+    out_metrics: str | Path,
+) -> dict:
+    """Check, copy and log the model file ``source`` as variant ``name``; its metrics."""
+    source = Path(source)
+    load_model(source)  # raises naming the file when it is not a model of ours
+    data = source.read_bytes()
+    sidecar = source.with_name(f"{source.stem}.metrics.json")
+    metrics = json.loads(sidecar.read_text()) if sidecar.is_file() else {}
+    digest = hashlib.sha256(data).hexdigest()
+    log.info("%s: %s (%d bytes, sha256 %s)", name, source, len(data), digest[:12])
+    tags = {"variant": name, "rule": "import_model"}
+    with run(tracking, f"train-{name}", tags=tags) as active:
+        import mlflow
+
+        mlflow.log_params({"variant": name, "file": str(source), "sha256": digest})
+        write_bytes(out_model, data)
+        mlflow.log_artifact(str(out_model))
+        run_id = active.info.run_id
+    write_json(out_metrics, metrics)
+    write_json(out_run, {"run_id": run_id, "variant": name, "run_name": f"train-{name}"})
+    return metrics

@@ -1,9 +1,29 @@
-# The evaluation grid: every group of methods x distribution, sharded, on paired seeds.
+# The evaluation grid: every group of methods x distribution, sharded, on paired seeds. Each
+# shard's scenes are settled once (settle_scenes) and restored by every group.
+
+
+rule settle_scenes:
+    output:
+        scenes="results/scenes/{distribution}/shard-{shard}.npz",
+        sidecar="results/scenes/{distribution}/shard-{shard}.json",
+    log:
+        "logs/settle_scenes/{distribution}-{shard}.log",
+    benchmark:
+        "benchmarks/settle_scenes/{distribution}-{shard}.tsv"
+    params:
+        rollouts=config["evaluate"]["rollouts_per_shard"],
+        seed=config["seed"],
+        sim=config["sim"],
+        code=script_hash("settle_scenes"),
+    threads: 1
+    script:
+        "scripts/settle_scenes.py"
 
 
 rule evaluate:
     input:
         unpack(evaluation_inputs),
+        scenes="results/scenes/{distribution}/shard-{shard}.npz",
         store="results/mlflow/experiment.json",
     output:
         "results/eval/{group}/{distribution}/shard-{shard}.parquet",

@@ -32,7 +32,8 @@ rule tables:
 
 rule examples:
     input:
-        grid.example_inputs(config),
+        records=grid.example_inputs(config),
+        scenes=grid.scene_files(config, grid.example_distribution(config)),
     output:
         report("results/figures/examples.png", caption="../report/examples.rst", category="Figures"),
     log:

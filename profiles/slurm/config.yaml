@@ -53,6 +53,9 @@ set-resources:
   train_ppo_model:
     runtime: 2880          # the same script as train_ppo_sim, on the learned model
     mem_mb: 8000
+  settle_scenes:
+    runtime: 30            # 10 scenes x ~5 s settle each, with margin
+    mem_mb: 2000
   evaluate:
     runtime: 240
     mem_mb: 4000

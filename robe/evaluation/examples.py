@@ -1,8 +1,9 @@
 """A grid of example rollouts, like the paper's Fig. 3, re-simulated from evaluation records.
 
-The records keep each rollout's scene seed and action, and a scene is a deterministic function
-of (distribution, seed, simulator settings), so a rollout is drawn by building its scene again
-and applying the recorded action; nothing heavy is stored per rollout. Rows are methods (the
+The records keep each rollout's scene seed and action, and the evaluation's scenes are files
+of settled blankets (``robe.evaluation.scenes``), so a rollout is drawn by restoring its scene
+and applying the recorded action; nothing heavy is stored per rollout. (Without the files,
+the scene is settled again from its seed, as evaluations without them did.) Rows are methods (the
 main RoBE variant, PPO, geometric), columns are scenes that every row was evaluated on, so a
 column compares methods on the same person and blanket. Each panel's F1 is recomputed and
 checked against the record, which doubles as a reproducibility check of the whole rollout.
@@ -62,14 +63,22 @@ def pick_examples(
     return labels, chosen
 
 
-def resimulate(record: pd.Series, sim: dict | None = None) -> tuple[float, dict]:
-    """Rebuild the record's scene, apply its action: (recomputed F1, drawing arguments)."""
+def resimulate(
+    record: pd.Series, sim: dict | None = None, scenes: dict[int, str] | None = None
+) -> tuple[float, dict]:
+    """Rebuild the record's scene (restored from its shard's settled-scenes file in
+    ``scenes``, shard -> path, when given), apply its action: (recomputed F1, drawing
+    arguments)."""
+    from robe.evaluation.scenes import settled_cloth
     from robe.geometry.outcome import Scorer
     from robe.sim.distributions import make_scene
 
     action = record[["action_gx", "action_gy", "action_rx", "action_ry"]].to_numpy(float)
     target = str(record["target"])
-    with make_scene(record["distribution"], int(record["scene_seed"]), sim or {}) as scene:
+    seed = int(record["scene_seed"])
+    path = (scenes or {}).get(int(record["shard"]))
+    cloth = None if path is None else settled_cloth(path, int(record["rollout"]), seed)
+    with make_scene(record["distribution"], seed, sim or {}, cloth=cloth) as scene:
         scorer = Scorer(scene.surface, scene.pose, scene.body, target, reading="reference")
         outcome = scene.apply(action, fork=False)
         scores = scorer.score(scene.samples.points(outcome.cloth), action)
@@ -92,8 +101,10 @@ def build_panels(
     columns: int = 4,
     sim: dict | None = None,
     main_planner: str = "reference",
+    scene_files: dict[int, str] | None = None,
 ) -> list[list[Panel]]:
-    """Re-simulate the chosen rollouts: rows of panels (see ``pick_examples``)."""
+    """Re-simulate the chosen rollouts (``scene_files`` as ``resimulate``'s ``scenes``): rows
+    of panels (see ``pick_examples``)."""
     labels, scenes = pick_examples(df, main_variant, distribution, columns, main_planner)
     df = with_labels(df, main_variant, main_planner)
     df = df[df["distribution"] == distribution]
@@ -105,7 +116,7 @@ def build_panels(
                 (df["label"] == label) & (df["scene_seed"] == seed) & (df["target"] == target)
             ]
             record = match.iloc[0]
-            f1, drawing = resimulate(record, sim)
+            f1, drawing = resimulate(record, sim, scene_files)
             if not np.isclose(f1, record["f1"], atol=1e-6):
                 log.warning(
                     "%s scene %d: re-simulated F1 %.4f differs from the record's %.4f",
@@ -130,6 +141,7 @@ def figure_examples(
     columns: int = 4,
     sim: dict | None = None,
     main_planner: str = "reference",
+    scenes: dict[int, str] | None = None,
 ) -> list[list[Panel]]:
     """Draw the grid of example rollouts to ``path`` (written atomically); return it."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -137,7 +149,7 @@ def figure_examples(
 
     from robe.geometry.picture import draw_outcome
 
-    grid = build_panels(df, main_variant, distribution, columns, sim, main_planner)
+    grid = build_panels(df, main_variant, distribution, columns, sim, main_planner, scenes)
     n_rows, n_cols = len(grid), len(grid[0])
     fig = Figure(figsize=(2.3 * n_cols, 3.6 * n_rows))
     FigureCanvasAgg(fig)

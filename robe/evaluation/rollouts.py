@@ -32,20 +32,18 @@ from typing import Any
 import numpy as np
 
 from robe.evaluation.records import RECORD_COLUMNS, RECORD_DEFAULTS
+from robe.evaluation.scenes import load_settled, rollout_plan, settled_scene
 from robe.files import write_parquet
-from robe.geometry.body import TARGETS
 from robe.geometry.outcome import Scorer
 from robe.planning.methods import load_method, plan_with
 from robe.planning.settings import PlanConfig, planner_settings
-from robe.sim.distributions import DISTRIBUTIONS, make_scene
+from robe.sim.distributions import make_scene
 from robe.sim.scene import ClothExplodedError
 
 log = logging.getLogger(__name__)
 
 #: Methods that plan on the group's dynamics model.
 MODEL_METHODS = ("robe", "robe_multi", "headroom")
-#: Scenes tried for one rollout before the shard gives up (a settle explodes rarely).
-MAX_SCENE_ATTEMPTS = 10
 
 
 @dataclass(frozen=True)
@@ -79,36 +77,6 @@ class EvalParams:
     diagnostics: dict = field(default_factory=dict)
 
 
-def rollout_plan(base_seed: int, distribution: str, shard: int, n: int) -> list[tuple[int, str]]:
-    """(scene seed, target) of each rollout of a shard: the same for every method. Rollout k
-    has target ``TARGETS[k % 10]`` in every shard and distribution; scene seeds are drawn
-    rollout by rollout, so more rollouts per shard extend the list unchanged."""
-    rng = np.random.default_rng(_seed_sequence(base_seed, distribution, shard))
-    return [(int(rng.integers(0, 2**31 - 1)), TARGETS[k % len(TARGETS)]) for k in range(n)]
-
-
-def _seed_sequence(base_seed: int, distribution: str, shard: int, *more: int):
-    # 100 + index keeps evaluation seeds apart from data collection's SeedSequences.
-    return np.random.SeedSequence(
-        [base_seed, 100 + DISTRIBUTIONS.index(distribution), shard, *more]
-    )
-
-
-def settled_scene(
-    distribution: str, seed: int, base_seed: int, shard: int, rollout: int, sim: dict | None = None
-):
-    """(scene, seed used): scene ``seed``, or when its cloth explodes while settling, the
-    first of the rollout's replacement seeds that settles (the same for every method)."""
-    replacements = np.random.default_rng(_seed_sequence(base_seed, distribution, shard, rollout))
-    for _ in range(MAX_SCENE_ATTEMPTS):
-        try:
-            return make_scene(distribution, seed, sim), seed
-        except ClothExplodedError as err:
-            log.warning("scene %d exploded while settling (%s); replaced", seed, err)
-            seed = int(replacements.integers(0, 2**31 - 1))
-    raise RuntimeError(f"{MAX_SCENE_ATTEMPTS} scenes in a row exploded while settling")
-
-
 def load_group(
     methods: tuple[MethodSpec, ...], model_path: str | None, policies: dict[str, str]
 ) -> Callable[[MethodSpec, str], Any]:
@@ -140,19 +108,38 @@ def _observation(spec: MethodSpec, artifact: Any, scene) -> np.ndarray:
 
 
 def evaluate_shard(
-    params: EvalParams, model_path: str | None = None, policies: dict[str, str] | None = None
+    params: EvalParams,
+    model_path: str | None = None,
+    policies: dict[str, str] | None = None,
+    scenes: str | None = None,
 ) -> list[dict]:
     """Run the shard's rollouts for every method of the group; one record each
-    (``RECORD_COLUMNS``)."""
+    (``RECORD_COLUMNS``). ``scenes``: the shard's settled-scenes file
+    (``robe.evaluation.scenes.settle_shard``), each scene restored from it; without it every
+    scene is settled here."""
     artifacts = load_group(params.methods, model_path, policies or {})
     base_plan = PlanConfig(**params.plan)
     records = []
     t0 = time.perf_counter()
     todo = rollout_plan(params.base_seed, params.distribution, params.shard, params.rollouts)
-    for k, (seed, target) in enumerate(todo):
-        scene, seed = settled_scene(
-            params.distribution, seed, params.base_seed, params.shard, k, params.sim
+    settled = None
+    if scenes is not None:
+        settled = load_settled(
+            scenes,
+            params.distribution,
+            params.shard,
+            params.base_seed,
+            params.rollouts,
+            params.sim,
         )
+    for k, (seed, target) in enumerate(todo):
+        if settled is None:
+            scene, seed = settled_scene(
+                params.distribution, seed, params.base_seed, params.shard, k, params.sim
+            )
+        else:
+            seed = int(settled[0][k])
+            scene = make_scene(params.distribution, seed, params.sim, cloth=settled[1][k])
         with scene:
             scorer = Scorer(scene.surface, scene.pose, scene.body, target, reading="reference")
             for spec in params.methods:

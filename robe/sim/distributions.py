@@ -132,8 +132,14 @@ def sample_scene_parameters(distribution: str, seed: int):
     return shape, JointAngles(**angles), placement
 
 
-def make_scene(distribution: str, seed: int, config: SimSettings | dict | None = None) -> Scene:
-    """Build and settle scene ``seed`` of ``distribution``.
+def make_scene(
+    distribution: str,
+    seed: int,
+    config: SimSettings | dict | None = None,
+    cloth: np.ndarray | None = None,
+) -> Scene:
+    """Build and settle scene ``seed`` of ``distribution``; with ``cloth`` (a settled scene's
+    vertices, e.g. from ``robe.evaluation.scenes``), rebuild it with the blanket there.
 
     ``config`` is a ``SimSettings`` or a dict of overrides of the default settings.
     """
@@ -144,4 +150,6 @@ def make_scene(distribution: str, seed: int, config: SimSettings | dict | None =
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
     shape, angles, placement = sample_scene_parameters(distribution, int(seed))
     person = lay_out(shape, angles)
-    return Scene(person, placement, settings, distribution=distribution, seed=int(seed))
+    return Scene(
+        person, placement, settings, distribution=distribution, seed=int(seed), cloth=cloth
+    )

@@ -88,7 +88,11 @@ class Scene:
         *,
         distribution: str = "custom",
         seed: int | None = None,
+        cloth: np.ndarray | None = None,
     ) -> None:
+        """Build the world and settle the dropped blanket; with ``cloth`` (the (N, 3) vertices
+        of a settled scene, ``Scene.cloth``), put the blanket there at rest instead of
+        settling it (``_restore``)."""
         self.person = person
         self.placement = placement
         self.settings = settings
@@ -104,7 +108,13 @@ class Scene:
         )
         t0 = time.perf_counter()
         self._build()
-        self.settle_steps, self.settled = self._settle(settings.settle_min_s, settings.settle_max_s)
+        if cloth is None:
+            self.settle_steps, self.settled = self._settle(
+                settings.settle_min_s, settings.settle_max_s
+            )
+        else:
+            self._restore(cloth)
+            self.settle_steps, self.settled = 0, True
         self._cloth = self._read_cloth()
         self.build_seconds = time.perf_counter() - t0
 
@@ -319,6 +329,27 @@ class Scene:
         n = c.getMeshData(self._cloth_id, flags=pb.MESH_DATA_SIMULATION_MESH)[0]
         if n != s.vertices:
             raise SimulationError(f"pybullet loaded {n} cloth vertices, expected {s.vertices}")
+
+    def _restore(self, cloth: np.ndarray) -> None:
+        """Move the freshly loaded blanket's vertices to ``cloth``, at rest.
+
+        pybullet restores no soft-body state (saveState/restoreState skip it); this sets the
+        positions only, on a world that has not stepped, so every velocity is zero. The
+        restored world is a function of ``cloth`` alone: the same array gives bit-identical
+        outcomes in any process, so every method acting on it starts from the same state.
+        It is not the world that produced ``cloth`` (that one was still moving slightly),
+        and cloth dynamics amplify the difference: the outcome of one action differs from
+        the original scene's, as a nearby scene's would.
+        """
+        cloth = np.asarray(cloth, dtype=np.float64)
+        if cloth.shape != (self.settings.vertices, 3) or not np.all(np.isfinite(cloth)):
+            raise SimulationError(
+                f"a restored blanket needs {self.settings.vertices} finite (x, y, z) vertices, "
+                f"got an array of shape {cloth.shape}"
+            )
+        self._client.resetMeshData(self._cloth_id, vertices=cloth.tolist())
+        if not np.array_equal(self._read_cloth(), cloth):
+            raise SimulationError("pybullet did not restore the blanket's vertices exactly")
 
     def _read_cloth(self) -> np.ndarray:
         _, verts = self._client.getMeshData(self._cloth_id, flags=pb.MESH_DATA_SIMULATION_MESH)

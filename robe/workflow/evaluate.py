@@ -18,15 +18,17 @@ def evaluate_tracked(
     model_path: str | None = None,
     policies: dict[str, str] | None = None,
     parent_run: str | Path | None = None,
+    scenes: str | Path | None = None,
 ) -> list[dict]:
     """Evaluate one shard of a group and log it, as a child of the model's training run for a
-    RoBE group; per method of the group its mean F1 and failure counts."""
+    RoBE group; per method of the group its mean F1 and failure counts. ``scenes``: the
+    shard's settled-scenes file (``robe.evaluation.scenes``)."""
     import torch
 
     # One core per job (the rule's threads), and a forked simulation child never inherits a
     # busy thread pool.
     torch.set_num_threads(1)
-    records = evaluate_shard(params, model_path, policies)
+    records = evaluate_shard(params, model_path, policies, scenes)
     write_records(records, out)
     parent = json.loads(Path(parent_run).read_text())["run_id"] if parent_run else None
     name = f"eval-{params.group}-{params.distribution}-{params.shard}"

@@ -210,10 +210,20 @@ def example_inputs(config: dict) -> list[str]:
     variant and the baselines (so a change to another variant does not redraw it)."""
     main = f"robe-{config['evaluate']['main_variant']}"
     # One-action rows only: a multi-step rollout is not one action to replay.
-    groups = [g for g in eval_groups(config) if not g.startswith("robe") or g == main]
+    groups = [
+        g
+        for g in eval_groups(config)
+        if (not g.startswith("robe") or g == main) and g.partition("-")[0] not in UPPER_BOUNDS
+    ]
     dist = example_distribution(config)
     return [
         f"results/eval/{g}/{dist}/shard-{k}.parquet"
         for g in groups
         for k in range(group_shards(config, g))
     ]
+
+
+def scene_files(config: dict, distribution: str) -> list[str]:
+    """The settled-scenes files of one distribution's evaluation shards."""
+    n = config["evaluate"]["shards"]
+    return [f"results/scenes/{distribution}/shard-{k}.npz" for k in range(n)]

@@ -29,4 +29,5 @@ evaluate_tracked(
     model_path=inputs.get("model"),
     policies={Path(p).parent.name: p for p in inputs.get("policies", [])},
     parent_run=inputs.get("run"),
+    scenes=inputs.scenes,
 )

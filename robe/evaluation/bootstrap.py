@@ -1,4 +1,10 @@
-"""Paired method comparisons: mean paired F1 difference with a bootstrap 95% interval."""
+"""Paired method comparisons: mean paired F1 difference with a bootstrap 95% interval.
+
+The evaluation is a balanced design: in every (method, distribution) cell rollout k has
+target k mod 10, so each target is held equally often, and targets differ a lot in F1. The
+bootstrap therefore resamples within targets (a stratified bootstrap): each resample draws,
+for every target, as many pairs as that target has, with replacement from its own pairs, so
+the resampled means vary only as much as the within-target differences make them."""
 
 from __future__ import annotations
 
@@ -24,6 +30,21 @@ def _bootstrap_rng(seed: int, distribution: str) -> np.random.Generator:
     return np.random.default_rng([seed, zlib.crc32(distribution.encode())])
 
 
+def stratified_means(
+    d: np.ndarray, strata: np.ndarray, n_boot: int, rng: np.random.Generator
+) -> np.ndarray:
+    """``n_boot`` bootstrap means of ``d`` (n,), each from a resample that keeps every
+    stratum's count: for each stratum (in sorted order), as many values drawn with
+    replacement from that stratum's values as it holds. One stratum: the ordinary bootstrap."""
+    d = np.asarray(d, dtype=float)
+    strata = np.asarray(strata)
+    total = np.zeros(n_boot)
+    for stratum in np.unique(strata):
+        x = d[strata == stratum]
+        total += x[rng.integers(0, len(x), size=(n_boot, len(x)))].sum(axis=1)
+    return total / len(d)
+
+
 def paired_differences(
     df: pd.DataFrame,
     a_label: str,
@@ -34,8 +55,9 @@ def paired_differences(
     main_variant: str | None = None,
 ) -> pd.DataFrame:
     """Per distribution, the mean paired F1 difference a - b over the rollouts both methods ran
-    (joined on distribution + scene_seed), with a percentile bootstrap 95% interval (pairs
-    resampled with replacement, ``n_boot`` times, seeded numpy Generator).
+    (joined on distribution + scene_seed), with a percentile bootstrap 95% interval: pairs
+    resampled with replacement within each target, keeping each target's count
+    (``stratified_means``), ``n_boot`` times, from a seeded numpy Generator.
 
     Labels as in ``method_label``; ``df`` needs a ``label`` column (``with_labels``) unless
     ``main_variant`` is given. Columns: a, b, distribution, n (pairs), mean_a, mean_b,
@@ -69,8 +91,8 @@ def paired_differences(
         a = part["f1_a"].to_numpy(float)
         b = part["f1_b"].to_numpy(float)
         d = a - b
-        idx = _bootstrap_rng(seed, dist).integers(0, len(d), size=(n_boot, len(d)))
-        boot = d[idx].mean(axis=1)
+        strata = part["target_a"].to_numpy()
+        boot = stratified_means(d, strata, n_boot, _bootstrap_rng(seed, dist))
         lo, hi = np.percentile(boot, [2.5, 97.5])
         rows.append(
             {

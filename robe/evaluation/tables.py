@@ -370,7 +370,7 @@ def write_tables(
     put("differences.csv", to_csv(diffs))
     note = (
         "Paired F1 differences (a - b) over shared (distribution, scene_seed); "
-        f"percentile bootstrap 95% CI, {n_boot} resamples, seed {seed}"
+        f"percentile bootstrap 95% CI, {n_boot} resamples within targets, seed {seed}"
     )
     put("differences.md", f"{note}\n\n" + to_markdown(header, md_rows, left=2))
     put("differences.tex", to_latex([tex_escape(h) for h in header], tex_rows, note + "."))

@@ -1,0 +1,94 @@
+"""The paired bootstrap of ``robe.evaluation.bootstrap``: resampling within targets, and
+its interval beside ``scipy.stats.bootstrap``'s on synthetic paired data."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from helpers import record
+
+from robe.evaluation.bootstrap import paired_differences, stratified_means
+from robe.evaluation.records import RECORD_COLUMNS
+from robe.geometry.body import TARGETS
+
+MAIN = "gnn2d"
+
+
+def paired_records(f1_robe, f1_geometric, targets, distribution: str = "combo") -> pd.DataFrame:
+    """RoBE and geometric records on the same scenes: scene i has the given target and F1s."""
+    rows = []
+    for i, (fa, fb, target) in enumerate(zip(f1_robe, f1_geometric, targets, strict=True)):
+        for method, variant, planner, f1 in (
+            ("robe", MAIN, "reference", fa),
+            ("geometric", "", "", fb),
+        ):
+            rows.append(
+                record(
+                    method=method,
+                    variant=variant,
+                    planner=planner,
+                    distribution=distribution,
+                    rollout=i,
+                    scene_seed=1000 + i,
+                    target=target,
+                    f1=float(f1),
+                )
+            )
+    return pd.DataFrame(rows, columns=list(RECORD_COLUMNS))
+
+
+def balanced_targets(n: int) -> list[str]:
+    """Rollout k has target k mod 10, as in the evaluation."""
+    return [TARGETS[k % len(TARGETS)] for k in range(n)]
+
+
+def diff(df: pd.DataFrame, n_boot: int = 2000, seed: int = 0) -> pd.Series:
+    out = paired_differences(df, "RoBE", "Geometric", n_boot, seed, main_variant=MAIN)
+    assert len(out) == 1
+    return out.iloc[0]
+
+
+#: Per target, how much better RoBE is: targets differ a lot, as in the evaluation.
+EFFECT = np.linspace(-0.3, 0.3, len(TARGETS))
+
+
+def test_resamples_keep_each_targets_count():
+    """A difference that is constant within each target has no sampling spread under the
+    balanced design: every resample holds each target as often as the data, so every
+    resampled mean is the mean. Resampling scenes regardless of target gives a wide
+    interval here."""
+    targets = balanced_targets(100)
+    gain = EFFECT[[TARGETS.index(t) for t in targets]]
+    row = diff(paired_records(0.5 + gain, np.full(100, 0.5), targets))
+    assert row["n"] == 100
+    assert row["mean_diff"] == pytest.approx(0.0, abs=1e-12)
+    assert row["ci_low"] == pytest.approx(row["mean_diff"], abs=1e-12)
+    assert row["ci_high"] == pytest.approx(row["mean_diff"], abs=1e-12)
+
+
+def test_interval_width_is_the_stratified_standard_error():
+    """With noise within targets, the percentile interval's half-width is about 1.96 times
+    the stratified standard error sqrt(sum_t n_t s_t^2) / n (s_t: the within-target
+    standard deviation, ddof=0), not the much larger unstratified one."""
+    rng = np.random.default_rng(5)
+    targets = balanced_targets(200)
+    gain = EFFECT[[TARGETS.index(t) for t in targets]]
+    a = np.clip(0.5 + gain + rng.normal(0, 0.05, 200), 0, 1)
+    b = np.clip(0.5 + rng.normal(0, 0.05, 200), 0, 1)
+    row = diff(paired_records(a, b, targets), n_boot=4000)
+    d = pd.Series(a - b).groupby(np.array(targets))
+    se = np.sqrt((d.count() * d.var(ddof=0)).sum()) / 200
+    assert (row["ci_high"] - row["ci_low"]) / 2 == pytest.approx(1.96 * se, rel=0.1)
+    assert np.std(a - b) / np.sqrt(200) > 3 * se  # what ignoring the targets would give
+
+
+def test_stratified_means_draws_within_strata():
+    rng = np.random.default_rng(0)
+    d = np.array([0.0, 0.0, 1.0, 1.0, 1.0, 5.0])
+    strata = np.array(["x", "x", "y", "y", "y", "z"])
+    boot = stratified_means(d, strata, 50, rng)
+    np.testing.assert_allclose(boot, d.mean())  # each stratum is constant
+    one = stratified_means(np.arange(4.0), np.zeros(4), 1000, np.random.default_rng(1))
+    assert set(np.unique(one * 4)) <= set(range(13))  # sums of four draws from 0..3
+    assert one.std() > 0

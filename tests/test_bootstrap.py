@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from helpers import record
+from scipy import stats
 
 from robe.evaluation.bootstrap import paired_differences, stratified_means
 from robe.evaluation.records import RECORD_COLUMNS
@@ -92,3 +93,75 @@ def test_stratified_means_draws_within_strata():
     one = stratified_means(np.arange(4.0), np.zeros(4), 1000, np.random.default_rng(1))
     assert set(np.unique(one * 4)) <= set(range(13))  # sums of four draws from 0..3
     assert one.std() > 0
+
+
+# --------------------------------------------------------------------------- against scipy
+
+#: How far each end of our interval may lie from scipy's, as a share of our interval's
+#: width. Both are Monte Carlo estimates (10,000 resamples each: about 1-2% of the width
+#: apart from that alone), and ours is a percentile interval where scipy's is BCa, which
+#: moves the ends by a few percent of the width on skewed data like these.
+TOLERANCE = 0.08
+
+
+def _mean_difference(a, b, axis=-1):
+    return np.mean(a - b, axis=axis)
+
+
+def test_one_target_agrees_with_scipy_bca_on_paired_data():
+    """One stratum: our bootstrap is the ordinary paired bootstrap, scipy's paired=True."""
+    rng = np.random.default_rng(0)
+    a = rng.beta(2.0, 1.2, 100)  # F1-like: bounded, skewed
+    b = np.clip(a - 0.05 + rng.normal(0, 0.15, 100), 0, 1)
+    ours = diff(paired_records(a, b, ["right_arm"] * 100), n_boot=10_000)
+    ref = stats.bootstrap(
+        (a, b),
+        _mean_difference,
+        paired=True,
+        vectorized=True,
+        method="BCa",
+        n_resamples=10_000,
+        rng=np.random.default_rng(1),
+    ).confidence_interval
+    width = ours["ci_high"] - ours["ci_low"]
+    assert ours["mean_diff"] == pytest.approx(np.mean(a - b), abs=1e-12)
+    assert abs(ours["ci_low"] - ref.low) < TOLERANCE * width
+    assert abs(ours["ci_high"] - ref.high) < TOLERANCE * width
+
+
+def test_ten_targets_agree_with_scipy_resampling_each_target_as_its_own_sample():
+    """Stratified: scipy has no strata, but with paired=False it resamples each of several
+    samples on its own, keeping its size. Each target's paired differences a - b as one
+    sample (resampling pairs = resampling their differences, for a mean difference), and
+    the statistic sum over targets of their sums / n, is our stratified bootstrap; we
+    compare with scipy's BCa and percentile intervals. Pooling the targets into one sample
+    gives a far wider interval, which is what ignoring the design did."""
+    rng = np.random.default_rng(2)
+    targets = balanced_targets(100)
+    gain = EFFECT[[TARGETS.index(t) for t in targets]]
+    a = np.clip(0.5 + gain + rng.normal(0, 0.1, 100), 0, 1)
+    b = np.clip(0.5 + rng.normal(0, 0.1, 100), 0, 1)
+    ours = diff(paired_records(a, b, targets), n_boot=10_000)
+    width = ours["ci_high"] - ours["ci_low"]
+    d, strata = a - b, np.array(targets)
+    samples = [d[strata == t] for t in sorted(set(targets))]
+
+    def stratified_mean(*samples, axis=-1):
+        return sum(x.sum(axis=axis) for x in samples) / len(d)
+
+    for method in ("BCa", "percentile"):
+        ref = stats.bootstrap(
+            samples,
+            stratified_mean,
+            paired=False,
+            vectorized=True,
+            method=method,
+            n_resamples=10_000,
+            rng=np.random.default_rng(3),
+        ).confidence_interval
+        assert abs(ours["ci_low"] - ref.low) < TOLERANCE * width, method
+        assert abs(ours["ci_high"] - ref.high) < TOLERANCE * width, method
+    pooled = stats.bootstrap(
+        (d,), np.mean, method="BCa", n_resamples=10_000, rng=np.random.default_rng(3)
+    ).confidence_interval
+    assert pooled.high - pooled.low > 1.3 * width

@@ -9,7 +9,12 @@ import pytest
 from helpers import record
 from scipy import stats
 
-from robe.evaluation.bootstrap import paired_differences, stratified_means
+from robe.evaluation.bootstrap import (
+    bootstrap_p_value,
+    holm,
+    paired_differences,
+    stratified_means,
+)
 from robe.evaluation.records import RECORD_COLUMNS
 from robe.geometry.body import TARGETS
 
@@ -165,3 +170,47 @@ def test_ten_targets_agree_with_scipy_resampling_each_target_as_its_own_sample()
         (d,), np.mean, method="BCa", n_resamples=10_000, rng=np.random.default_rng(3)
     ).confidence_interval
     assert pooled.high - pooled.low > 1.3 * width
+
+
+# --------------------------------------------------------------------------- p-values, Holm
+
+
+def test_holm_on_a_known_example():
+    # sorted: 0.005 x 4 = 0.02, 0.01 x 3 = 0.03, 0.03 x 2 = 0.06, 0.04 x 1 = 0.04 -> 0.06
+    np.testing.assert_allclose(holm([0.01, 0.04, 0.03, 0.005]), [0.03, 0.06, 0.06, 0.02])
+    np.testing.assert_allclose(holm([0.5, 0.2, 0.5]), [1.0, 0.6, 1.0])  # capped at 1
+    np.testing.assert_allclose(holm([0.02]), [0.02])
+    assert holm([]).shape == (0,)
+
+
+def test_holm_is_its_definition():
+    """Adjusted p_i = max over the p_j <= p_i (in sorted order) of min(1, (m - rank_j) p_j)."""
+    p = np.random.default_rng(0).uniform(0, 0.1, 30) ** 2
+    ranked = np.sort(p)
+    m = len(p)
+    expected = [
+        max(min(1.0, (m - j) * ranked[j]) for j in range(int(np.searchsorted(ranked, x)) + 1))
+        for x in p
+    ]
+    np.testing.assert_allclose(holm(p), expected)
+
+
+def test_bootstrap_p_value():
+    boot = np.array([0.0, 2.0])  # standard deviation sqrt(2)
+    assert bootstrap_p_value(1.959964 * np.sqrt(2), boot) == pytest.approx(0.05, abs=1e-6)
+    assert bootstrap_p_value(0.0, boot) == 1.0
+    assert bootstrap_p_value(0.0, np.full(10, 1e-17)) == 1.0  # no spread, no difference
+    assert bootstrap_p_value(0.2, np.full(10, 0.2)) == 0.0  # no spread, a difference
+
+
+def test_p_value_reads_like_the_interval():
+    """A clear difference has a tiny p-value and an interval above 0; none has p near 1."""
+    rng = np.random.default_rng(4)
+    targets = balanced_targets(100)
+    a = rng.uniform(0.3, 0.9, 100)
+    clear = diff(paired_records(a, np.clip(a - 0.2 + rng.normal(0, 0.1, 100), 0, 1), targets))
+    assert clear["ci_low"] > 0
+    assert clear["p_value"] < 1e-6
+    none = diff(paired_records(a, a, targets))
+    assert none["ci_low"] == none["ci_high"] == 0.0
+    assert none["p_value"] == 1.0

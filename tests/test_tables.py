@@ -11,7 +11,7 @@ from helpers import record
 
 from robe.evaluation import records as rec
 from robe.evaluation import tables
-from robe.evaluation.bootstrap import all_paired_differences, paired_differences
+from robe.evaluation.bootstrap import all_paired_differences, holm, paired_differences
 from robe.evaluation.figures import figure_f1_by_method
 from robe.evaluation.formats import to_markdown
 from robe.evaluation.records import RECORD_COLUMNS, load_records, method_label, with_labels
@@ -277,6 +277,15 @@ def test_all_paired_differences(records):
     assert (diffs["n"] == N_SEEDS).all()
 
 
+def test_all_paired_differences_holm_adjusts_over_every_row(records):
+    diffs = all_paired_differences(records, MAIN, n_boot=100)
+    assert list(diffs.columns[-2:]) == ["p_value", "p_holm"]
+    np.testing.assert_allclose(diffs["p_holm"], holm(diffs["p_value"]))
+    assert (diffs["p_holm"] >= diffs["p_value"]).all()
+    robe_ppo = diffs[(diffs["a"] == "RoBE") & (diffs["b"] == "PPO (sim)")]
+    assert (robe_ppo["p_holm"] < 0.05).all()  # RoBE is 0.3 better by construction
+
+
 def test_other_readings_of_the_main_model_meet_the_baselines_too(records):
     paper = records[(records["method"] == "robe") & (records["variant"] == MAIN)].copy()
     paper["planner"] = "paper"
@@ -364,6 +373,25 @@ def test_write_tables_deterministic(tmp_path, records):
     assert {"distribution", "label", "n", "mean", "std", "paper_mean"} <= set(back.columns)
     diffs = pd.read_csv(first["differences.csv"])
     assert len(diffs) == 4 * len(DISTS)  # RoBE - three rows, Geometric - PPO
+    assert {"p_value", "p_holm"} <= set(diffs.columns)
+
+
+def test_differences_say_how_many_intervals_they_show(tmp_path, records):
+    """The Markdown heading and the LaTeX comment state the number of intervals (rows) and
+    that the p (Holm) column adjusts over all of them."""
+    one_dist = records[records["distribution"] == "combo"]
+    for df, m, comparisons in ((records, 8, 4), (one_dist, 4, 4)):
+        out = write_tables(df, MAIN, tmp_path / str(m), n_boot=50)
+        assert len(pd.read_csv(out["differences.csv"])) == m
+        md = out["differences.md"].read_text(encoding="utf-8")
+        heading = md.splitlines()[0]
+        assert f"{m} intervals ({comparisons} comparisons" in heading
+        assert f"Holm-Bonferroni adjusted over all {m} rows" in heading
+        assert md.splitlines()[2].rstrip().endswith("p (Holm) |")
+        assert len([x for x in md.splitlines() if x.startswith("| RoBE")]) == 3 * m // 4
+        tex = out["differences.tex"].read_text(encoding="utf-8")
+        assert "% Paired F1" in tex
+        assert f"{m} intervals" in tex.splitlines()[0]
 
 
 def test_write_tables_overwrites_atomically(tmp_path, records):

@@ -1,13 +1,21 @@
-"""Paired method comparisons: mean paired F1 difference with a bootstrap 95% interval.
+"""Paired method comparisons: mean paired F1 difference with a bootstrap 95% interval and a
+bootstrap p-value, and over a whole table of them the Holm-adjusted p-values.
 
 The evaluation is a balanced design: in every (method, distribution) cell rollout k has
 target k mod 10, so each target is held equally often, and targets differ a lot in F1. The
 bootstrap therefore resamples within targets (a stratified bootstrap): each resample draws,
 for every target, as many pairs as that target has, with replacement from its own pairs, so
-the resampled means vary only as much as the within-target differences make them."""
+the resampled means vary only as much as the within-target differences make them.
+
+Each interval is at its own 95% level; a table shows many. ``all_paired_differences``
+therefore adds a multiplicity-aware reading: each row's two-sided p-value of a zero
+difference (``bootstrap_p_value``, from the same resamples' standard error), Holm-Bonferroni
+adjusted over every row of the table (``holm``). Rows with adjusted p < 0.05 differ from
+zero with a familywise error rate of at most 5% over the table."""
 
 from __future__ import annotations
 
+import math
 import zlib
 
 import numpy as np
@@ -23,6 +31,21 @@ from robe.evaluation.records import (
 )
 
 _KEY = ["distribution", "scene_seed"]
+#: F1 differences lie in [-1, 1]: below this, a spread or a mean is rounding.
+_TINY = 1e-12
+#: Columns of ``paired_differences``; ``all_paired_differences`` adds ``p_holm``.
+COLUMNS = [
+    "a",
+    "b",
+    "distribution",
+    "n",
+    "mean_a",
+    "mean_b",
+    "mean_diff",
+    "ci_low",
+    "ci_high",
+    "p_value",
+]
 
 
 def _bootstrap_rng(seed: int, distribution: str) -> np.random.Generator:
@@ -45,6 +68,33 @@ def stratified_means(
     return total / len(d)
 
 
+def bootstrap_p_value(mean: float, boot: np.ndarray) -> float:
+    """Two-sided p-value of a zero difference from the bootstrap: 2 Phi(-|mean| / SE*), with
+    SE* the standard deviation of the resampled means (the bootstrap's normal approximation;
+    p < 0.05 exactly when mean +- 1.96 SE* leaves out 0, and about when the percentile
+    interval does). Not a count of the resamples beyond 0: that cannot go below
+    2 / (B + 1), 0.001 for 2,000 resamples, and Holm multiplies the smallest p-value by the
+    number of rows, so a table of more than 50 rows could never reach 0.05. 1 (or 0) when
+    every resample equals the mean (a zero, or a non-zero, constant difference)."""
+    se = float(np.std(boot, ddof=1)) if len(boot) > 1 else 0.0
+    if se <= _TINY:
+        return 1.0 if abs(mean) <= _TINY else 0.0
+    return math.erfc(abs(mean) / se / math.sqrt(2.0))
+
+
+def holm(p_values) -> np.ndarray:
+    """Holm-Bonferroni adjusted p-values, in the input's order: with the m p-values sorted
+    ascending, the i-th (from 1) becomes max over j <= i of (m - j + 1) p_(j), capped at 1.
+    Calling every hypothesis with adjusted p < alpha holds the familywise error rate at alpha
+    (any dependence between the tests)."""
+    p = np.asarray(p_values, dtype=float)
+    order = np.argsort(p, kind="stable")
+    scaled = (len(p) - np.arange(len(p))) * p[order]
+    adjusted = np.empty_like(p)
+    adjusted[order] = np.minimum(1.0, np.maximum.accumulate(scaled))
+    return adjusted
+
+
 def paired_differences(
     df: pd.DataFrame,
     a_label: str,
@@ -60,8 +110,9 @@ def paired_differences(
     (``stratified_means``), ``n_boot`` times, from a seeded numpy Generator.
 
     Labels as in ``method_label``; ``df`` needs a ``label`` column (``with_labels``) unless
-    ``main_variant`` is given. Columns: a, b, distribution, n (pairs), mean_a, mean_b,
-    mean_diff, ci_low, ci_high. Distributions without pairs are left out.
+    ``main_variant`` is given. Columns (``COLUMNS``): a, b, distribution, n (pairs), mean_a,
+    mean_b, mean_diff, ci_low, ci_high, p_value (``bootstrap_p_value`` from the same
+    resamples; not adjusted for multiplicity). Distributions without pairs are left out.
     """
     if n_boot < 1:
         raise ValueError("n_boot must be >= 1")
@@ -105,10 +156,10 @@ def paired_differences(
                 "mean_diff": float(d.mean()),
                 "ci_low": float(lo),
                 "ci_high": float(hi),
+                "p_value": bootstrap_p_value(float(d.mean()), boot),
             }
         )
-    columns = ["a", "b", "distribution", "n", "mean_a", "mean_b", "mean_diff", "ci_low", "ci_high"]
-    return pd.DataFrame(rows, columns=columns).astype({"n": "int64"})
+    return pd.DataFrame(rows, columns=COLUMNS).astype({"n": "int64"})
 
 
 def _risk_pairs(df: pd.DataFrame, main_variant: str, main_planner: str) -> list[tuple[str, str]]:
@@ -137,10 +188,12 @@ def all_paired_differences(
     whether a RoBE setting beats a baseline is asked of that setting, not only of the main
     row. Last, each baseline against the ones before it in the table (Geometric minus PPO),
     for the paper's ordering of the baselines. An ensemble's risk-averse planner (mean - k x
-    spread) is also set against the same ensemble planned with the members' mean."""
+    spread) is also set against the same ensemble planned with the members' mean.
+
+    Columns: ``COLUMNS`` and p_holm, the p-values Holm-adjusted over every row returned."""
     df = with_labels(df, main_variant, main_planner)
     labels = label_order(df["label"].unique())
-    columns = ["a", "b", "distribution", "n", "mean_a", "mean_b", "mean_diff", "ci_low", "ci_high"]
+    columns = [*COLUMNS, "p_holm"]
     if "RoBE" not in labels:
         return pd.DataFrame(columns=columns)
     baselines = [x for x in labels if not x.startswith("RoBE")]
@@ -155,4 +208,5 @@ def all_paired_differences(
     parts = [p for p in parts if len(p)]
     if not parts:
         return pd.DataFrame(columns=columns)
-    return pd.concat(parts, ignore_index=True)
+    out = pd.concat(parts, ignore_index=True)
+    return out.assign(p_holm=holm(out["p_value"]))

@@ -255,24 +255,46 @@ def _display_tables(long: pd.DataFrame, row: str, names: Mapping[str, str]):
     return header, md_rows, tex_rows
 
 
+def _p(p: float) -> str:
+    return "<0.001" if p < 0.001 else f"{p:.3f}"
+
+
 def _differences_display(diffs: pd.DataFrame):
     header = ["Comparison", "Distribution", "n", "Mean a", "Mean b", "Mean diff", "95% CI"]
+    header += ["p (Holm)"]
     md_rows, tex_rows = [], []
     for r in diffs.itertuples(index=False):
         comp = f"{r.a} - {r.b}"
         dist = DISTRIBUTION_NAMES.get(r.distribution, r.distribution)
         nums = [f"{r.mean_a:.3f}", f"{r.mean_b:.3f}", f"{r.mean_diff:+.3f}"]
-        md_rows.append([comp, dist, str(r.n), *nums, f"[{r.ci_low:+.3f}, {r.ci_high:+.3f}]"])
+        ci = f"[{r.ci_low:+.3f}, {r.ci_high:+.3f}]"
+        md_rows.append([comp, dist, str(r.n), *nums, ci, _p(r.p_holm)])
         tex_rows.append(
             [
                 f"{tex_escape(r.a)} $-$ {tex_escape(r.b)}",
                 tex_escape(dist),
                 str(r.n),
                 *(f"${x}$" for x in nums),
-                f"$[{r.ci_low:+.3f}, {r.ci_high:+.3f}]$",
+                f"${ci}$",
+                f"${_p(r.p_holm)}$",
             ]
         )
     return header, md_rows, tex_rows
+
+
+def _differences_note(diffs: pd.DataFrame, n_boot: int, seed: int) -> str:
+    """The differences table's heading: what it shows, how many intervals, how to read them."""
+    m = len(diffs)
+    comparisons = len(diffs[["a", "b"]].drop_duplicates())
+    return (
+        "Paired F1 differences (a - b) over shared (distribution, scene_seed); "
+        f"percentile bootstrap 95% CI, {n_boot} resamples within targets, seed {seed}. "
+        f"{m} intervals ({comparisons} comparisons over their distributions), each at its own "
+        "95% level; p (Holm): the two-sided p-value of a zero difference from the resamples' "
+        f"standard error (normal approximation), Holm-Bonferroni adjusted over all {m} rows, "
+        "so that the rows with p (Holm) < 0.05 differ from zero at a familywise error rate "
+        "of at most 5%"
+    )
 
 
 def _diagnostics_display(long: pd.DataFrame):
@@ -368,10 +390,7 @@ def write_tables(
     )
     header, md_rows, tex_rows = _differences_display(diffs)
     put("differences.csv", to_csv(diffs))
-    note = (
-        "Paired F1 differences (a - b) over shared (distribution, scene_seed); "
-        f"percentile bootstrap 95% CI, {n_boot} resamples within targets, seed {seed}"
-    )
+    note = _differences_note(diffs, n_boot, seed)
     put("differences.md", f"{note}\n\n" + to_markdown(header, md_rows, left=2))
     put("differences.tex", to_latex([tex_escape(h) for h in header], tex_rows, note + "."))
     return written

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import pytest
 
+#: ``pytester``: test_cluster runs pytest on a small test file to check how it ends.
+pytest_plugins = ["pytester"]
+
 
 @pytest.fixture
 def isolated_mlflow(monkeypatch):

@@ -1,9 +1,11 @@
 """The workflow on a real Slurm cluster through ``profiles/slurm``.
 
 The run needs a cluster: the one-node one of ``scripts/slurm-up.sh`` (partition ``local``,
-account ``robe``; other names through ROBE_SLURM_PARTITION and ROBE_SLURM_ACCOUNT). Without
-one it is skipped, saying why. Run it with ``pytest -m cluster tests/test_cluster.py``;
-docs/cluster.md has the numbers.
+account ``robe``; other names through ROBE_SLURM_PARTITION and ROBE_SLURM_ACCOUNT). Run it
+with ``pytest -m cluster tests/test_cluster.py``: asked for by its mark like that, a missing
+or broken Slurm fails it, saying why. Selected some other way (``-m slow``, ``-m ""``) it is
+skipped instead, saying why; by default (``-m "not cluster"`` in pyproject's addopts) it is
+not selected at all. docs/cluster.md has the numbers.
 """
 
 from __future__ import annotations
@@ -29,6 +31,8 @@ PARTITION = os.environ.get("ROBE_SLURM_PARTITION", "local")
 ACCOUNT = os.environ.get("ROBE_SLURM_ACCOUNT", "robe")
 #: Shards collected again in the test, outside Slurm, to compare bytes with the cluster's.
 DIRECT_SHARDS = (("training", 1), ("combo", 0))
+#: The marks of the Slurm test.
+CLUSTER_MARKS = frozenset({"cluster", "slow"})
 
 
 def profile() -> dict:
@@ -61,29 +65,119 @@ def _run(*cmd: str, timeout: float = 30) -> subprocess.CompletedProcess:
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, check=False)
 
 
-@pytest.fixture(scope="module")
-def node() -> dict[str, int]:
-    """The partition's node (CPUs, MB of memory), or a skip saying what is missing."""
+def slurm_node() -> dict[str, int] | str:
+    """The partition's node (CPUs, MB of memory), or what is missing, in words."""
     if shutil.which("sinfo") is None:
-        pytest.skip("no Slurm here (sinfo not found): start one with scripts/slurm-up.sh")
+        return "no Slurm here (sinfo not found): start one with scripts/slurm-up.sh"
     try:
         ping = _run("scontrol", "ping")
         if ping.returncode != 0 or "UP" not in ping.stdout:
             said = (ping.stdout + ping.stderr).strip().partition("\n")[0]
-            pytest.skip(f"slurmctld does not answer (scripts/slurm-up.sh): {said}")
+            return f"slurmctld does not answer (scripts/slurm-up.sh): {said}"
         info = _run("sinfo", "-h", "-p", PARTITION, "-o", "%a %c %m %T")
         sacct = _run("sacct", "-X", "-n", "--starttime", "now-1hours")
     except subprocess.TimeoutExpired as err:
-        pytest.skip(f"Slurm does not answer within 30 s: {err.cmd}")
+        return f"Slurm does not answer within 30 s: {err.cmd}"
     fields = info.stdout.split()
     if info.returncode != 0 or len(fields) < 4:
-        pytest.skip(f"no partition {PARTITION!r}: {info.stdout}{info.stderr}")
+        return f"no partition {PARTITION!r}: {info.stdout}{info.stderr}"
     avail, cpus, memory, state = fields[:4]
     if avail != "up" or not state.startswith(("idle", "mixed", "alloc", "compl")):
-        pytest.skip(f"partition {PARTITION!r} is {avail}, its node {state}")
+        return f"partition {PARTITION!r} is {avail}, its node {state}"
     if sacct.returncode != 0:
-        pytest.skip(f"sacct fails (accounting off?), the executor plugin needs it: {sacct.stderr}")
+        return f"sacct fails (accounting off?), the executor plugin needs it: {sacct.stderr}"
     return {"cpus": int(cpus.rstrip("+")), "mem_mb": int(memory.rstrip("+"))}
+
+
+def cluster_requested(markexpr: str, marks: frozenset[str] = CLUSTER_MARKS) -> bool:
+    """Whether ``-m markexpr`` asks for the tests marked ``cluster`` by that mark: it selects
+    a test with ``marks`` and would not select the same test without ``cluster``. True for
+    ``-m cluster`` and ``-m "cluster and slow"``; False for the default ``not cluster``, for
+    ``-m slow`` or ``-m "slow or cluster"`` (which pick the test for another mark) and for
+    no expression."""
+    if not markexpr.strip():
+        return False
+    # pytest's own parser of -m expressions: a private module, but the same since pytest 6
+    # (pinned in environment.txt; test_cluster_requested checks it). Our marks take no
+    # arguments, so a mark(...) call matches nothing.
+    from _pytest.mark.expression import Expression
+
+    expression = Expression.compile(markexpr)
+
+    def selects(have: frozenset[str]) -> bool:
+        return expression.evaluate(lambda name, /, **kwargs: not kwargs and name in have)
+
+    return selects(marks) and not selects(marks - {"cluster"})
+
+
+def missing_slurm(reason: str, requested: bool) -> None:
+    """Fail (the cluster test was asked for) or skip, saying why."""
+    if requested:
+        pytest.fail(f"pytest -m cluster needs a working Slurm, and {reason}", pytrace=False)
+    pytest.skip(reason)
+
+
+@pytest.fixture(scope="module")
+def node(request) -> dict[str, int]:
+    """The partition's node (CPUs, MB of memory); without one a failure if the cluster tests
+    were asked for (``-m cluster``), else a skip, saying what is missing."""
+    found = slurm_node()
+    if isinstance(found, str):
+        missing_slurm(found, cluster_requested(request.config.getoption("markexpr")))
+    return found
+
+
+@pytest.mark.parametrize(
+    ("markexpr", "requested"),
+    [
+        ("cluster", True),
+        ("cluster and slow", True),
+        ("(cluster)", True),
+        ("not cluster", False),  # pyproject's default
+        ("slow", False),
+        ("slow or cluster", False),
+        ("not slow", False),
+        ("", False),
+    ],
+)
+def test_cluster_requested(markexpr, requested):
+    assert cluster_requested(markexpr) is requested
+
+
+def test_missing_slurm_fails_when_asked_for_and_skips_otherwise(monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    reason = slurm_node()
+    assert reason == "no Slurm here (sinfo not found): start one with scripts/slurm-up.sh"
+    with pytest.raises(pytest.fail.Exception, match=r"-m cluster needs a working Slurm.*sinfo"):
+        missing_slurm(reason, requested=True)
+    with pytest.raises(pytest.skip.Exception, match="sinfo not found"):
+        missing_slurm(reason, requested=False)
+
+
+def test_pytest_m_cluster_without_slurm_fails(pytester, monkeypatch):
+    """A pytest run of a test that uses ``node`` on a PATH without Slurm: ``-m cluster``
+    fails it (an error in its setup, exit status 1) with the reason; selected otherwise, it
+    is skipped; by default deselected."""
+    monkeypatch.setenv("PATH", str(pytester.mkdir("empty-bin")))
+    pytester.makeini("[pytest]\nmarkers =\n    cluster: Slurm\n    slow: slow\n")
+    pytester.makepyfile(
+        """
+        import pytest
+        from test_cluster import node  # the fixture
+
+        @pytest.mark.cluster
+        @pytest.mark.slow
+        def test_on_slurm(node):
+            pass
+        """
+    )
+    asked = pytester.runpytest("-p", "no:cacheprovider", "-m", "cluster")
+    asked.assert_outcomes(errors=1)  # the fixture fails: an error in the test's setup
+    assert asked.ret == pytest.ExitCode.TESTS_FAILED
+    asked.stdout.fnmatch_lines(["*pytest -m cluster needs a working Slurm*sinfo not found*"])
+    pytester.runpytest("-p", "no:cacheprovider", "-m", "slow").assert_outcomes(skipped=1)
+    default = pytester.runpytest("-p", "no:cacheprovider", "-m", "not cluster")
+    default.assert_outcomes(deselected=1)
 
 
 def one_node_overrides(node: dict[str, int]) -> list[str]:

@@ -22,7 +22,8 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np
 import torch
 
-from robe.model.network import ClothDynamics, ModelConfig, load_model
+from robe.model.loading import load_model
+from robe.model.network import ClothDynamics, ModelConfig
 from robe.planning.cmaes import Problem, plan, predict_population
 from robe.planning.settings import PlanConfig
 

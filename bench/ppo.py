@@ -44,7 +44,8 @@ from robe.baselines.ppo.model_env import ModelBeddingEnv, State
 from robe.baselines.ppo.standin import PaperFoldScene
 from robe.baselines.ppo.training import train_policy
 from robe.geometry.bed import unscale_action
-from robe.model.network import graph_settings, load_model
+from robe.model.files import graph_settings
+from robe.model.loading import load_model
 
 DEFAULT_MODEL = Path(__file__).resolve().parents[1] / "tests" / "data" / "gnn2d-500.pt"
 

@@ -17,7 +17,7 @@ from robe.files import write_figure
 from robe.geometry.objective import covered
 from robe.geometry.outcome import Scorer
 from robe.geometry.picture import draw_outcome
-from robe.model.network import load_model
+from robe.model.loading import load_model
 from robe.planning.cmaes import plan
 from robe.planning.settings import PlanConfig
 from robe.sim.distributions import make_scene

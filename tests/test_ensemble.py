@@ -8,7 +8,9 @@ import torch
 from helpers import World, tiny_model
 
 from robe.model.ensemble import QUANTILES, Ensemble, fit_scale, save_ensemble
-from robe.model.network import ClothDynamics, ModelConfig, ModelFileError, load_model, save_model
+from robe.model.files import ModelFileError, save_model
+from robe.model.loading import load_model
+from robe.model.network import ClothDynamics, ModelConfig
 from robe.planning.cmaes import plan
 from robe.planning.settings import PlanConfig
 

@@ -11,14 +11,9 @@ import pytest
 import torch
 
 from robe.data.graph import build_graph
-from robe.model.network import (
-    FORMAT,
-    ClothDynamics,
-    ModelConfig,
-    ModelFileError,
-    load_model,
-    save_model,
-)
+from robe.model.files import FORMAT, ModelFileError, save_model
+from robe.model.loading import load_model
+from robe.model.network import ClothDynamics, ModelConfig
 
 SMALL = {"hidden": 16, "mlp_layers": 2, "steps": 3}
 

@@ -13,7 +13,8 @@ import torch
 from robe.cli import main
 from robe.geometry.bed import ACTION_SPACES
 from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE, JOINTS
-from robe.model.network import ClothDynamics, ModelConfig, save_model
+from robe.model.files import save_model
+from robe.model.network import ClothDynamics, ModelConfig
 from robe.planning.cmaes import Problem, plan
 from robe.planning.inputs import InputError, load_cloud, load_person
 from robe.planning.settings import PlanConfig
@@ -216,7 +217,7 @@ def test_planned_action_uncovers_both_lower_legs_in_simulation():
     """A small trained model (500 training-distribution samples, tests/data/README.md) plans
     an easy target on an unseen scene; the simulator then executes the plan."""
     from robe.geometry.outcome import score_outcome
-    from robe.model.network import load_model
+    from robe.model.loading import load_model
     from robe.sim import make_scene
 
     model = load_model(TRAINED)

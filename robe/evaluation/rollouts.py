@@ -132,7 +132,7 @@ def _observation(spec: MethodSpec, artifact: Any, scene) -> np.ndarray:
     """What the method sees of the blanket: the surface points, or the mesh vertices for a
     model trained on them."""
     if spec.method in MODEL_METHODS:
-        from robe.model.network import graph_settings
+        from robe.model.files import graph_settings
 
         if graph_settings(artifact)["observation"] == "vertices":
             return scene.cloth

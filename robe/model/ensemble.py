@@ -21,13 +21,8 @@ import torch
 from torch_geometric.data import Data
 
 from robe.files import write_torch
-from robe.model.network import (
-    ClothDynamics,
-    ModelFileError,
-    graph_settings,
-    model_from_payload,
-    model_payload,
-)
+from robe.model.files import ModelFileError, graph_settings, model_from_payload, model_payload
+from robe.model.network import ClothDynamics
 
 FORMAT = "robe-ensemble-v1"
 #: The interval reported with a prediction: these quantiles of the members' values.

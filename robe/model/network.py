@@ -37,13 +37,15 @@ Cheaper computation, each measured in `bench/model.py` (figures in the README):
     * `predict_actions`: B candidate actions on one graph, with the edge encoder, the first
       step's W_e e, the node encoder's W_p pos + b, the topology and the rearranged weights
       computed once; each action adds its own W_a a (one vector per candidate).
+
+Saving and loading: ``robe.model.files`` (one model's file format) and
+``robe.model.loading`` (a model file of either kind).
 """
 
 from __future__ import annotations
 
 import itertools
 from dataclasses import asdict, dataclass, fields
-from pathlib import Path
 from typing import Any
 
 import torch
@@ -52,14 +54,7 @@ from torch import Tensor, nn
 from torch_geometric.data import Data
 
 from robe.data.graph import ACTION_DIM
-from robe.files import write_torch
 from robe.model.features import FEATURES, feature_map, feature_size
-
-FORMAT = "robe-gnn-v1"
-
-
-class ModelFileError(ValueError):
-    """A file that is not a RoBE model (not a torch file, wrong tag, missing or bad keys)."""
 
 
 @dataclass(frozen=True)
@@ -443,69 +438,3 @@ class ClothDynamics(nn.Module):
                 ek = e if c.factorised else e.repeat(k, 1)
                 out.append(self._process(h, ek, topologies[k], ze, weights).view(k, n, d))
             return self.denormalise(torch.cat(out))
-
-
-# --- files -------------------------------------------------------------------------------
-
-
-#: How the graphs of a model file without a "graph" entry were built (the mesh vertices).
-LEGACY_GRAPH = {"voxel": 0.05, "radius": 0.06, "observation": "vertices"}
-
-
-def graph_settings(model: ClothDynamics) -> dict[str, Any]:
-    """How the model's graphs are built: voxel and radius (m), mode ("2d"/"3d") and the
-    observation it was trained on ("surface" points or mesh "vertices")."""
-    mode = "3d" if model.config.dim == 3 else "2d"
-    return {**LEGACY_GRAPH, **getattr(model, "graph", {}), "mode": mode}
-
-
-def model_payload(model: ClothDynamics, graph: dict | None = None) -> dict[str, Any]:
-    """{"format", "config", "graph", "state_dict"}: a model as tensors and plain containers
-    (on the CPU); ``graph`` records how the training graphs were built
-    (``robe.data.dataset.GraphSettings`` as a dict)."""
-    return {
-        "format": FORMAT,
-        "config": model.config.to_dict(),
-        "graph": dict(graph if graph is not None else graph_settings(model)),
-        "state_dict": {k: v.detach().cpu() for k, v in model.state_dict().items()},
-    }
-
-
-def save_model(model: ClothDynamics, path: str | Path, graph: dict | None = None) -> Path:
-    """Write ``model_payload(model, graph)`` to `path` atomically (``robe.files.write_torch``)."""
-    return write_torch(path, model_payload(model, graph))
-
-
-def model_from_payload(payload: Any, path: str | Path) -> ClothDynamics:
-    """A model from a ``model_payload`` dict; ``ModelFileError`` naming ``path`` if it is not
-    one of ours."""
-    if not isinstance(payload, dict) or payload.get("format") != FORMAT:
-        raise ModelFileError(f"{path} is not a RoBE model file (no {FORMAT!r} format tag)")
-    missing = {"config", "state_dict"} - set(payload)
-    if missing:
-        raise ModelFileError(f"{path} lacks {sorted(missing)}")
-    try:
-        model = ClothDynamics(ModelConfig.from_dict(payload["config"]))
-        model.load_state_dict(payload["state_dict"])
-        model.graph = {**LEGACY_GRAPH, **dict(payload.get("graph", {}))}
-    except (TypeError, ValueError, RuntimeError, KeyError) as err:
-        raise ModelFileError(f"{path} holds a bad model config or state dict: {err}") from err
-    return model.eval()
-
-
-def load_model(path: str | Path, map_location: str | torch.device = "cpu"):
-    """Read a `save_model` file (a ``ClothDynamics``) or an ensemble file
-    (``robe.model.ensemble.Ensemble``) with `torch.load(weights_only=True)`; anything else
-    raises `ModelFileError` (naming the file), a missing file `FileNotFoundError`."""
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"model file {path} does not exist")
-    try:
-        payload = torch.load(path, map_location=map_location, weights_only=True)
-    except Exception as err:  # pickle, zip and torch errors all mean "not ours"
-        raise ModelFileError(f"{path} is not a loadable torch file: {err}") from err
-    if isinstance(payload, dict) and payload.get("format") == "robe-ensemble-v1":
-        from robe.model.ensemble import ensemble_from_payload
-
-        return ensemble_from_payload(payload, path)
-    return model_from_payload(payload, path).to(map_location)

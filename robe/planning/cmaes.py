@@ -27,7 +27,7 @@ from robe.geometry.objective import (
 )
 from robe.geometry.outcome import TargetPoints
 from robe.geometry.pose import JOINTS
-from robe.model.network import graph_settings
+from robe.model.files import graph_settings
 from robe.planning.settings import PlanConfig
 
 #: CMA-ES starting means in the normalised space, per target region (the reference's).

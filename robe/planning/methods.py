@@ -81,7 +81,7 @@ def load_method(method: str, path: str | Path | None):
     if path is None:
         raise ValueError(f"method {method!r} needs a model file")
     if method == "robe":
-        from robe.model.network import load_model
+        from robe.model.loading import load_model
 
         return load_model(path)
     from robe.baselines.ppo.policy import load_policy

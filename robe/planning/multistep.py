@@ -26,7 +26,7 @@ from robe.data.cloud import process_observation
 from robe.data.dataset import NODES_OF
 from robe.geometry.objective import covered, f_score
 from robe.geometry.outcome import TargetPoints
-from robe.model.network import graph_settings
+from robe.model.files import graph_settings
 from robe.planning.cmaes import PlanResult, plan
 from robe.planning.settings import PlanConfig
 

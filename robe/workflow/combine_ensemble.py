@@ -15,7 +15,8 @@ from pathlib import Path
 from robe.data.dataset import ClothGraphDataset, GraphSettings
 from robe.files import write_json
 from robe.model.ensemble import Ensemble, fit_scale, save_ensemble
-from robe.model.network import graph_settings, load_model
+from robe.model.files import graph_settings
+from robe.model.loading import load_model
 from robe.model.quality import calibration, member_f1
 from robe.workflow.tracking import TrackingConfig, run
 

@@ -1,7 +1,7 @@
 """The tracked job of a model variant read from a file (``models.<name>.file``) instead of
 trained: the shipped model, or one trained elsewhere, evaluated like any variant.
 
-The file is checked by loading it (``robe.model.network.load_model``: ours, or a one-line
+The file is checked by loading it (``robe.model.loading.load_model``: ours, or a one-line
 error), copied in byte for byte and logged as its own MLflow run, so evaluation runs link to
 it as to a trained variant. Its metrics are those of the ``<stem>.metrics.json`` beside it
 (``robe/shipped/`` keeps one per model), or empty.
@@ -15,7 +15,7 @@ import logging
 from pathlib import Path
 
 from robe.files import write_bytes, write_json
-from robe.model.network import load_model
+from robe.model.loading import load_model
 from robe.workflow.tracking import TrackingConfig, run
 
 log = logging.getLogger(__name__)

@@ -17,7 +17,8 @@ import numpy as np
 
 from robe.data.dataset import ClothGraphDataset, GraphSettings, normalisation_stats
 from robe.files import write_json
-from robe.model.network import ClothDynamics, ModelConfig, save_model
+from robe.model.files import save_model
+from robe.model.network import ClothDynamics, ModelConfig
 from robe.model.quality import quality
 from robe.model.settings import TrainConfig
 from robe.model.training import seed_everything, train

@@ -25,7 +25,7 @@ def model_states(model, manifest: str | Path, pool_size: int) -> list:
     was trained to observe them."""
     from robe.baselines.ppo.model_env import State
     from robe.data.dataset import GraphSettings, load_split, observed
-    from robe.model.network import graph_settings
+    from robe.model.files import graph_settings
 
     arrays, _, mesh = load_split(manifest, "train", limit=pool_size)
     settings = GraphSettings(observation=graph_settings(model)["observation"])

@@ -29,7 +29,8 @@ from robe.data.graph import build_graph
 from robe.geometry.bed import GRASP_RADIUS, scale_action
 from robe.geometry.objective import COVER_RADIUS, DEFAULT_READING
 from robe.geometry.outcome import Scorer
-from robe.model.network import ClothDynamics, graph_settings
+from robe.model.files import graph_settings
+from robe.model.network import ClothDynamics
 
 
 @dataclass(frozen=True)

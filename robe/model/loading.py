@@ -1,0 +1,37 @@
+"""``load_model``: a model file of either kind, told apart by its format tag.
+
+``robe-gnn-v1`` (``robe.model.files``) is one ``ClothDynamics``; ``robe-ensemble-v1``
+(``robe.model.ensemble``) is an ``Ensemble`` of them. The top floor of ``robe.model``: it
+imports both formats, and neither imports it.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from robe.model.ensemble import FORMAT as ENSEMBLE_FORMAT
+from robe.model.ensemble import Ensemble, ensemble_from_payload
+from robe.model.files import model_from_payload, read_payload
+from robe.model.network import ClothDynamics
+
+
+def is_ensemble_payload(payload: Any) -> bool:
+    """Whether a loaded payload is an ensemble's (its ``robe-ensemble-v1`` tag)."""
+    return isinstance(payload, dict) and payload.get("format") == ENSEMBLE_FORMAT
+
+
+def load_model(
+    path: str | Path, map_location: str | torch.device = "cpu"
+) -> ClothDynamics | Ensemble:
+    """Read a ``robe.model.files.save_model`` file (a ``ClothDynamics``) or an ensemble file
+    (``robe.model.ensemble.save_ensemble``: an ``Ensemble``) with
+    `torch.load(weights_only=True)`; anything else raises ``ModelFileError`` (naming the
+    file), a missing file `FileNotFoundError`."""
+    path = Path(path)
+    payload = read_payload(path, map_location)
+    if is_ensemble_payload(payload):
+        return ensemble_from_payload(payload, path)
+    return model_from_payload(payload, path).to(map_location)

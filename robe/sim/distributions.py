@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from robe.sim.human import BodyShape, JointAngles, lay_out
+from robe.sim.placement import BlanketPlacement
 from robe.sim.settings import DEFAULT, SimSettings
 
 if TYPE_CHECKING:
@@ -42,15 +43,6 @@ KNEE_LIMITS = (-1.0, 2.4)
 BLANKET_DX = (-0.02, 0.02)
 BLANKET_DY = (-0.25, 0.05)
 BLANKET_YAW = (-np.pi / 4, np.pi / 4)
-
-
-@dataclass(frozen=True)
-class BlanketPlacement:
-    """Where the flat blanket starts before the drop (offsets in metres, yaw in radians)."""
-
-    dx: float = 0.0
-    dy: float = 0.0
-    yaw: float = 0.0
 
 
 @dataclass(frozen=True)

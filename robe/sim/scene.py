@@ -27,8 +27,8 @@ from robe.files import write_text
 from robe.geometry.bed import BED_THICKNESS, BED_X, BED_Y, BED_Z, check_action
 from robe.geometry.blanket import SurfaceSamples, grasp_point, grid_faces, grid_surface
 from robe.sim._pybullet import BulletClient, pb, quiet_stdout
-from robe.sim.distributions import BlanketPlacement
 from robe.sim.human import Capsule, Person
+from robe.sim.placement import BlanketPlacement
 from robe.sim.settings import SimSettings
 
 

@@ -33,12 +33,12 @@ from pathlib import Path
 #: The workflow's stages in order (a stage's jobs wait for the one before), for the wall-time
 #: estimate; rules not listed count as one last stage.
 STAGES = (
-    ("demo_rollout", "collect_shard"),
-    ("merge_data",),
+    ("demo_rollout", "collect_shard", "settle_scenes"),
+    ("merge_data", "import_model"),
     ("train_model", "train_ppo_sim"),
     ("combine_ensemble", "train_ppo_model"),
     ("evaluate",),
-    ("tables", "examples", "learning_curves", "ablation"),
+    ("tables", "examples", "learning_curves", "ablation", "readings"),
 )
 
 
@@ -105,7 +105,8 @@ def estimate_wall_h(
 
 
 def rollout_costs(records: Path, core_s: float, exclude: Sequence[str] = ()) -> dict:
-    """Evaluation core-seconds per recorded rollout and per evaluated scene; the records
+    """Evaluation core-seconds (the evaluation jobs and the settling of their scenes) per
+    recorded rollout and per evaluated scene; the records
     of results/eval/{group}/{distribution}/shard-{k} match ``--exclude`` as the job
     evaluate/{group}-{distribution}-{k}."""
     import pandas as pd
@@ -123,7 +124,7 @@ def rollout_costs(records: Path, core_s: float, exclude: Sequence[str] = ()) -> 
         raise ValueError(f"{records}: no evaluation records")
     frames = [pd.read_parquet(f, columns=["distribution", "scene_seed"]) for f in files]
     rollouts = sum(len(f) for f in frames)
-    scenes = sum(len(f.drop_duplicates()) for f in frames)  # a group's job settles each once
+    scenes = sum(len(f.drop_duplicates()) for f in frames)  # a group's job restores each once
     return {
         "rollouts": rollouts,
         "scenes": scenes,
@@ -185,10 +186,14 @@ def main() -> None:
         str(n): estimate_wall_h(core_jobs, threads, n) for n in args.cores
     }
     if args.records is not None and "evaluate" in summary["rules"]:
+        # The evaluation's cost includes settling its scenes once (settle_scenes).
+        core_s = sum(
+            summary["rules"][r]["core_s"]
+            for r in ("evaluate", "settle_scenes")
+            if r in summary["rules"]
+        )
         try:
-            summary["evaluation"] = rollout_costs(
-                args.records, summary["rules"]["evaluate"]["core_s"], args.exclude
-            )
+            summary["evaluation"] = rollout_costs(args.records, core_s, args.exclude)
         except ValueError as err:
             sys.exit(f"error: {err}")
     for rule, r in summary["rules"].items():

@@ -4,6 +4,9 @@
 #   results/demo/rollout.npz, results/demo/rollout.png    one simulated rollout
 #   results/data/{distribution}/shard-{shard}.npz|.json   collected samples + sidecar
 #   results/data/{distribution}/manifest.json             merged dataset: shards, split, mesh
+#   results/data/rounds/{variant}/shard-{shard}.npz|.json  an aggregation round's samples
+#   results/data/rounds/{variant}/manifest.json           random data + the rounds so far
+#   results/scenes/{distribution}/shard-{shard}.npz|.json the evaluation's settled scenes
 #   results/mlflow/mlflow.db, results/mlflow/experiment.json  the tracking store
 #   results/models/{variant}/model.pt|run.json|metrics.json   trained dynamics models
 #   results/ppo/{env}/{target}/policy.pt|run.json             PPO policies (env: sim, model)
@@ -28,6 +31,7 @@ include: "rules/common.smk"
 include: "rules/demo.smk"
 include: "rules/collect.smk"
 include: "rules/train.smk"
+include: "rules/aggregate.smk"
 include: "rules/ppo.smk"
 include: "rules/evaluate.smk"
 include: "rules/tables.smk"

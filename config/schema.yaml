@@ -171,6 +171,18 @@ properties:
       reading: {type: string, x-robe-names: readings, description: Reading of the objective (robe.geometry.objective).}
       start: {type: string, enum: [reference, geometric], description: "Where CMA-ES starts: the reference's mean per target region, or the geometric baseline's action (scored first)."}
       risk: {type: number, minimum: 0, description: "With an ensemble model: score candidates by the members' mean objective minus risk times their spread."}
+  aggregation:
+    description: "On-policy data aggregation (robe.data.aggregate): round r plans with the round r-1 model (round 0: base) on fresh training-distribution scenes, executes the plan and the search's next-best candidates, adds them to the data and trains <base>_r<r> on everything so far (a model variant with the base's settings)."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rounds: {type: integer, minimum: 0, default: 0, description: "Rounds R (0: no aggregation); adds the variants <base>_r1 .. <base>_rR."}
+      base: {type: string, pattern: "^[A-Za-z0-9_]+$", default: gnn2d, description: The trained variant of round 0 (random data only).}
+      planner: {type: [string, "null"], pattern: "^(reference|paper|fscore)(-warm)?$", default: null, description: "The planner that collects (null: evaluate.readings[0], the main planner)."}
+      shards: {type: integer, minimum: 1, default: 4, description: Collection jobs per round.}
+      scenes_per_shard: {type: integer, minimum: 1, default: 10, description: Fresh scenes per job.}
+      actions_per_scene: {type: integer, minimum: 1, default: 4, description: "Actions executed per scene: the plan, then the search's next-best distinct candidates (exploration)."}
   multistep:
     description: RoBE in a closed loop (method robe_multi; robe.planning.multistep.uncover).
     type: object

@@ -14,6 +14,7 @@ VARIANTS = list(config["models"])
 ENSEMBLES = [v for v in VARIANTS if "ensemble_of" in config["models"][v]]
 IMPORTED = [v for v in VARIANTS if "file" in config["models"][v]]
 TRAINED = [v for v in VARIANTS if v not in ENSEMBLES + IMPORTED]
+ROUNDS = grid.round_variants(config)
 
 
 def constraint(names):
@@ -55,6 +56,28 @@ def ppo_settings(section):
 def ensemble_members(wildcards):
     """An input function: the model files of an ensemble's members."""
     return [f"results/models/{m}/model.pt" for m in grid.ensemble_members(config, wildcards.variant)]
+
+
+def training_manifest(wildcards):
+    """An input function: the dataset a variant trains on (an aggregation round's, or the
+    random training data)."""
+    return grid.training_manifest(config, wildcards.variant)
+
+
+def previous_round(name):
+    """An input function: the model file (name: model.pt) or run (run.json) that an
+    aggregation round plans with."""
+    return lambda wildcards: f"results/models/{grid.previous_model(config, wildcards.variant)}/{name}"
+
+
+def round_shards(ext):
+    """An input function: the shards an aggregation round's dataset merges."""
+    return lambda wildcards: grid.round_shards(config, wildcards.variant, ext)
+
+
+def round_number(wildcards):
+    """A params function: the round of an aggregation round's variant."""
+    return grid.round_of(config, wildcards.variant)
 
 
 def model_file(wildcards):

@@ -19,7 +19,7 @@ rule train_model:
     wildcard_constraints:
         variant=constraint(TRAINED),
     input:
-        manifest="results/data/training/manifest.json",
+        manifest=training_manifest,
         heldout=grid.heldout_manifests(config),
         store="results/mlflow/experiment.json",
     output:

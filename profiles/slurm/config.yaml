@@ -35,6 +35,12 @@ set-resources:
   merge_data:
     runtime: 60
     mem_mb: 16000          # 10,000 samples x 2 clouds in memory at paper scale
+  collect_round:
+    runtime: 120           # 10 scenes x (plan + 4 pick-and-places), with margin
+    mem_mb: 4000
+  merge_round:
+    runtime: 60
+    mem_mb: 16000          # every random shard and the rounds so far
   train_model:
     # The rule declares gpu=1, which the plugin turns into `--gpus=1`; name a GPU model with
     # gpu_model: "a100" (gives --gpus=a100:1). The plugin refuses --gres and --gpus in

@@ -14,6 +14,7 @@ order (shard 0 first); a permutation drawn from ``split_seed`` assigns the first
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -163,8 +164,9 @@ def merge(
     *,
     split: SplitSettings,
 ) -> dict:
-    """Check every shard against its sidecar and write the manifest: the shards with their
-    checksums, the split and the blanket's mesh. A damaged shard raises ``ShardError``."""
+    """Check every shard against its sidecar and write the manifest: the shards (paths
+    relative to the manifest's folder) with their checksums, the split and the blanket's
+    mesh. A damaged shard raises ``ShardError``."""
     entries, meshes = [], set()
     for shard, sidecar in zip(shards, sidecars, strict=True):
         meta = json.loads(Path(sidecar).read_text())
@@ -175,7 +177,9 @@ def merge(
         meshes.add(Mesh.of_settings(meta["settings"]))
         entries.append(
             {
-                "file": Path(shard).name,
+                # Relative to the manifest's folder: shards of other folders (an aggregation
+                # round's dataset lists the random shards too) are found from it.
+                "file": os.path.relpath(shard, Path(manifest_out).parent),
                 "samples": len(data["action"]),
                 "sha256": digest,
                 "distribution": meta["distribution"],

@@ -31,7 +31,7 @@ from robe.model.settings import DEVICES, TrainConfig
 from robe.planning.methods import METHODS
 from robe.planning.settings import PlanConfig
 from robe.sim.distributions import DISTRIBUTIONS
-from robe.workflow.grid import EVAL_METHODS, expand_ensembles
+from robe.workflow.grid import EVAL_METHODS, expand_ensembles, expand_rounds
 
 NAMES: dict[str, tuple[str, ...]] = {
     "distributions": DISTRIBUTIONS,
@@ -122,7 +122,9 @@ def cross_key_problems(config: dict) -> list[str]:
     """Rules between keys that a JSON schema cannot express."""
     problems = []
     ev, models = config["evaluate"], config["models"]
-    unknown = [v for v in ev["variants"] if v not in models]
+    agg = config["aggregation"]
+    rounds = [f"{agg['base']}_r{r}" for r in range(1, agg["rounds"] + 1)]
+    unknown = [v for v in ev["variants"] if v not in models and v not in rounds]
     if unknown:
         problems.append(f"evaluate.variants: unknown model variants {unknown} (see models)")
     if "robe" in ev["methods"] and ev["main_variant"] not in ev["variants"]:
@@ -137,6 +139,16 @@ def cross_key_problems(config: dict) -> list[str]:
             problems.append(f"models.{name}.ensemble_of: {base!r} is not a trained model variant")
         if "members" not in spec:
             problems.append(f"models.{name}: an ensemble needs members (K >= 1)")
+    if agg["rounds"] > 0:
+        base = models.get(agg["base"])
+        if base is None or "ensemble_of" in base or "file" in base:
+            problems.append(f"aggregation.base: {agg['base']!r} is not a trained model variant")
+        clash = [v for v in rounds if v in models]
+        if clash:
+            problems.append(f"models: {clash} are names of aggregation rounds' variants")
+    for name, spec in models.items():
+        if "file" in spec and "ensemble_of" in spec:
+            problems.append(f"models.{name}: a variant is read from a file or an ensemble")
     if config["data"]["shards"].get("training", 0) < 1:
         problems.append("data.shards.training: the model needs at least one training shard")
     ppo_model = config["ppo_model"]["model"]
@@ -158,6 +170,7 @@ def prepare(config: dict, schema_path: str | Path) -> dict:
         problems = schema_problems(config, schema) or cross_key_problems(config)
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+    expand_rounds(config)
     expand_ensembles(config)
     return config
 

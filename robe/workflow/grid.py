@@ -60,6 +60,48 @@ def expand_ensembles(config: dict) -> None:
             models.setdefault(member, {**models[base], "seed": seed + k})
 
 
+def round_variants(config: dict) -> list[str]:
+    """The aggregation rounds' model variants, in order: <base>_r1 .. <base>_rR."""
+    agg = config["aggregation"]
+    return [f"{agg['base']}_r{r}" for r in range(1, int(agg["rounds"]) + 1)]
+
+
+def expand_rounds(config: dict) -> None:
+    """Add every aggregation round's variant to ``config["models"]`` (in place): the base
+    variant's settings, trained on the round's data."""
+    base = config["aggregation"]["base"]
+    for name in round_variants(config):
+        config["models"].setdefault(name, dict(config["models"][base]))
+
+
+def round_of(config: dict, variant: str) -> int:
+    """The round number of a round variant (``round_variants``)."""
+    return round_variants(config).index(variant) + 1
+
+
+def previous_model(config: dict, variant: str) -> str:
+    """The model a round plans with: the round before's (round 1: the base variant's)."""
+    r = round_of(config, variant)
+    return config["aggregation"]["base"] if r == 1 else round_variants(config)[r - 2]
+
+
+def round_shards(config: dict, variant: str, ext: str) -> list[str]:
+    """What a round's dataset holds: the random training shards, then every round's shards
+    up to this one (retrain on everything so far)."""
+    n = config["aggregation"]["shards"]
+    rounds = round_variants(config)[: round_of(config, variant)]
+    return shard_files(config, "training", ext) + [
+        f"results/data/rounds/{v}/shard-{k}.{ext}" for v in rounds for k in range(n)
+    ]
+
+
+def training_manifest(config: dict, variant: str) -> str:
+    """The dataset a variant trains on: its round's, or the random training data."""
+    if variant in round_variants(config):
+        return f"results/data/rounds/{variant}/manifest.json"
+    return "results/data/training/manifest.json"
+
+
 def eval_groups(config: dict) -> list[str]:
     """Evaluation groups: robe-{variant} per evaluated variant, then the baselines."""
     ev = config["evaluate"]

@@ -1,0 +1,51 @@
+# On-policy data aggregation (config key `aggregation`): round r plans with the round r-1
+# model on fresh training scenes, then <base>_r<r> trains on the random data and every round
+# so far (train_model, with the round's manifest).
+
+
+rule collect_round:
+    wildcard_constraints:
+        variant=constraint(ROUNDS),
+    input:
+        model=previous_round("model.pt"),
+        run=previous_round("run.json"),
+        store="results/mlflow/experiment.json",
+    output:
+        npz="results/data/rounds/{variant}/shard-{shard}.npz",
+        meta="results/data/rounds/{variant}/shard-{shard}.json",
+    log:
+        "logs/collect_round/{variant}-{shard}.log",
+    benchmark:
+        "benchmarks/collect_round/{variant}-{shard}.tsv"
+    params:
+        round=round_number,
+        scenes=config["aggregation"]["scenes_per_shard"],
+        actions_per_scene=config["aggregation"]["actions_per_scene"],
+        planner=config["aggregation"]["planner"] or config["evaluate"]["readings"][0],
+        action_space=config["evaluate"]["action_space"],
+        plan=config["plan"],
+        sim=config["sim"],
+        seed=config["seed"],
+        tracking=config["mlflow"],
+        code=script_hash("collect_round"),
+    threads: 1
+    script:
+        "scripts/collect_round.py"
+
+
+rule merge_round:
+    wildcard_constraints:
+        variant=constraint(ROUNDS),
+    input:
+        npz=round_shards("npz"),
+        meta=round_shards("json"),
+    output:
+        manifest="results/data/rounds/{variant}/manifest.json",
+    log:
+        "logs/merge_round/{variant}.log",
+    params:
+        split=config["data"]["split"],
+        code=script_hash("merge_data"),
+    threads: 1
+    script:
+        "scripts/merge_data.py"

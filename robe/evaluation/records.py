@@ -168,13 +168,14 @@ PLANNER_NAMES = {
 }
 
 
-def planner_parts(planner: str) -> tuple[str, str, bool]:
-    """(objective reading, risk weight as written or "", warm start) of a record's planner
-    name, the "<reading>[-risk<k>][-warm]" of ``robe.planning.settings.planner_name``; read
-    here so that the tables need no planner code."""
+def planner_parts(planner: str) -> tuple[str, str, bool, bool]:
+    """(objective reading, risk weight as written or "", warm start, grasps on the cloth) of
+    a record's planner name, the "<reading>[-risk<k>][-warm][-cloth]" of
+    ``robe.planning.settings.planner_name``; read here so that the tables need no planner
+    code."""
     reading, *tokens = planner.split("-")
     risk = next((t.removeprefix("risk") for t in tokens if t.startswith("risk")), "")
-    return reading, risk, "warm" in tokens
+    return reading, risk, "warm" in tokens, "cloth" in tokens
 
 
 def without_risk(planner: str) -> str:
@@ -186,12 +187,14 @@ def without_risk(planner: str) -> str:
 def _planner_label(planner: str, main_planner: str) -> list[str]:
     """Label parts of a planner name ("reference", "paper-risk1", "fscore-warm"), where it
     differs from the main planner: the reading, the ensemble's risk weight, the start."""
-    reading, risk, warm = planner_parts(planner)
-    main_reading, _, main_warm = planner_parts(main_planner)
+    reading, risk, warm, cloth = planner_parts(planner)
+    main_reading, _, main_warm, main_cloth = planner_parts(main_planner)
     parts = [PLANNER_NAMES.get(reading, reading)] if reading and reading != main_reading else []
     parts += [f"mean - {risk} x spread"] if risk else []
     if reading and warm != main_warm:
         parts.append("warm start" if warm else "reference start")
+    if reading and cloth != main_cloth:
+        parts.append("grasps on cloth" if cloth else "grasps anywhere")
     return parts
 
 
@@ -213,8 +216,9 @@ def method_label(
     if method == "geometric":
         return "Geometric"
     if method in UPPER_BOUNDS:
-        reading, _, warm = planner_parts(planner)
+        reading, _, warm, cloth = planner_parts(planner)
         parts = [PLANNER_NAMES.get(reading, reading)] + (["warm start"] if warm else [])
+        parts += ["grasps on cloth"] if cloth else []
         what = "Ceiling (simulator" if method == "ceiling" else f"Headroom ({variant}"
         return f"{what}, {', '.join(parts)})"
     raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")

@@ -126,6 +126,11 @@ class Problem:
         self.radius = radius
         self.graph = build_graph(self.nodes, np.zeros(4), radius)
         self._cloth_index = cKDTree(cloud[:, :2])  # built once for every population
+        # Grasps kept on the cloth (cfg.grasp == "cloth"): the observed points a grasp may
+        # move to, those inside the grasp's bounds.
+        inside = np.all((cloud[:, :2] >= self.low[:2]) & (cloud[:, :2] <= self.high[:2]), axis=1)
+        self._grasp_points = cloud[inside, :2]
+        self._grasp_index = cKDTree(self._grasp_points) if inside.any() else None
         tp = TargetPoints.of(pose, body, target)
         self.points, self.roles = tp.points, tp.roles
         self.target_mask, self.head_mask = tp.target_mask, tp.head_mask
@@ -145,8 +150,15 @@ class Problem:
         return self._proc.read(np.asarray(cloud, dtype=float))
 
     def to_metric(self, z: np.ndarray) -> np.ndarray:
-        """[-1, 1]^4 -> metres."""
-        return scale_action(z, (self.low, self.high))
+        """[-1, 1]^4 -> metres; with ``cfg.grasp == "cloth"`` each grasp is moved to the
+        nearest observed cloth point inside the action space, so every candidate holds cloth
+        (the simulator's grasp rule) and none is wasted on a pull that moves nothing."""
+        actions = scale_action(z, (self.low, self.high))
+        if self.cfg.grasp == "cloth" and self._grasp_index is not None:
+            actions = np.array(actions, dtype=float, copy=True)
+            _, k = self._grasp_index.query(actions[..., :2])
+            actions[..., :2] = self._grasp_points[k]
+        return actions
 
     def forbidden(self, actions: np.ndarray) -> np.ndarray:
         """Grasps within ``head_clearance`` of the head disc or the head-chest segment."""

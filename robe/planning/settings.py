@@ -11,6 +11,8 @@ from robe.geometry.objective import ALPHA, COVER_RADIUS, DEFAULT_READING, PHI
 
 #: CMA-ES starting points (``PlanConfig.start``).
 STARTS = ("reference", "geometric")
+#: Grasps the planner searches (``PlanConfig.grasp``).
+GRASPS = ("any", "cloth")
 #: The planner-name token of the geometric start.
 WARM = "warm"
 
@@ -40,10 +42,16 @@ class PlanConfig:
     #: "geometric" (the geometric baseline's action, scored first, so the plan keeps it
     #: unless a candidate predicts better: RoBE then refines the rule).
     start: str = "reference"
+    #: Which grasps CMA-ES tries: "any" point of the action space (the reference's; a grasp
+    #: off the blanket moves nothing), or "cloth": every candidate's grasp moved to the
+    #: nearest observed cloth point.
+    grasp: str = "any"
 
     def __post_init__(self) -> None:
         if self.start not in STARTS:
             raise ValueError(f"plan start must be one of {', '.join(STARTS)}, got {self.start!r}")
+        if self.grasp not in GRASPS:
+            raise ValueError(f"plan grasp must be one of {', '.join(GRASPS)}, got {self.grasp!r}")
 
     def space(self) -> tuple[np.ndarray, np.ndarray]:
         if self.bounds is not None:
@@ -54,12 +62,15 @@ class PlanConfig:
         return action_space_bounds(self.action_space)
 
 
-def planner_name(reading: str, risk: float = 0.0, start: str = "reference") -> str:
+def planner_name(
+    reading: str, risk: float = 0.0, start: str = "reference", grasp: str = "any"
+) -> str:
     """A record's planner: the objective reading, with "-risk<k>" for an ensemble planner
-    that scores the members' mean O minus k times their spread and "-warm" for CMA-ES started
-    from the geometric action."""
+    that scores the members' mean O minus k times their spread, "-warm" for CMA-ES started
+    from the geometric action and "-cloth" for grasps kept on the cloth."""
     name = reading if risk == 0 else f"{reading}-risk{risk:g}"
-    return f"{name}-{WARM}" if start == "geometric" else name
+    name += f"-{WARM}" if start == "geometric" else ""
+    return name + ("-cloth" if grasp == "cloth" else "")
 
 
 def planner_settings(planner: str) -> dict:
@@ -69,6 +80,8 @@ def planner_settings(planner: str) -> dict:
     for token in tokens:
         if token == WARM:
             out["start"] = "geometric"
+        elif token == "cloth":
+            out["grasp"] = "cloth"
         elif token.startswith("risk"):
             out["risk"] = float(token.removeprefix("risk"))
         else:

@@ -1,0 +1,172 @@
+"""The planner's objective readings and options, and the table judging them by their ceiling."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+from helpers import record
+
+from robe.baselines.geometric import geometric_action
+from robe.evaluation.readings import readings_long, readings_markdown
+from robe.evaluation.records import method_label
+from robe.geometry.bed import unscale_action
+from robe.geometry.body import body_points, head_mask, target_mask
+from robe.geometry.objective import f1_batch, f_score, objective_terms_batch
+from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
+from robe.model.network import ClothDynamics, ModelConfig
+from robe.planning.cmaes import Problem, Search, plan, start_point
+from robe.planning.settings import PlanConfig, planner_name, planner_settings
+from robe.workflow import grid
+from robe.workflow.config import effective_config
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
+
+
+def sheet(z: float = 0.75) -> np.ndarray:
+    xs, ys = np.arange(-0.62, 0.63, 0.045), np.arange(-0.6, 1.05, 0.045)
+    gx, gy = np.meshgrid(xs, ys)
+    return np.stack([gx.ravel(), gy.ravel(), np.full(gx.size, z)], 1)
+
+
+def test_f1_batch_is_the_tables_f_score_outcome_by_outcome():
+    bp = body_points(DEFAULT_POSE, DEFAULT_BODY)
+    t, h = target_mask("right_leg", bp.segments), head_mask(bp.segments)
+    rng = np.random.default_rng(0)
+    before = rng.random(len(t)) < 0.9
+    after = rng.random((20, len(t))) < rng.random((20, 1))
+    batch = f1_batch(t, before, after, h)
+    for b in range(20):
+        assert batch[b] == pytest.approx(f_score(t, before, after[b], h).f1, abs=1e-12)
+
+
+def test_the_fscore_reading_is_100_f1_with_the_head_and_length_terms():
+    bp = body_points(DEFAULT_POSE, DEFAULT_BODY)
+    t, h = target_mask("left_arm", bp.segments), head_mask(bp.segments)
+    before = np.ones(len(t), bool)
+    before[h] = False  # the head starts bare: covering it is penalised
+    after = before.copy()
+    after[t] = False
+    after[np.flatnonzero(h)[:3]] = True
+    actions = np.array([[0.0, 0.0, 0.0, 0.5], [-0.4, -1.0, 0.4, 1.0]])  # short, too long
+    terms = objective_terms_batch(
+        bp.points,
+        bp.segments,
+        "left_arm",
+        before,
+        np.stack([after, after]),
+        actions,
+        reading="fscore",
+    )
+    f1 = f_score(t, before, after, h).f1
+    assert terms.target[0] == pytest.approx(100 * f1)
+    assert np.all(terms.nontarget == 0)
+    assert terms.head[0] == pytest.approx(-200 * 3 / h.sum())
+    assert terms.distance.tolist() == [0.0, -150.0]
+    assert terms.total[0] == pytest.approx(terms.target[0] + terms.head[0])
+
+
+def test_planner_names_round_trip_and_label_what_differs():
+    for kwargs in ({}, {"start": "geometric"}, {"grasp": "cloth"}, {"risk": 1.0}):
+        name = planner_name("fscore", **kwargs)
+        assert planner_settings(name) == {"reading": "fscore", **kwargs}
+    assert planner_name("paper", 1.0, "geometric", "cloth") == "paper-risk1-warm-cloth"
+    with pytest.raises(ValueError, match="unknown part"):
+        planner_settings("fscore-hot")
+    label = method_label("robe", "gnn2d", "fscore-warm", "gnn2d", "reference")
+    assert label == "RoBE (F-score objective, warm start)"
+    assert method_label("robe", "gnn2d", "reference", "gnn2d", "fscore-warm") == (
+        "RoBE (reference objective, reference start)"
+    )
+    assert method_label("robe", "gnn2d", "fscore-warm", "gnn2d", "fscore-warm") == "RoBE"
+    assert method_label("ceiling", "", "fscore-cloth", "gnn2d", "reference") == (
+        "Ceiling (simulator, F-score objective, grasps on cloth)"
+    )
+    with pytest.raises(ValueError, match="start"):
+        PlanConfig(start="middle")
+
+
+def test_search_top_keeps_the_best_distinct_candidates():
+    zs = np.array([[0, 0, 0, 0], [0.01, 0, 0, 0], [0.5, 0, 0, 0], [0.9, 0, 0, 0]], float)
+    found = Search(zs, zs, np.array([3.0, 2.9, 1.0, 2.0]), 0, 1, False)
+    assert found.top(3).tolist() == [0, 3, 2]  # 1 is within 0.05 of the best
+    assert found.top(1).tolist() == [0]
+
+
+def test_grasps_on_cloth_are_moved_to_observed_points_inside_the_space():
+    cloud = sheet()
+    cfg = PlanConfig(grasp="cloth")
+    problem = Problem(cloud, DEFAULT_POSE, DEFAULT_BODY, "right_arm", cfg)
+    z = np.array([[-1.0, -1.0, 0.0, 0.0], [0.2, 0.8, 0.1, 0.1]])  # a corner off the sheet
+    actions = problem.to_metric(z)
+    assert problem.grasp_valid(actions).all()
+    assert np.all(np.abs(actions[:, 0]) <= 0.44)
+    free = Problem(cloud, DEFAULT_POSE, DEFAULT_BODY, "right_arm", PlanConfig())
+    assert not free.grasp_valid(free.to_metric(z)).all()
+    np.testing.assert_array_equal(actions[:, 2:], free.to_metric(z)[:, 2:])  # releases as drawn
+
+
+def test_a_warm_start_begins_at_the_geometric_action_and_never_predicts_worse():
+    torch.manual_seed(0)
+    model = ClothDynamics(ModelConfig(hidden=16, steps=2)).eval()
+    cloud = sheet()
+    cfg = PlanConfig(iterations=2, start="geometric", reading="fscore")
+    problem = Problem(cloud, DEFAULT_POSE, DEFAULT_BODY, "left_leg", cfg)
+    z0 = start_point(problem, cloud, DEFAULT_POSE, "left_leg", cfg)
+    rule = geometric_action(DEFAULT_POSE, cloud, "left_leg").action
+    np.testing.assert_allclose(problem.to_metric(z0), rule, atol=1e-9)
+    np.testing.assert_allclose(z0, unscale_action(rule), atol=1e-9)
+    res = plan(model, cloud, DEFAULT_POSE, DEFAULT_BODY, "left_leg", cfg, keep_search=True)
+    assert res.evaluations == 1 + 2 * cfg.population
+    np.testing.assert_allclose(res.search.actions[0], rule, atol=1e-9)
+    assert res.objective >= res.search.values[0]  # the start itself was a candidate
+
+
+def _records():
+    rows = []
+    for k, (seed, target) in enumerate(
+        [(1, "right_arm"), (2, "left_arm"), (3, "right_arm"), (4, "left_arm")]
+    ):
+        common = {"distribution": "training", "scene_seed": seed, "target": target, "rollout": k}
+        rows.append(record(**common, method="geometric", f1=0.5))
+        rows.append(
+            record(**common, method="robe", variant="m", planner="fscore", f1=0.6, predicted_f1=0.8)
+        )
+        rows.append(record(**common, method="ceiling", planner="fscore", f1=0.7, f1_best_seen=0.9))
+    return pd.DataFrame(rows)
+
+
+def test_readings_table_sets_each_row_against_geometric_on_the_same_scenes():
+    long = readings_long(_records(), "m", "fscore", n_boot=200)
+    assert len(long) == 1
+    row = long.iloc[0]
+    assert (row["planner"], row["n"]) == ("fscore", 4)
+    assert row["planned"] == pytest.approx(0.6)
+    assert row["bias"] == pytest.approx(0.2)
+    assert row["ceiling"] == pytest.approx(0.7)
+    assert row["best_seen"] == pytest.approx(0.9)
+    assert row["ceiling_minus_geometric"] == pytest.approx(0.2)
+    assert row["planned_minus_geometric"] == pytest.approx(0.1)
+    assert np.isnan(row["headroom"])
+    text = readings_markdown(long)
+    assert "+0.200 [+0.200, +0.200]" in text
+
+
+def test_the_objective_experiment_plans_ceilings_on_the_main_rows_scenes():
+    config = effective_config(
+        [ROOT / "config" / "config.yaml", ROOT / "config" / "objective.yaml"],
+        ROOT / "config" / "schema.yaml",
+    )
+    groups = grid.eval_groups(config)
+    assert [g for g in groups if g.startswith("ceiling-")] == [
+        f"ceiling-{p}" for p in config["evaluate"]["ceiling"]["readings"]
+    ]
+    files = grid.readings_inputs(config)
+    ceiling = [f for f in files if "/ceiling-" in f]
+    assert all(f.split("/")[3] in config["evaluate"]["ceiling"]["distributions"] for f in ceiling)
+    assert not [f for f in grid.method_outputs(config) if "/ceiling-" in f]
+    assert grid.diagnostics(config) == {"iterations": 6, "population": 8, "candidates": 8}
+    assert grid.group_methods(config, "ceiling-fscore-warm") == [
+        {"method": "ceiling", "variant": "", "planner": "fscore-warm"}
+    ]

@@ -120,7 +120,8 @@ properties:
       properties:
         mode: {type: string, enum: [2d, 3d], default: 2d, description: 2D graphs (the paper's main model) or 3D.}
         observation: {type: string, enum: [surface, vertices], default: surface, description: "What the model observes of the blanket: its surface points (as a depth camera) or the simulator's mesh vertices (the reference's way)."}
-        file: {type: string, description: "A model file (robe plan's format) to evaluate instead of training one: copied in and logged as its own run, with the metrics.json beside it if there is one; no other keys."}
+        file: {type: string, description: "A model file (robe plan's format) to evaluate instead of training one: copied in and logged as its own run, with the metrics.json beside it if there is one."}
+        heldout: {type: boolean, description: "With file: also measure the model on this run's held-out distributions, as a trained variant is."}
         ensemble_of: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "An ensemble variant: the base variant whose settings its members share (the base, then the base with seeds train.seed + 1, ...); no other keys."}
         members: {type: integer, minimum: 1, maximum: 20, description: "An ensemble's number of members K (one training job each)."}
         features: {type: string, enum: [absolute, relative], default: absolute, description: "Node inputs: positions in the bed frame (the paper's) or seen from the grasp (robe.model.features)."}
@@ -184,6 +185,7 @@ properties:
       shards: {type: integer, minimum: 1, default: 4, description: Collection jobs per round.}
       scenes_per_shard: {type: integer, minimum: 1, default: 10, description: Fresh scenes per job.}
       actions_per_scene: {type: integer, minimum: 1, default: 4, description: "Actions executed per scene: the plan, then the search's next-best distinct candidates (exploration)."}
+      control_shards: {type: integer, minimum: 0, default: 0, description: "More random training shards for the equal-budget control <base>_random (trained on the random data and these; 0: no control). Size them to the rounds' samples."}
   multistep:
     description: RoBE in a closed loop (method robe_multi; robe.planning.multistep.uncover).
     type: object

@@ -1,6 +1,7 @@
 # On-policy data aggregation (config key `aggregation`): round r plans with the round r-1
 # model on fresh training scenes, then <base>_r<r> trains on the random data and every round
-# so far (train_model, with the round's manifest).
+# so far (train_model, with the round's manifest); <base>_random, the equal-budget control,
+# on the random data and as many more random samples (more training shards).
 
 
 rule collect_round:
@@ -35,7 +36,7 @@ rule collect_round:
 
 rule merge_round:
     wildcard_constraints:
-        variant=constraint(ROUNDS),
+        variant=constraint(ROUNDS + CONTROL),
     input:
         npz=round_shards("npz"),
         meta=round_shards("json"),

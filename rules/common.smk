@@ -15,6 +15,7 @@ ENSEMBLES = [v for v in VARIANTS if "ensemble_of" in config["models"][v]]
 IMPORTED = [v for v in VARIANTS if "file" in config["models"][v]]
 TRAINED = [v for v in VARIANTS if v not in ENSEMBLES + IMPORTED]
 ROUNDS = grid.round_variants(config)
+CONTROL = grid.control_variant(config)
 
 
 def constraint(names):
@@ -78,6 +79,14 @@ def round_shards(ext):
 def round_number(wildcards):
     """A params function: the round of an aggregation round's variant."""
     return grid.round_of(config, wildcards.variant)
+
+
+def imported_heldout(wildcards):
+    """An input function: the held-out manifests an imported model is measured on (none
+    unless its `heldout` key asks)."""
+    if not config["models"][wildcards.variant].get("heldout", False):
+        return []
+    return [m for m in grid.heldout_manifests(config) if "/training/" not in m]
 
 
 def model_file(wildcards):

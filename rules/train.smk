@@ -72,6 +72,7 @@ rule import_model:
         variant=constraint(IMPORTED),
     input:
         model=model_file,
+        heldout=imported_heldout,
         store="results/mlflow/experiment.json",
     output:
         model="results/models/{variant}/model.pt",

@@ -124,6 +124,7 @@ def cross_key_problems(config: dict) -> list[str]:
     ev, models = config["evaluate"], config["models"]
     agg = config["aggregation"]
     rounds = [f"{agg['base']}_r{r}" for r in range(1, agg["rounds"] + 1)]
+    rounds += [f"{agg['base']}_random"] if agg["rounds"] and agg["control_shards"] else []
     unknown = [v for v in ev["variants"] if v not in models and v not in rounds]
     if unknown:
         problems.append(f"evaluate.variants: unknown model variants {unknown} (see models)")

@@ -66,12 +66,19 @@ def round_variants(config: dict) -> list[str]:
     return [f"{agg['base']}_r{r}" for r in range(1, int(agg["rounds"]) + 1)]
 
 
+def control_variant(config: dict) -> list[str]:
+    """The equal-budget random control of the aggregation ([<base>_random] or [])."""
+    agg = config["aggregation"]
+    return [f"{agg['base']}_random"] if agg["rounds"] and agg["control_shards"] else []
+
+
 def expand_rounds(config: dict) -> None:
-    """Add every aggregation round's variant to ``config["models"]`` (in place): the base
-    variant's settings, trained on the round's data."""
+    """Add every aggregation round's variant, and the random control, to
+    ``config["models"]`` (in place): the base variant's settings, trained on all of its
+    dataset (random data and the rounds so far, or more random data)."""
     base = config["aggregation"]["base"]
-    for name in round_variants(config):
-        config["models"].setdefault(name, dict(config["models"][base]))
+    for name in round_variants(config) + control_variant(config):
+        config["models"].setdefault(name, {**config["models"][base], "train_samples": None})
 
 
 def round_of(config: dict, variant: str) -> int:
@@ -87,17 +94,24 @@ def previous_model(config: dict, variant: str) -> str:
 
 def round_shards(config: dict, variant: str, ext: str) -> list[str]:
     """What a round's dataset holds: the random training shards, then every round's shards
-    up to this one (retrain on everything so far)."""
-    n = config["aggregation"]["shards"]
+    up to this one (retrain on everything so far); the random control's: the random
+    training shards and ``control_shards`` more (shards numbered after them, so their scenes
+    and pulls are fresh draws of the same random process)."""
+    agg, base = config["aggregation"], shard_files(config, "training", ext)
+    if variant in control_variant(config):
+        n = config["data"]["shards"]["training"]
+        more = range(n, n + int(agg["control_shards"]))
+        return base + [f"results/data/training/shard-{k}.{ext}" for k in more]
     rounds = round_variants(config)[: round_of(config, variant)]
-    return shard_files(config, "training", ext) + [
-        f"results/data/rounds/{v}/shard-{k}.{ext}" for v in rounds for k in range(n)
+    return base + [
+        f"results/data/rounds/{v}/shard-{k}.{ext}" for v in rounds for k in range(agg["shards"])
     ]
 
 
 def training_manifest(config: dict, variant: str) -> str:
-    """The dataset a variant trains on: its round's, or the random training data."""
-    if variant in round_variants(config):
+    """The dataset a variant trains on: its round's (or the control's), or the random
+    training data."""
+    if variant in round_variants(config) + control_variant(config):
         return f"results/data/rounds/{variant}/manifest.json"
     return "results/data/training/manifest.json"
 

@@ -28,13 +28,25 @@ def import_model(
     out_model: str | Path,
     out_run: str | Path,
     out_metrics: str | Path,
+    heldout: dict[str, str | Path] | None = None,
 ) -> dict:
-    """Check, copy and log the model file ``source`` as variant ``name``; its metrics."""
+    """Check, copy and log the model file ``source`` as variant ``name``; its metrics
+    (``heldout``: distribution -> manifest of held-out samples to measure it on)."""
     source = Path(source)
-    load_model(source)  # raises naming the file when it is not a model of ours
+    model = load_model(source)  # raises naming the file when it is not a model of ours
     data = source.read_bytes()
     sidecar = source.with_name(f"{source.stem}.metrics.json")
-    metrics = json.loads(sidecar.read_text()) if sidecar.is_file() else {}
+    metrics = {"file_metrics": json.loads(sidecar.read_text())} if sidecar.is_file() else {}
+    if heldout:
+        from robe.data.dataset import ClothGraphDataset, GraphSettings
+        from robe.model.files import graph_settings
+        from robe.model.quality import quality
+
+        g = graph_settings(model)
+        graph = GraphSettings(g["voxel"], g["radius"], g["mode"], g["observation"])
+        for dist, path in heldout.items():
+            if dist != "training":  # the file's own training data is unknown: no test split
+                metrics[dist] = quality(model, ClothGraphDataset(path, "all", graph))
     digest = hashlib.sha256(data).hexdigest()
     log.info("%s: %s (%d bytes, sha256 %s)", name, source, len(data), digest[:12])
     tags = {"variant": name, "rule": "import_model"}
@@ -42,6 +54,15 @@ def import_model(
         import mlflow
 
         mlflow.log_params({"variant": name, "file": str(source), "sha256": digest})
+        mlflow.log_metrics(
+            {
+                f"{d}.{k}": v
+                for d, m in metrics.items()
+                if d != "file_metrics"
+                for k, v in m.items()
+                if isinstance(v, float | int)
+            }
+        )
         write_bytes(out_model, data)
         mlflow.log_artifact(str(out_model))
         run_id = active.info.run_id

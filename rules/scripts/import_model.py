@@ -1,6 +1,7 @@
 """Snakemake adapter: a model variant read from a file instead of trained."""
 
 import logging
+from pathlib import Path
 
 from robe.workflow.import_model import import_model
 from robe.workflow.tracking import TrackingConfig
@@ -13,4 +14,5 @@ import_model(
     snakemake.output.model,
     snakemake.output.run,
     snakemake.output.metrics,
+    heldout={Path(p).parent.name: p for p in snakemake.input.heldout},  # distribution -> manifest
 )

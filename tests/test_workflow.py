@@ -240,3 +240,44 @@ def test_beyond_small_plans_the_laptop_size_comparison(tmp_path):
     assert counts["evaluate"] == 3 * 5 * 2  # robe-gnn2d, robe-gnn2d_ens, robe_multi-gnn2d
     assert not [rule for rule in counts if rule.startswith("train_ppo")]
     assert "results/models/gnn3d/model.pt" not in planned(proc)
+
+
+def test_the_objective_experiment_plans_no_data_and_no_training(tmp_path):
+    """config/objective.yaml (as its header runs it): the shipped model is read in, the
+    scenes of two shards per distribution settled once, and the ceilings run on the first."""
+    proc = snakemake(
+        tmp_path,
+        "-n",
+        "results/tables/readings.md",
+        "--configfile",
+        str(ROOT / "config" / "objective.yaml"),
+    )
+    counts = job_counts(planned(proc))
+    assert counts["import_model"] == 1
+    assert counts["settle_scenes"] == 2 * 2
+    assert counts["evaluate"] == 2 * 2 + 2 * 2 + 2 * 2 * 1  # robe, geometric, 2 ceilings
+    assert not {"collect_shard", "train_model"} & set(counts)
+
+
+def test_the_aggregation_experiment_plans_rounds_and_the_equal_budget_control(tmp_path):
+    """config/aggregate.yaml: 30 + 8 random training shards and 2 per held-out distribution;
+    two rounds of four collection jobs, each round's dataset and the control's merged; the
+    base, two data sizes, two rounds and the control trained; the shipped model read in."""
+    proc = snakemake(
+        tmp_path,
+        "-n",
+        "results/ablation/ablation.md",
+        "results/tables/readings.md",
+        "--configfile",
+        str(ROOT / "config" / "aggregate.yaml"),
+    )
+    out = planned(proc)
+    counts = job_counts(out)
+    assert counts["collect_shard"] == 30 + 8 + 4 * 2
+    assert counts["collect_round"] == 2 * 4
+    assert counts["merge_round"] == 3  # gnn2d_r1, gnn2d_r2, gnn2d_random
+    assert counts["train_model"] == 6
+    assert counts["import_model"] == 1
+    assert counts["evaluate"] == 7 * 3 * 2 + 3 * 2 + 3 * 2  # variants, geometric, headroom
+    assert "results/data/rounds/gnn2d_r2/shard-3.npz" in out
+    assert "results/data/training/shard-37.npz" in out

@@ -1,0 +1,85 @@
+"""On-policy data aggregation: a round's shard, its seeds, and a round's merged dataset."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robe.data.aggregate import RoundParams, collect_round_shard, round_seeds
+from robe.data.collect import SHARD_KEYS, CollectParams, collect_shard, load_shard
+from robe.data.dataset import SplitSettings, load_split, merge
+from robe.evaluation.scenes import rollout_plan
+from robe.workflow import grid
+from robe.workflow.config import effective_config
+
+TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_round_seeds_are_a_stream_of_their_own():
+    a = round_seeds(0, 1, 0, 20)
+    assert a == round_seeds(0, 1, 0, 20)
+    assert a[:5] == round_seeds(0, 1, 0, 5)
+    assert set(a).isdisjoint(round_seeds(0, 2, 0, 20))
+    assert set(a).isdisjoint(round_seeds(0, 1, 1, 20))
+    evaluation = {s for d in ("training", "combo") for s, _ in rollout_plan(0, d, 0, 20)}
+    assert set(a).isdisjoint(evaluation)
+
+
+def test_rounds_train_on_the_random_data_and_every_round_so_far():
+    config = effective_config(
+        [ROOT / "config" / "config.yaml", ROOT / "config" / "aggregate.yaml"],
+        ROOT / "config" / "schema.yaml",
+    )
+    assert grid.round_variants(config) == ["gnn2d_r1", "gnn2d_r2"]
+    assert grid.control_variant(config) == ["gnn2d_random"]
+    assert grid.previous_model(config, "gnn2d_r1") == "gnn2d"
+    assert grid.previous_model(config, "gnn2d_r2") == "gnn2d_r1"
+    r2 = grid.round_shards(config, "gnn2d_r2", "npz")
+    assert r2[:30] == grid.shard_files(config, "training", "npz")
+    assert r2[30:] == [
+        f"results/data/rounds/gnn2d_r{r}/shard-{k}.npz" for r in (1, 2) for k in range(4)
+    ]
+    control = grid.round_shards(config, "gnn2d_random", "npz")
+    assert control[30:] == [f"results/data/training/shard-{k}.npz" for k in range(30, 38)]
+    # The same settings as the base, on all of their data.
+    base = config["models"]["gnn2d"]
+    for v in ("gnn2d_r1", "gnn2d_r2", "gnn2d_random"):
+        assert config["models"][v] == {**base, "train_samples": None}
+        assert grid.training_manifest(config, v) == f"results/data/rounds/{v}/manifest.json"
+    assert grid.training_manifest(config, "gnn2d") == "results/data/training/manifest.json"
+
+
+@pytest.mark.slow
+def test_a_round_shard_holds_the_plan_and_its_next_best_candidates(tmp_path):
+    params = RoundParams(round=1, shard=0, scenes=1, actions_per_scene=3, plan={"iterations": 2})
+    out = tmp_path / "rounds" / "shard-0.npz"
+    meta = collect_round_shard(params, TRAINED, out, out.with_suffix(".json"))
+    data = load_shard(out)
+    assert set(data) == set(SHARD_KEYS)
+    assert len(data["action"]) == meta["samples"] == 3
+    assert len({tuple(a) for a in data["action"].tolist()}) == 3  # distinct actions
+    assert set(data["scene_seed"].tolist()) == {round_seeds(0, 1, 0, 1)[0]}
+    (plan,) = meta["planned"]
+    assert plan["target"] == "right_arm"
+    assert meta["planned_bias"] == pytest.approx(plan["predicted_f1"] - plan["f1"])
+    np.testing.assert_array_equal(data["cloth_initial"][0], data["cloth_initial"][2])
+
+    # A round's dataset: random shards of another folder and the round's, one split.
+    random = tmp_path / "training" / "shard-0.npz"
+    collect_shard(CollectParams("training", 0, 2), random, random.with_suffix(".json"))
+    manifest = tmp_path / "rounds" / "manifest.json"
+    merge(
+        [random, out],
+        [random.with_suffix(".json"), out.with_suffix(".json")],
+        manifest,
+        split=SplitSettings(val_fraction=0.2, test_fraction=0.2),
+    )
+    files = [s["file"] for s in json.loads(manifest.read_text())["shards"]]
+    assert files == ["../training/shard-0.npz", "shard-0.npz"]
+    arrays, rows, _ = load_split(manifest, "all")
+    assert len(rows) == 5
+    np.testing.assert_array_equal(arrays["action"][2:], data["action"])

@@ -1,0 +1,99 @@
+"""The documentation holds together: the README stays a front page (at most 250 lines) that
+links every page under docs/, and every relative link or image in those files points at a
+file that exists and, for a ``#anchor`` into a Markdown file, at one of its headings."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from urllib.parse import unquote
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
+PAGES = sorted((ROOT / "docs").glob("*.md"))
+MAX_README_LINES = 250
+
+_FENCE = re.compile(r"^(```|~~~).*?^\1", re.MULTILINE | re.DOTALL)
+_CODE_SPAN = re.compile(r"(`+).+?\1", re.DOTALL)
+#: [text](target) and ![alt](target), with an optional "title" after the target.
+_LINK = re.compile(r"!?\[[^\]]*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
+_HEADING = re.compile(r"^#{1,6}\s+(.+?)\s*#*\s*$", re.MULTILINE)
+
+
+def _prose(text: str) -> str:
+    """The text without fenced code blocks and code spans (links there are not links)."""
+    return _CODE_SPAN.sub("", _FENCE.sub("", text))
+
+
+def links(path: Path) -> list[str]:
+    """The link and image targets of a Markdown file, in order."""
+    return _LINK.findall(_prose(path.read_text(encoding="utf-8")))
+
+
+def slug(heading: str) -> str:
+    """GitHub's anchor for a heading: lower case, punctuation but hyphens dropped, spaces to
+    hyphens (code spans keep their text)."""
+    text = heading.replace("`", "").strip().lower()
+    text = re.sub(r"[^\w\- ]", "", text)
+    return text.replace(" ", "-")
+
+
+def anchors(path: Path) -> set[str]:
+    """Every heading anchor of a Markdown file, repeated headings numbered as GitHub does."""
+    seen: dict[str, int] = {}
+    out = set()
+    for heading in _HEADING.findall(_FENCE.sub("", path.read_text(encoding="utf-8"))):
+        base = slug(heading)
+        n = seen.get(base, 0)
+        seen[base] = n + 1
+        out.add(base if n == 0 else f"{base}-{n}")
+    return out
+
+
+def _relative(target: str) -> bool:
+    return not re.match(r"^[a-z][a-z0-9+.-]*:", target, re.IGNORECASE)
+
+
+DOCUMENTS = [README, *PAGES]
+
+
+def test_slug_follows_github() -> None:
+    assert slug("Planning: `robe plan` and the planner") == "planning-robe-plan-and-the-planner"
+    assert slug('PPO converges to "do nothing"') == "ppo-converges-to-do-nothing"
+    assert slug("What `config/beyond.yaml` adds") == "what-configbeyondyaml-adds"
+
+
+def test_links_ignore_code() -> None:
+    text = "see [a](x.md) and `[b](y.md)`\n\n```\n[c](z.md)\n```\n![d](img/e.png)\n"
+    assert _LINK.findall(_prose(text)) == ["x.md", "img/e.png"]
+
+
+@pytest.mark.parametrize("doc", DOCUMENTS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_relative_links_resolve(doc: Path) -> None:
+    broken = []
+    for target in filter(_relative, links(doc)):
+        file_part, _, anchor = target.partition("#")
+        dest = (doc.parent / unquote(file_part)).resolve() if file_part else doc
+        if not dest.exists():
+            broken.append(f"{target}: no such file")
+        elif anchor and dest.suffix == ".md" and anchor not in anchors(dest):
+            broken.append(f"{target}: no heading #{anchor} in {dest.relative_to(ROOT)}")
+    assert not broken, f"{doc.relative_to(ROOT)}: " + "; ".join(broken)
+
+
+def test_readme_is_a_front_page() -> None:
+    lines = len(README.read_text(encoding="utf-8").splitlines())
+    assert lines <= MAX_README_LINES, f"README.md has {lines} lines (at most {MAX_README_LINES})"
+
+
+def test_readme_links_every_page() -> None:
+    assert PAGES, "no pages under docs/"
+    linked = {
+        (README.parent / t.partition("#")[0]).resolve()
+        for t in filter(_relative, links(README))
+        if t.partition("#")[0]
+    }
+    missing = [str(p.relative_to(ROOT)) for p in PAGES if p.resolve() not in linked]
+    assert not missing, f"pages not linked from README.md: {', '.join(missing)}"

@@ -1,4 +1,4 @@
-# The model ablation (README, "The dynamics model"): which observation and node features hold
+# The model ablation (docs/model.md, "the ablation"): which observation and node features hold
 # up off the training distribution. Run on top of the default configuration:
 #   snakemake results/ablation/ablation.md --cores 2 --configfile config/ablation.yaml
 # Each variant is trained on the same training data and planned with on the same 50 scenes

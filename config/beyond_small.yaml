@@ -1,5 +1,5 @@
 # The beyond-one-action comparison at laptop size, layered on config/beyond.yaml (about
-# 3.4 core-hours, 1.7 h on 2 cores; the README quotes its figures):
+# 3.4 core-hours, 1.7 h on 2 cores; docs/beyond.md quotes its figures):
 #   snakemake results/tables/table1.md results/models/gnn2d_ens/model.pt --cores 2 \
 #     --configfile config/beyond.yaml config/beyond_small.yaml
 # It keeps the default configuration's models, planner and scenes, with less of them:

@@ -53,7 +53,7 @@ train:
 # mode (2d/3d), observation (surface/vertices), features (absolute/relative), train_samples
 # (null = all), hidden, steps (message passing), and any key of `train` to override it.
 # The 2D models see nodes from the grasp (features: relative): in the model ablation
-# (config/ablation.yaml, README) that planned best off the training distribution.
+# (config/ablation.yaml, docs/model.md) that planned best off the training distribution.
 models:
   gnn2d: {mode: 2d, features: relative}
   gnn3d: {mode: 3d}

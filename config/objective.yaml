@@ -1,4 +1,5 @@
-# The planner's objective readings judged by their ceiling (README: "Choosing the objective").
+# The planner's objective readings judged by their ceiling (docs/planning.md, "Choosing the
+# objective").
 # On top of the default configuration; plans with the shipped model (no data, no training):
 #
 #   snakemake --cores 2 results/tables/readings.md --configfile config/objective.yaml

@@ -1,4 +1,4 @@
-"""Draw one planned rollout for the README: the model's prediction beside the simulation.
+"""Draw one planned rollout for docs/planning.md: the model's prediction beside the simulation.
 
 .venv/bin/python docs/plan_figure.py MODEL.pt [--target both_lower_legs] [--seed 424242]
     [--out docs/img/plan.png]

@@ -1,4 +1,4 @@
-"""Screenshots of the pages a user looks at, for the README: MLflow comparing the model
+"""Screenshots of the pages a user looks at, for docs/model.md: MLflow comparing the model
 variants' validation curves, and the Snakemake report.
 
 .venv/bin/python docs/screenshots.py [WORKDIR] [--out docs/img] [--metric val_loss]

@@ -4,7 +4,7 @@
 # a workflow profile is looked for), whose keys win over these: latency-wait 5, not 60, and
 # `cores: all`, which caps every rule's threads at the login node's cores.
 # Needs snakemake-executor-plugin-slurm (in environment.txt). Run it from a login node with
-# a shared filesystem; the tracking store should be an MLflow server there (see README).
+# a shared filesystem; the tracking store should be an MLflow server there (docs/scale.md).
 # A local one-node cluster to try it on, and the test that does: docs/cluster.md.
 #
 # Give the account and partition here or on the command line, never in the rules:
@@ -54,7 +54,7 @@ set-resources:
     runtime: 10            # copies a model file in and logs it
     mem_mb: 2000
   train_ppo_sim:
-    runtime: 2880          # simulator-bound: see README for core-hours per policy
+    runtime: 2880          # simulator-bound: docs/baselines.md has the core-hours per policy
     mem_mb: 8000
   train_ppo_model:
     runtime: 2880          # the same script as train_ppo_sim, on the learned model

@@ -126,7 +126,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument(
         "--pose",
         required=True,
-        help='JSON file {"pose": [28 numbers], "body": [9 radii]} (see README)',
+        help='JSON file {"pose": [28 numbers], "body": [9 radii]} (see docs/planning.md)',
     )
     pl.add_argument("--target", required=True, help="body part to uncover, e.g. right_arm")
     pl.add_argument(

@@ -2,11 +2,12 @@
 
 A group is the methods that read the same trained artifact: one RoBE model under each of its
 planner settings, the geometric rule, one set of PPO policies. A group is one job per shard,
-so a changed model reruns only its own evaluations, and within the job every scene is built
-and settled once and serves each of the group's methods exactly (``Scene.apply`` forks the
-settled world).
+so a changed model reruns only its own evaluations. Every group restores each scene from the
+shard's settled-scenes file (``robe.evaluation.scenes``: settled once, for every group), and
+within the job the restored scene serves each of the group's methods exactly
+(``Scene.apply`` forks it).
 
-A rollout: build scene ``seed`` of the distribution (``rollout_plan``), give each method the
+A rollout: restore scene ``seed`` of the distribution (``rollout_plan``), give each method the
 observation (the blanket's surface points, or the mesh vertices for a model trained on them,
 plus the pose and the measurements), execute its action in the simulator, and score the
 outcome on the surface points (``robe.geometry.outcome``). Scene seeds and targets are

@@ -23,7 +23,7 @@ buffers (x_mean/x_std, e_mean/e_std, y_mean/y_std), so a saved model carries the
 follow `.to()`. `forward` returns the normalised prediction (the training loss compares it
 with the normalised target); `predict` and `predict_actions` return metres.
 
-Cheaper computation, each measured in `bench/model.py` (figures in the README):
+Cheaper computation, each measured in `bench/model.py` (figures in docs/model.md):
     * factorised edge input: the edge MLP's first layer on [e_ij, h_j, h_i] is
       W_e e_ij + (W_s h)_j + (W_r h + b)_i, so the E x (H_e + 2H) x H_e product becomes
       E x H_e x H_e plus N x 2H x H_e and one `embedding_bag` gather (E ~ 4.3 N). Same

@@ -6,7 +6,7 @@ as the reward. The paper writes the reward as ``-O``; its printed O mixes signs,
 (``robe.geometry.objective``) is already a reward (maximised, best 100), so the reward is
 ``+O``. Coverage is scored as the evaluation scores it (``robe.geometry.outcome``).
 
-What it costs (``bench/ppo.py``; see the README for the figures): one env step is one
+What it costs (``bench/ppo.py``; see docs/baselines.md for the figures): one env step is one
 simulated pick-and-place on a settled scene reused by fork, so no settle is paid per step; a
 settle is paid once per pooled scene. PPO's own bookkeeping and update are a fraction of a
 percent of the time. Each pooled scene holds a live PyBullet world (~40 MB at the default

@@ -287,3 +287,45 @@ def test_the_shipped_model_plans_the_example_scene(tmp_path, capsys):
     assert out["model"] == str(shipped)
     assert len(out["action"]) == 4
     assert png.stat().st_size > 10_000
+
+
+def test_plan_with_keeps_the_callers_config_and_applies_only_the_overrides_given(model):
+    from robe.planning.methods import plan_with
+
+    cfg = PlanConfig(iterations=2, population=4, seed=5, action_space="robot")
+    got = plan_with(
+        "robe", model, sheet(), DEFAULT_POSE, DEFAULT_BODY, "right_arm", plan_config=cfg
+    )
+    want = plan(model, sheet(), DEFAULT_POSE, DEFAULT_BODY, "right_arm", cfg)
+    assert got.extra["iterations"] == 2
+    assert got.extra["evaluations"] == 8
+    np.testing.assert_array_equal(got.action, want.action)
+    over = plan_with(
+        "robe",
+        model,
+        sheet(),
+        DEFAULT_POSE,
+        DEFAULT_BODY,
+        "right_arm",
+        iterations=1,
+        seed=6,
+        action_space="sim",
+        plan_config=cfg,
+    )
+    again = plan(
+        model,
+        sheet(),
+        DEFAULT_POSE,
+        DEFAULT_BODY,
+        "right_arm",
+        PlanConfig(iterations=1, population=4, seed=6, action_space="sim"),
+    )
+    assert over.extra["evaluations"] == 4
+    np.testing.assert_array_equal(over.action, again.action)
+    # The baselines take the config's action space too.
+    geo = plan_with(
+        "geometric", None, sheet(), DEFAULT_POSE, DEFAULT_BODY, "right_arm", plan_config=cfg
+    )
+    low, high = ACTION_SPACES["robot"]
+    assert np.all(geo.action >= low)
+    assert np.all(geo.action <= high)

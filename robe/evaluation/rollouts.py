@@ -217,7 +217,6 @@ def _rollout(
             target,
             action_space=params.action_space,
             seed=seed % 2**31,
-            iterations=cfg.iterations,
             plan_config=cfg,
         )
     except Exception as err:  # recorded and counted, never dropped

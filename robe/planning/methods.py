@@ -104,24 +104,28 @@ def plan_with(
     body: np.ndarray,
     target: str,
     *,
-    action_space: str = "sim",
-    seed: int = 0,
-    iterations: int = 38,
+    action_space: str | None = None,
+    seed: int | None = None,
+    iterations: int | None = None,
     plan_config=None,
 ) -> MethodResult:
     """The action of ``method`` for a raw (N, 3) cloud and a person (pose 28, body 9).
 
     ``model`` is the dynamics model (robe), a loaded PPO policy (ppo) or None (geometric).
+    ``plan_config`` (a ``PlanConfig``; default ``PlanConfig()``) is the planner's settings, and
+    the baselines read its action space; ``action_space``, ``seed`` and ``iterations`` override
+    it only where given, so a caller's config is never replaced by a default behind its back.
     """
+    from dataclasses import replace
+
+    from robe.planning.settings import PlanConfig
+
     t0 = time.perf_counter()
+    given = {"action_space": action_space, "seed": seed, "iterations": iterations}
+    cfg = replace(plan_config or PlanConfig(), **{k: v for k, v in given.items() if v is not None})
     if method == "robe":
-        from dataclasses import replace
-
         from robe.planning.cmaes import plan
-        from robe.planning.settings import PlanConfig
 
-        cfg = plan_config or PlanConfig()
-        cfg = replace(cfg, action_space=action_space, seed=seed, iterations=iterations)
         res = plan(model, cloud, pose, body, target, cfg)
         return MethodResult(
             "robe",
@@ -146,7 +150,7 @@ def plan_with(
     if method == "geometric":
         from robe.baselines.geometric import geometric_action
 
-        geo = geometric_action(pose, cloud, target, action_space)
+        geo = geometric_action(pose, cloud, target, cfg.action_space)
         return MethodResult(
             "geometric",
             target,
@@ -162,6 +166,6 @@ def plan_with(
 
         if model.target != target:
             raise ValueError(f"this PPO policy was trained for {model.target!r}, not {target!r}")
-        action = ppo_action(model, pose, action_space)
+        action = ppo_action(model, pose, cfg.action_space)
         return MethodResult("ppo", target, action, time.perf_counter() - t0, pose, body, cloth_2d)
     raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")

@@ -1,11 +1,13 @@
-"""Shared test helpers: evaluation records, a tiny untrained dynamics model and an in-place
-paper-fold world."""
+"""Shared test helpers: evaluation records, a tiny untrained dynamics model, a stand-in model
+with a known answer and an in-place paper-fold world."""
 
 from __future__ import annotations
 
 import importlib.util
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import torch
@@ -18,10 +20,11 @@ from robe.evaluation.records import RECORD_DEFAULTS
 from robe.model.network import ClothDynamics, ModelConfig
 
 
-def tiny_model() -> ClothDynamics:
+def tiny_model(dim: int = 2) -> ClothDynamics:
+    """An untrained small model (2D, or 3D with ``dim=3``) normalised on paper-fold graphs."""
     torch.manual_seed(0)
-    model = ClothDynamics(ModelConfig(hidden=16, edge_hidden=8, steps=2))
-    nodes = process_cloud(PaperFoldScene(0).surface).initial
+    model = ClothDynamics(ModelConfig(dim=dim, hidden=16, edge_hidden=8, steps=2))
+    nodes = process_cloud(PaperFoldScene(0).surface, mode=f"{dim}d").initial
     rng = np.random.default_rng(0)
     graphs = [
         build_graph(nodes, rng.uniform(-0.4, 0.4, 4), target=rng.normal(0, 0.05, nodes.shape))
@@ -30,6 +33,33 @@ def tiny_model() -> ClothDynamics:
     model.set_normalisation(normalisation_stats(graphs, model.feature_map))
     model.graph = {"voxel": 0.05, "radius": 0.06, "observation": "surface"}
     return model.eval()
+
+
+class StandInModel:
+    """A dynamics model whose answer the test knows: ``displace(nodes (M, D), actions (B, 4))
+    -> (B, M, D)`` metres, called on each population's graph as the planner calls a trained
+    model (``predict_actions``); duck-typed like ``ClothDynamics`` for ``graph_settings`` and
+    ``Ensemble``."""
+
+    def __init__(
+        self, displace: Callable[[np.ndarray, np.ndarray], np.ndarray], dim: int = 2
+    ) -> None:
+        self.displace = displace
+        self.config = SimpleNamespace(dim=dim)
+        self.graph = {"voxel": 0.05, "radius": 0.06, "observation": "surface"}
+
+    def eval(self) -> StandInModel:
+        return self
+
+    def predict_actions(self, graph, actions: torch.Tensor) -> torch.Tensor:
+        nodes = graph.pos.numpy().astype(float)
+        disp = self.displace(nodes, actions.numpy().astype(float))
+        return torch.as_tensor(np.asarray(disp), dtype=torch.float32)
+
+
+def still(nodes: np.ndarray, actions: np.ndarray) -> np.ndarray:
+    """A stand-in's answer that nothing moves, whatever the action."""
+    return np.zeros((len(actions), *nodes.shape))
 
 
 class World:

@@ -329,3 +329,106 @@ def test_plan_with_keeps_the_callers_config_and_applies_only_the_overrides_given
     low, high = ACTION_SPACES["robot"]
     assert np.all(geo.action >= low)
     assert np.all(geo.action <= high)
+
+
+# --------------------------------------------------------------------------- known answers
+
+
+def uncover_near(best: np.ndarray, target: str, width: float = 0.3):
+    """A stand-in's answer with one best action: the nodes that cover only ``target``'s points
+    (none of any other body point) are carried off the bed, a share of them that falls off
+    as exp(-|a - best|^2 / (2 width^2)) with the action's distance (m) from ``best``. O then
+    rises toward ``best`` and is at its highest near it (the whole share moved), where every
+    target point those nodes alone cover is bare and no other point is."""
+    from robe.geometry.outcome import TargetPoints
+
+    points = TargetPoints.of(DEFAULT_POSE, DEFAULT_BODY, target)
+
+    def displace(nodes: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        from scipy.spatial.distance import cdist
+
+        near = cdist(nodes[:, :2], points.points) < PlanConfig().cover_radius
+        movable = np.flatnonzero(
+            near[:, points.target_mask].any(1) & ~near[:, ~points.target_mask].any(1)
+        )
+        thresholds = np.full(len(nodes), np.inf)
+        thresholds[movable] = 0.9 * np.arange(1, len(movable) + 1) / len(movable)
+        share = np.exp(-np.sum((actions - best) ** 2, axis=1) / (2 * width**2))
+        disp = np.zeros((len(actions), *nodes.shape))
+        disp[..., 0] = np.where(share[:, None] > thresholds[None], 3.0, 0.0)
+        return disp
+
+    return displace
+
+
+def test_cmaes_climbs_to_the_one_action_a_known_model_rewards():
+    from helpers import StandInModel
+
+    target, best = "right_leg", np.array([0.05, 0.2, -0.1, -0.5])
+    model = StandInModel(uncover_near(best, target))
+    cloud = sheet()
+    res = plan(model, cloud, DEFAULT_POSE, DEFAULT_BODY, target, PlanConfig(seed=0))
+    problem = Problem(cloud, DEFAULT_POSE, DEFAULT_BODY, target, PlanConfig())
+
+    def value(action: np.ndarray) -> float:
+        disp = model.displace(problem.nodes, action[None])
+        return float(problem.score(action[None], disp)[0][0])
+
+    start = problem.to_metric(np.array([0.5, 0.5, 0.0, 0.0]))  # the reference's mean
+    assert value(best) > value(start) + 20  # the search has somewhere to go
+    assert res.objective == pytest.approx(value(best))  # ... and gets to the top
+    assert res.objective == pytest.approx(value(res.action))
+    assert np.linalg.norm(res.action - best) < 0.3 * np.sqrt(2 * np.log(1 / 0.9))
+
+
+def test_a_grasp_with_no_cloth_under_it_moves_nothing():
+    half = sheet()[sheet()[:, 0] < 0.0]  # cloth on the left half of the bed only
+    problem = Problem(half, DEFAULT_POSE, DEFAULT_BODY, "left_arm", PlanConfig())
+    actions = np.array([[-0.2, 0.3, 0.3, 0.3], [0.3, 0.3, -0.2, 0.3]])  # on, off the cloth
+    np.testing.assert_array_equal(problem.grasp_valid(actions), [True, False])
+    push = np.zeros((2, *problem.nodes.shape))
+    push[..., 0] = 3.0  # the model would carry every node off the bed
+    total, terms, final, after = problem.score(actions, push)
+    np.testing.assert_array_equal(final[0], problem.nodes + push[0])
+    np.testing.assert_array_equal(final[1], problem.nodes)  # no cloth grasped, none moved
+    np.testing.assert_array_equal(after[1], problem.before)
+    assert not after[0].any()
+    still = problem.score(actions[1:], np.zeros((1, *problem.nodes.shape)))[0]
+    assert total[1] == pytest.approx(still[0])
+    assert terms.target[0] == pytest.approx(100.0)  # the grasped sheet bares the whole arm
+    assert terms.target[1] == 0.0
+
+
+def test_grasps_at_the_neck_are_forbidden_but_not_on_the_chest_below_it():
+    """The head-chest segment is forbidden only on its head half (the neck); a pose with a
+    long neck puts that half outside the head disc's clearance, so the neck rule itself is
+    what refuses it."""
+    from robe.planning.cmaes import FORBIDDEN
+
+    joints = DEFAULT_POSE.reshape(14, 2).copy()
+    chest = joints[JOINTS.index("upper_chest")].copy()
+    joints[JOINTS.index("head")] = chest + np.array([0.0, -0.45])
+    pose = joints.ravel()
+    cfg = PlanConfig()
+    problem = Problem(sheet(), pose, DEFAULT_BODY, "upper_body", cfg)
+    head_radius = DEFAULT_BODY[8]
+
+    def at(t: float, offset: float) -> np.ndarray:
+        return np.array([chest[0] + offset, chest[1] - 0.45 * t, 0.3, 0.6])
+
+    neck, chest_side, beside = at(0.6, 0.03), at(0.4, 0.03), at(0.6, cfg.head_clearance + 0.01)
+    acts = np.stack([neck, chest_side, beside])
+    d_head = np.linalg.norm(acts[:, :2] - joints[JOINTS.index("head")], axis=1) - head_radius
+    assert np.all(d_head > cfg.head_clearance)  # the head disc refuses none of them
+    np.testing.assert_array_equal(problem.forbidden(acts), [True, False, False])
+    total = problem.score(acts, np.zeros((3, *problem.nodes.shape)))[0]
+    assert total[0] == FORBIDDEN
+    assert np.all(total[1:] > FORBIDDEN)
+
+
+def test_a_model_that_predicts_nan_is_a_clear_error():
+    from helpers import StandInModel
+
+    model = StandInModel(lambda nodes, actions: np.full((len(actions), *nodes.shape), np.nan))
+    with pytest.raises(ValueError, match="not finite"):
+        plan(model, sheet(), DEFAULT_POSE, DEFAULT_BODY, "right_arm", PlanConfig(iterations=2))

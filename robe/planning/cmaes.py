@@ -194,12 +194,23 @@ def predict_population(model, problem: Problem, actions: np.ndarray, batched: bo
     acts = torch.as_tensor(actions, dtype=torch.float32)
     with torch.no_grad():
         if batched:
-            return model.predict_actions(problem.graph, acts).numpy()
-        out = []
-        for a in actions:  # the reference's way: one graph per candidate
-            g = build_graph(problem.nodes, a, problem.radius)
-            out.append(model.predict(g).numpy())
-        return np.stack(out, axis=-3)
+            disp = model.predict_actions(problem.graph, acts).numpy()
+        else:
+            out = []
+            for a in actions:  # the reference's way: one graph per candidate
+                g = build_graph(problem.nodes, a, problem.radius)
+                out.append(model.predict(g).numpy())
+            disp = np.stack(out, axis=-3)
+    if not np.isfinite(disp).all():
+        # Said here: a NaN objective would otherwise surface later as an error of CMA-ES or
+        # of the plan's bookkeeping that names neither the model nor the cause.
+        bad = int((~np.isfinite(disp)).any(axis=(-2, -1)).sum())
+        raise ValueError(
+            f"the model's predicted displacement is not finite (NaN or inf) for {bad} of "
+            f"{disp.size // disp.shape[-1] // disp.shape[-2]} candidate predictions: the model "
+            "file is broken (NaN weights or normalisation) or the input is out of its range"
+        )
+    return disp
 
 
 def _population_objective(

@@ -17,6 +17,9 @@ from robe.data.cloud import process_cloud
 from robe.data.dataset import normalisation_stats
 from robe.data.graph import build_graph
 from robe.evaluation.records import RECORD_DEFAULTS
+from robe.geometry.objective import COVER_RADIUS
+from robe.geometry.outcome import TargetPoints
+from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
 from robe.model.network import ClothDynamics, ModelConfig
 
 
@@ -55,6 +58,35 @@ class StandInModel:
         nodes = graph.pos.numpy().astype(float)
         disp = self.displace(nodes, actions.numpy().astype(float))
         return torch.as_tensor(np.asarray(disp), dtype=torch.float32)
+
+
+def carried_off(
+    target: str,
+    share: Callable[[np.ndarray], np.ndarray],
+    pose: np.ndarray = DEFAULT_POSE,
+    body: np.ndarray = DEFAULT_BODY,
+) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+    """A stand-in's answer that rewards what ``share(actions (B, 4)) -> (B,)`` rewards: the
+    nodes that cover only ``target``'s points (no other body point within the cover radius)
+    are carried off the bed, the first ``share`` of them (by node order; 90% at share 0.9),
+    and no other node moves. Moving such a node bares target points and nothing else, so O
+    and F1 grow with the share."""
+    from scipy.spatial.distance import cdist
+
+    points = TargetPoints.of(pose, body, target)
+
+    def displace(nodes: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        near = cdist(nodes[:, :2], points.points) < COVER_RADIUS
+        only = near[:, points.target_mask].any(1) & ~near[:, ~points.target_mask].any(1)
+        movable = np.flatnonzero(only)
+        thresholds = np.full(len(nodes), np.inf)
+        thresholds[movable] = 0.9 * np.arange(1, len(movable) + 1) / len(movable)
+        moved = np.asarray(share(actions))[:, None] >= thresholds[None]
+        disp = np.zeros((len(actions), *nodes.shape))
+        disp[..., 0] = np.where(moved, 3.0, 0.0)
+        return disp
+
+    return displace
 
 
 def still(nodes: np.ndarray, actions: np.ndarray) -> np.ndarray:

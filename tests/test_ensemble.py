@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
-from helpers import World, tiny_model
+from helpers import StandInModel, World, carried_off, tiny_model
 
 from robe.model.ensemble import QUANTILES, Ensemble, fit_scale, save_ensemble
 from robe.model.network import ClothDynamics, ModelConfig, ModelFileError, load_model, save_model
@@ -72,24 +72,96 @@ def test_interval_is_the_widened_quantile_range_and_the_fit_covers_the_share():
     assert scale > 1  # the raw members are over-confident here
 
 
-def test_planning_with_an_ensemble_reports_an_interval_and_risk_changes_the_score():
-    scene = World().scene
-    ens = Ensemble(members(), scale=1.0)
-    res = plan(ens, scene.surface, scene.pose, scene.body, "right_leg", CFG)
-    assert res.predicted_f1_low <= res.predicted_f1 <= res.predicted_f1_high
-    assert "predicted_f1_interval" in res.to_json()
-    cautious = plan(
-        ens,
-        scene.surface,
-        scene.pose,
-        scene.body,
-        "right_leg",
-        PlanConfig(iterations=3, population=4, risk=5.0),
+def disagreeing(target: str, slopes=(0.4, 0.4, -0.2)) -> Ensemble:
+    """Stand-in members that agree at a release x of 0 and disagree more the farther it
+    moves to either side: member k carries off a share 0.5 + slope_k x / BED_X of the
+    target's own nodes (``helpers.carried_off``). Their mean share rises toward x = +BED_X;
+    the mean minus their spread is highest at x = 0."""
+    from robe.geometry.bed import BED_X
+
+    return Ensemble(
+        [
+            StandInModel(carried_off(target, lambda a, s=s: 0.5 + s * a[:, 2] / BED_X))
+            for s in slopes
+        ]
     )
-    assert cautious.objective <= res.objective + 1e-9  # the spread only ever costs
-    single = plan(members(1)[0], scene.surface, scene.pose, scene.body, "right_leg", CFG)
+
+
+def test_risk_moves_the_plan_to_where_the_members_agree():
+    from robe.geometry.bed import BED_X
+
+    scene, target = World().scene, "right_leg"
+    ens = disagreeing(target)
+    args = (ens, scene.surface, scene.pose, scene.body, target)
+    mean = plan(*args, PlanConfig(seed=0))
+    cautious = plan(*args, PlanConfig(seed=0, risk=1.0))
+    assert mean.action[2] / BED_X > 0.6  # the members' mean leads to where they disagree
+    assert abs(cautious.action[2] / BED_X) < 0.3  # the spread's cost keeps it where they agree
+    assert cautious.objective_std < mean.objective_std
+    assert cautious.objective < mean.objective  # a lower mean O: the price of agreement
+    assert cautious.score > mean.objective - 1.0 * mean.objective_std  # what it maximised
+
+
+def test_an_ensemble_plan_reports_the_members_means_and_names_the_risk_adjusted_score():
+    from robe.geometry.objective import f_score
+    from robe.planning.cmaes import Problem
+
+    scene, target = World().scene, "right_leg"
+    ens = disagreeing(target)
+    cfg = PlanConfig(iterations=3, population=4, risk=0.5)
+    res = plan(ens, scene.surface, scene.pose, scene.body, target, cfg)
+    problem = Problem(scene.surface, scene.pose, scene.body, target, cfg, ens.graph)
+    members = [m.displace(problem.nodes, res.action[None]) for m in ens.members]
+    scored = [problem.score(res.action[None], d) for d in members]
+    totals = np.array([float(t[0][0]) for t in scored])
+    f1s = np.array(
+        [
+            f_score(problem.target_mask, problem.before, t[3][0], problem.head_mask).f1
+            for t in scored
+        ]
+    )
+    assert totals.std() > 0  # the members disagree on this action
+    assert res.objective == pytest.approx(totals.mean())
+    assert res.objective_std == pytest.approx(totals.std())
+    assert res.score == pytest.approx(totals.mean() - 0.5 * totals.std())
+    assert res.terms["total"] == pytest.approx(res.objective)
+    assert res.terms["target"] == pytest.approx(np.mean([float(t[1].target[0]) for t in scored]))
+    assert res.predicted_f1 == pytest.approx(f1s.mean())
+    assert res.predicted_f1_low <= res.predicted_f1 <= res.predicted_f1_high
+    # The cloth is one member's prediction, the member whose F1 is nearest the mean.
+    k = res.predicted_cloth_member
+    assert abs(f1s[k] - f1s.mean()) == pytest.approx(np.min(np.abs(f1s - f1s.mean())))
+    np.testing.assert_allclose(res.predicted_cloth, problem.nodes + members[k][0])
+    out = res.to_json()
+    assert out["objective"] == pytest.approx(totals.mean(), abs=1e-4)
+    assert out["score"] == pytest.approx(res.score, abs=1e-4)
+    assert out["predicted_f1_interval"] == [
+        round(res.predicted_f1_low, 4),
+        round(res.predicted_f1_high, 4),
+    ]
+    single = plan(ens.members[0], scene.surface, scene.pose, scene.body, target, cfg)
     assert np.isnan(single.predicted_f1_low)
+    assert single.score == single.objective
     assert "predicted_f1_interval" not in single.to_json()
+    assert "score" not in single.to_json()
+
+
+def test_the_plan_command_prints_what_the_ensemble_plan_reports(tmp_path):
+    from robe.planning.methods import plan_with
+
+    scene = World().scene
+    ens = Ensemble(members(), scale=1.5)
+    cfg = PlanConfig(iterations=2, population=4, risk=1.0)
+    got = plan_with(
+        "robe", ens, scene.surface, scene.pose, scene.body, "right_arm", plan_config=cfg
+    )
+    res = plan(ens, scene.surface, scene.pose, scene.body, "right_arm", cfg)
+    out = got.to_json()
+    want = res.to_json()
+    for key in ("predicted_f1_interval", "objective_std", "score", "risk", "terms"):
+        assert out[key] == want[key]
+    assert out["predicted_objective"] == want["objective"]
+    assert out["predicted_f1"] == want["predicted_f1"]
 
 
 def test_single_models_still_load_as_models(tmp_path):

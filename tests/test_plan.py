@@ -334,38 +334,17 @@ def test_plan_with_keeps_the_callers_config_and_applies_only_the_overrides_given
 # --------------------------------------------------------------------------- known answers
 
 
-def uncover_near(best: np.ndarray, target: str, width: float = 0.3):
-    """A stand-in's answer with one best action: the nodes that cover only ``target``'s points
-    (none of any other body point) are carried off the bed, a share of them that falls off
-    as exp(-|a - best|^2 / (2 width^2)) with the action's distance (m) from ``best``. O then
-    rises toward ``best`` and is at its highest near it (the whole share moved), where every
-    target point those nodes alone cover is bare and no other point is."""
-    from robe.geometry.outcome import TargetPoints
-
-    points = TargetPoints.of(DEFAULT_POSE, DEFAULT_BODY, target)
-
-    def displace(nodes: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        from scipy.spatial.distance import cdist
-
-        near = cdist(nodes[:, :2], points.points) < PlanConfig().cover_radius
-        movable = np.flatnonzero(
-            near[:, points.target_mask].any(1) & ~near[:, ~points.target_mask].any(1)
-        )
-        thresholds = np.full(len(nodes), np.inf)
-        thresholds[movable] = 0.9 * np.arange(1, len(movable) + 1) / len(movable)
-        share = np.exp(-np.sum((actions - best) ** 2, axis=1) / (2 * width**2))
-        disp = np.zeros((len(actions), *nodes.shape))
-        disp[..., 0] = np.where(share[:, None] > thresholds[None], 3.0, 0.0)
-        return disp
-
-    return displace
+def near(best: np.ndarray, width: float = 0.3):
+    """A share that falls off as exp(-|a - best|^2 / (2 width^2)) with the action's distance
+    (m) from ``best``: with ``helpers.carried_off``, one best action, O rising toward it."""
+    return lambda actions: np.exp(-np.sum((actions - best) ** 2, axis=1) / (2 * width**2))
 
 
 def test_cmaes_climbs_to_the_one_action_a_known_model_rewards():
-    from helpers import StandInModel
+    from helpers import StandInModel, carried_off
 
     target, best = "right_leg", np.array([0.05, 0.2, -0.1, -0.5])
-    model = StandInModel(uncover_near(best, target))
+    model = StandInModel(carried_off(target, near(best)))
     cloud = sheet()
     res = plan(model, cloud, DEFAULT_POSE, DEFAULT_BODY, target, PlanConfig(seed=0))
     problem = Problem(cloud, DEFAULT_POSE, DEFAULT_BODY, target, PlanConfig())

@@ -233,10 +233,10 @@ def _rollout(
         {f"action_{c}": float(v) for c, v in zip(("gx", "gy", "rx", "ry"), a, strict=True)}
     )
     record["planning_s"] = float(result.seconds)
-    if result.predicted_f1 is not None:
-        record["predicted_f1"] = float(result.predicted_f1)
+    if result.plan is not None:
+        record["predicted_f1"] = float(result.plan.predicted_f1)
         for end in ("low", "high"):
-            record[f"predicted_f1_{end}"] = float(result.extra.get(f"predicted_f1_{end}", "nan"))
+            record[f"predicted_f1_{end}"] = float(getattr(result.plan, f"predicted_f1_{end}"))
     try:
         outcome = scene.apply(a)
     except ClothExplodedError as err:

@@ -49,6 +49,20 @@ FORBIDDEN = -1000.0
 
 @dataclass(frozen=True)
 class PlanResult:
+    """A plan: the best action found and what the model predicts of it.
+
+    One model: ``objective`` and ``terms`` are O and its terms of the predicted outcome,
+    ``predicted_f1`` its F1, ``predicted_cloth`` the predicted nodes, ``score`` = ``objective``.
+
+    An ensemble: ``objective``, ``terms`` and ``predicted_f1`` are the members' means (each
+    member's prediction scored on its own), ``objective_std`` the members' standard deviation
+    of O, ``predicted_f1_low`` / ``_high`` the calibrated interval of their F1, and ``score``
+    what CMA-ES maximised: the members' mean O minus ``risk`` times their standard deviation.
+    ``predicted_cloth`` is the prediction of member ``predicted_cloth_member``, the member
+    whose F1 is nearest the members' mean: an outcome a member does predict (the members'
+    mean node positions are no member's outcome, and their coverage is not the mean F1).
+    """
+
     action: np.ndarray
     objective: float
     predicted_f1: float
@@ -60,27 +74,46 @@ class PlanResult:
     stopped_early: bool
     target: str
     terms: dict[str, float] = field(default_factory=dict)
+    #: What CMA-ES maximised (see the class docstring).
+    score: float = float("nan")
+    #: The body points' coverage O and F1 counted from (``plan(..., covered_before=...)``,
+    #: else the coverage under the observed cloud), (P,) bool.
+    covered_before: np.ndarray | None = None
     #: The calibrated interval of an ensemble's members' predicted F1 (NaN for one model).
     predicted_f1_low: float = float("nan")
     predicted_f1_high: float = float("nan")
+    #: An ensemble's: the members' standard deviation of O, the risk weight of ``score``,
+    #: the member whose prediction ``predicted_cloth`` is (NaN, NaN, -1 for one model).
+    objective_std: float = float("nan")
+    risk: float = float("nan")
+    predicted_cloth_member: int = -1
     #: Every candidate CMA-ES tried (``plan(..., keep_search=True)``), else None.
     search: Search | None = None
 
+    @property
+    def ensemble(self) -> bool:
+        """Whether an ensemble made the plan (its members' figures are set)."""
+        return self.predicted_cloth_member >= 0
+
     def to_json(self) -> dict[str, Any]:
-        interval = {}
-        if np.isfinite(self.predicted_f1_low):
-            interval = {
+        members = {}
+        if self.ensemble:
+            members = {
                 "predicted_f1_interval": [
                     round(self.predicted_f1_low, 4),
                     round(self.predicted_f1_high, 4),
-                ]
+                ],
+                "objective_std": round(self.objective_std, 4),
+                "risk": self.risk,
+                "score": round(self.score, 4),
+                "predicted_cloth_member": self.predicted_cloth_member,
             }
         return {
             "action": [round(float(v), 5) for v in self.action],
             "target": self.target,
             "objective": round(self.objective, 4),
             "predicted_f1": round(self.predicted_f1, 4),
-            **interval,
+            **members,
             "terms": {k: round(v, 4) for k, v in self.terms.items()},
             "evaluations": self.evaluations,
             "iterations": self.iterations,
@@ -344,39 +377,57 @@ def plan(
 
     start = start_point(problem, cloud, pose, target, cfg)
     found = search(evaluate, problem, start, cfg, try_start=cfg.start == "geometric")
-    best = (best[0], found.actions[found.best], best[1])
-    evaluations, iterations, stopped = len(found.values), found.iterations, found.stopped_early
-    objective, action, disp = best
-    low = high = float("nan")
-    if disp.ndim == 3:  # an ensemble: the members' F1, their mean and calibrated interval
-        scored = [problem.score(action[None], d[None]) for d in disp]
-        f1s = np.array(
-            [
-                f_score(problem.target_mask, problem.before, a[0], problem.head_mask).f1
-                for _, _, _, a in scored
-            ]
-        )
-        f1 = float(f1s.mean())
-        low, high = (float(v) for v in model.interval(f1s))
-        terms = scored[0][1]
-        final = np.mean([f[0] for _, _, f, _ in scored], axis=0)
+    action, disp = found.actions[found.best], best[1]
+    if disp.ndim == 3:
+        report = _members_report(model, problem, action, disp, cfg.risk)
     else:
         total, terms, finals, after = problem.score(action[None], disp[None])
         f1 = float(f_score(problem.target_mask, problem.before, after[0], problem.head_mask).f1)
-        objective, final = float(total[0]), finals[0]
+        report = {
+            "objective": float(total[0]),
+            "score": float(total[0]),
+            "predicted_f1": f1,
+            "predicted_cloth": finals[0],
+            "terms": {k: float(np.asarray(v)[0]) for k, v in asdict(terms).items()},
+        }
     return PlanResult(
         action=action,
-        objective=float(objective),
-        predicted_f1=f1,
-        predicted_f1_low=low,
-        predicted_f1_high=high,
-        predicted_cloth=final,
         initial_cloth=problem.nodes,
-        evaluations=evaluations,
-        iterations=iterations,
+        covered_before=problem.before.copy(),
+        evaluations=len(found.values),
+        iterations=found.iterations,
         seconds=time.perf_counter() - t0,
-        stopped_early=stopped,
+        stopped_early=found.stopped_early,
         target=target,
-        terms={k: float(np.asarray(v)[0]) for k, v in asdict(terms).items()},
         search=found if keep_search else None,
+        **report,
     )
+
+
+def _members_report(model, problem: Problem, action: np.ndarray, disp: np.ndarray, risk: float):
+    """PlanResult fields of an ensemble's plan from its members' displacements (K, M, D) for
+    the chosen action: every figure a mean over the members, each member scored on its own
+    prediction (see ``PlanResult``)."""
+    scored = [problem.score(action[None], d[None]) for d in disp]
+    totals = np.array([float(total[0]) for total, _, _, _ in scored])
+    f1s = np.array(
+        [
+            f_score(problem.target_mask, problem.before, after[0], problem.head_mask).f1
+            for _, _, _, after in scored
+        ]
+    )
+    low, high = (float(v) for v in model.interval(f1s))
+    member = int(np.argmin(np.abs(f1s - f1s.mean())))  # the first of equals
+    names = asdict(scored[0][1])
+    return {
+        "objective": float(totals.mean()),
+        "objective_std": float(totals.std()),
+        "risk": float(risk),
+        "score": float(totals.mean() - risk * totals.std()),  # as _population_objective
+        "terms": {k: float(np.mean([asdict(t)[k][0] for _, t, _, _ in scored])) for k in names},
+        "predicted_f1": float(f1s.mean()),
+        "predicted_f1_low": low,
+        "predicted_f1_high": high,
+        "predicted_cloth": scored[member][2][0],
+        "predicted_cloth_member": member,
+    }

@@ -17,6 +17,8 @@ from robe.geometry.body import body_points, head_mask, target_mask
 from robe.geometry.objective import covered
 
 METHODS = ("robe", "geometric", "ppo")
+#: Fields of a plan's JSON that ``MethodResult`` holds as its own.
+_OWN = ("action", "target", "objective", "predicted_f1", "seconds")
 
 
 @dataclass(frozen=True)
@@ -34,6 +36,8 @@ class MethodResult:
     predicted_objective: float | None = None
     predicted_f1: float | None = None
     extra: dict[str, Any] = field(default_factory=dict)
+    #: RoBE's plan behind it (``robe.planning.cmaes.PlanResult``), unrounded; else None.
+    plan: Any = None
 
     def to_json(self) -> dict[str, Any]:
         out = {
@@ -56,7 +60,12 @@ class MethodResult:
         after_cloth = self.cloth_2d if self.predicted_cloth is None else self.predicted_cloth
         after = covered(bp.points, after_cloth[:, :2])
         title = f"{self.method}: {self.target}"
-        if self.predicted_f1 is not None:
+        if self.plan is not None and self.plan.ensemble:
+            title += (
+                f" (members' mean F1 {self.predicted_f1:.2f}; drawn: member "
+                f"{self.plan.predicted_cloth_member}'s prediction)"
+            )
+        elif self.predicted_f1 is not None:
             title += f" (predicted F1 {self.predicted_f1:.2f})"
         return draw_outcome(
             path,
@@ -87,13 +96,6 @@ def load_method(method: str, path: str | Path | None):
     from robe.baselines.ppo.policy import load_policy
 
     return load_policy(path)
-
-
-def _interval(res) -> dict[str, float]:
-    """An ensemble plan's predicted-F1 interval; nothing for a single model."""
-    if not np.isfinite(res.predicted_f1_low):
-        return {}
-    return {"predicted_f1_low": res.predicted_f1_low, "predicted_f1_high": res.predicted_f1_high}
 
 
 def plan_with(
@@ -138,13 +140,10 @@ def plan_with(
             res.predicted_cloth,
             res.objective,
             res.predicted_f1,
-            {
-                "evaluations": res.evaluations,
-                "iterations": res.iterations,
-                "stopped_early": res.stopped_early,
-                "terms": {k: round(v, 4) for k, v in res.terms.items()},
-                **_interval(res),
-            },
+            # What the planner reports, under the names of ``PlanResult.to_json`` (an
+            # ensemble's interval, spread and risk-adjusted score included).
+            {k: v for k, v in res.to_json().items() if k not in _OWN},
+            plan=res,
         )
     cloth_2d = process_observation(np.asarray(cloud, dtype=float)).initial
     if method == "geometric":

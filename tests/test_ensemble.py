@@ -72,6 +72,43 @@ def test_interval_is_the_widened_quantile_range_and_the_fit_covers_the_share():
     assert scale > 1  # the raw members are over-confident here
 
 
+def cases(widenings, side: float = 0.08, mean: float = 0.5):
+    """(members' values (3, n), simulated (n,)) with case i's simulated value exactly
+    ``widenings[i]`` times its interval's half-width above the members' mean: three members at
+    mean - d, mean, mean + d have their 10-90% range at mean -+ 0.8 d."""
+    d = side / 0.8
+    w = np.asarray(widenings, dtype=float)
+    pred = np.stack([np.full(len(w), mean - d), np.full(len(w), mean), np.full(len(w), mean + d)])
+    return pred, mean + w * side
+
+
+def test_the_fitted_widening_is_the_exact_quantile_of_what_each_case_needs():
+    pred, sim = cases([0.3, 1.234, 2.5, 3.3333, 40.0])
+    scale = fit_scale(pred, sim, coverage=0.8)  # 4 of 5 cases inside: the 4th smallest
+    assert scale == pytest.approx(3.3333, rel=1e-9)
+    lo, hi = Ensemble(members(1), scale).interval(pred)
+    assert np.mean((sim >= lo) & (sim <= hi)) == pytest.approx(0.8)
+    below = Ensemble(members(1), scale * 0.999).interval(pred)
+    assert np.mean((sim >= below[0]) & (sim <= below[1])) < 0.8  # the smallest that covers
+    pred, sim = cases([0.1, 0.2, 0.3, 0.45, 0.5])
+    assert fit_scale(pred, sim, coverage=0.6) == pytest.approx(0.3, rel=1e-9)  # under 0.5 too
+    # Below the mean, the lower half-width counts.
+    pred, sim = cases([-0.7, 2.0])
+    assert fit_scale(pred, sim, coverage=0.5) == pytest.approx(0.7, rel=1e-9)
+
+
+def test_an_extreme_widening_is_reported_and_an_impossible_one_refused(caplog):
+    pred, sim = cases([25.0, 30.0, 31.0, 32.0, 33.0], side=0.008)
+    with caplog.at_level("WARNING", logger="robe.model.ensemble"):
+        scale = fit_scale(pred, sim, coverage=0.8)
+    assert scale == pytest.approx(32.0, rel=1e-9)  # no longer a silent cap at 20
+    assert "x32" in caplog.text
+    # Members that agree exactly cannot be widened onto a simulated value that differs.
+    pred = np.full((3, 4), 0.5)
+    with pytest.raises(ValueError, match="agree exactly"):
+        fit_scale(pred, np.array([0.5, 0.6, 0.7, 0.8]), coverage=0.5)
+
+
 def disagreeing(target: str, slopes=(0.4, 0.4, -0.2)) -> Ensemble:
     """Stand-in members that agree at a release x of 0 and disagree more the farther it
     moves to either side: member k carries off a share 0.5 + slope_k x / BED_X of the

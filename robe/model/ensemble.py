@@ -13,6 +13,7 @@ back with ``torch.load(weights_only=True)``.
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 from typing import Any
 
@@ -34,6 +35,10 @@ FORMAT = "robe-ensemble-v1"
 QUANTILES = (0.1, 0.9)
 #: What the calibrated interval is meant to cover on held-out outcomes.
 COVERAGE = 0.8
+#: A fitted widening above this is reported: the members' spread then says little.
+EXTREME_SCALE = 20.0
+
+log = logging.getLogger(__name__)
 
 
 class Ensemble:
@@ -48,8 +53,8 @@ class Ensemble:
         settings = {repr(graph_settings(m)) for m in members}
         if len(settings) != 1 or len({m.config.dim for m in members}) != 1:
             raise ValueError("ensemble members must share their graph settings and dimension")
-        if not (np.isfinite(scale) and scale > 0):
-            raise ValueError(f"the interval scale must be positive, got {scale}")
+        if not (np.isfinite(scale) and scale >= 0):
+            raise ValueError(f"the interval scale must be finite and non-negative, got {scale}")
         self.members = list(members)
         self.scale = float(scale)
         self.graph = graph_settings(members[0])
@@ -85,21 +90,51 @@ class Ensemble:
         return np.clip(lo, 0.0, 1.0), np.clip(hi, 0.0, 1.0)
 
 
-def fit_scale(predicted: np.ndarray, simulated: np.ndarray, coverage: float = COVERAGE) -> float:
-    """The smallest widening of the members' quantile interval about their mean that covers
-    ``coverage`` of the simulated values: ``predicted`` (K, n) member values, ``simulated``
-    (n,). Searched on a grid from 0.5 to 20."""
+def needed_scale(predicted: np.ndarray, simulated: np.ndarray) -> np.ndarray:
+    """(n,) per case, the smallest widening of the members' quantile interval about their
+    mean that holds its simulated value: the distance of the simulated value from the mean
+    over the interval's half-width on that side; 0 at the mean, inf where that half-width is 0
+    (the members agree there) and the simulated value is elsewhere. ``predicted`` (K, n)
+    member values, ``simulated`` (n,)."""
     predicted = np.asarray(predicted, dtype=float)
     simulated = np.asarray(simulated, dtype=float)
     mean = predicted.mean(axis=0)
     lo, hi = np.quantile(predicted, QUANTILES, axis=0)
-    for scale in np.round(np.arange(0.5, 20.0 + 1e-9, 0.05), 2):
-        inside = (simulated >= mean - scale * (mean - lo) - 1e-12) & (
-            simulated <= mean + scale * (hi - mean) + 1e-12
+    half = np.where(simulated >= mean, hi - mean, mean - lo)
+    gap = np.abs(simulated - mean)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(gap == 0, 0.0, np.where(half > 0, gap / half, np.inf))
+
+
+def fit_scale(predicted: np.ndarray, simulated: np.ndarray, coverage: float = COVERAGE) -> float:
+    """The smallest widening of the members' quantile interval about their mean that covers
+    ``coverage`` of the simulated values: ``predicted`` (K, n) member values, ``simulated``
+    (n,). Exact: the ``coverage`` quantile (the smallest value at or above that share) of
+    ``needed_scale``, times 1 + 1e-12 so that rounding never leaves out the case that sets
+    it. A widening above ``EXTREME_SCALE`` is logged as a warning (the members' spread then
+    says little about the error); ``ValueError`` where no widening reaches ``coverage`` (too
+    many cases where the members agree exactly and the simulated value differs)."""
+    need = np.sort(needed_scale(predicted, simulated))
+    if not 0 < coverage <= 1 or not len(need):
+        raise ValueError(f"coverage must lie in (0, 1] and cases be given, got {coverage}")
+    k = min(max(int(np.ceil(coverage * len(need) - 1e-9)) - 1, 0), len(need) - 1)
+    scale = float(need[k])
+    if not np.isfinite(scale):
+        stuck = int(np.isinf(need).sum())
+        raise ValueError(
+            f"no widening of the members' interval covers {coverage:.0%} of the simulated "
+            f"values: in {stuck} of {len(need)} cases the members agree exactly and the "
+            "simulated value differs"
         )
-        if inside.mean() >= coverage:
-            return float(scale)
-    return 20.0
+    if scale > EXTREME_SCALE:
+        log.warning(
+            "the members' interval must be widened x%.3g to cover %.0f%% of the simulated "
+            "values (more than x%g): their spread says little about their error",
+            scale,
+            100 * coverage,
+            EXTREME_SCALE,
+        )
+    return scale * (1 + 1e-12)
 
 
 def save_ensemble(ensemble: Ensemble, path: str | Path) -> Path:

@@ -3,7 +3,9 @@ with a known answer and an in-place paper-fold world."""
 
 from __future__ import annotations
 
+import copy
 import importlib.util
+import io
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -17,10 +19,12 @@ from robe.data.cloud import process_cloud
 from robe.data.dataset import normalisation_stats
 from robe.data.graph import build_graph
 from robe.evaluation.records import RECORD_DEFAULTS
+from robe.geometry.bed import BED_X, BED_Z
 from robe.geometry.objective import COVER_RADIUS
 from robe.geometry.outcome import TargetPoints
-from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
+from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE, JOINTS
 from robe.model.network import ClothDynamics, ModelConfig
+from robe.sim.scene import ClothExplodedError, SimulationError
 
 
 def tiny_model(dim: int = 2) -> ClothDynamics:
@@ -94,15 +98,76 @@ def still(nodes: np.ndarray, actions: np.ndarray) -> np.ndarray:
     return np.zeros((len(actions), *nodes.shape))
 
 
+class FoldScene(PaperFoldScene):
+    """A paper-fold scene with the simulator scene's interface where the evaluation uses it:
+    ``apply(action, fork=)`` (in place with ``fork=False``) and ``run_forked(fn)`` (on a copy,
+    the arrays back through ``np.savez`` and the errors mapped as from the child process).
+
+    ``drape``: the sheet beyond the mattress's sides hangs straight down (a 2D model unfolds
+    it back out, a 3D model sees it at the edge). ``pose``: the person's pose instead of the
+    default's. ``explode_at``: the k-th in-place action (1 = the first) explodes the cloth."""
+
+    def __init__(
+        self,
+        seed: int = 3,
+        *,
+        drape: bool = False,
+        pose: np.ndarray | None = None,
+        explode_at: int | None = None,
+    ) -> None:
+        super().__init__(seed)
+        if pose is not None:
+            self._pose = np.asarray(pose, dtype=float).copy()
+        if drape:
+            side = np.abs(self._cloth[:, 0]) - BED_X
+            hang = side > 0
+            self._cloth[hang, 0] = np.sign(self._cloth[hang, 0]) * (BED_X + 0.002)
+            self._cloth[hang, 2] = BED_Z - 0.002 - side[hang]
+        self.explode_at, self.in_place = explode_at, 0
+
+    def apply(self, action, *, fork: bool = True):
+        if not fork:
+            self.in_place += 1
+            if self.in_place == self.explode_at:
+                raise ClothExplodedError(f"the test's explosion at action {self.in_place}")
+        out = super().apply(action)
+        if not fork:
+            self._cloth = out.cloth
+        return out
+
+    def run_forked(self, fn) -> dict[str, np.ndarray]:
+        buf = io.BytesIO()
+        try:
+            np.savez(buf, **fn(copy.deepcopy(self)))
+        except ClothExplodedError:
+            raise
+        except Exception as err:
+            raise SimulationError(f"{type(err).__name__}: {err}") from None
+        buf.seek(0)
+        with np.load(buf, allow_pickle=False) as data:
+            return {k: data[k] for k in data.files}
+
+
+def hand_off_the_bed(pose: np.ndarray = DEFAULT_POSE) -> np.ndarray:
+    """``pose`` with the right arm stretched out over the mattress's side, the wrist 8 cm
+    beyond it: body points under a draped sheet's hanging part."""
+    joints = np.asarray(pose, dtype=float).reshape(14, 2).copy()
+    joints[JOINTS.index("right_wrist")] = [BED_X + 0.08, -0.3]
+    joints[JOINTS.index("right_elbow")] = [BED_X - 0.05, -0.4]
+    return joints.ravel()
+
+
 class World:
     """A paper-fold scene driven in place: observe its surface, apply actions one by one."""
 
-    def __init__(self) -> None:
-        self.scene = PaperFoldScene(3)
+    def __init__(self, scene: PaperFoldScene | None = None) -> None:
+        self.scene = PaperFoldScene(3) if scene is None else scene
         self.applied: list[np.ndarray] = []
+        self.observed: list[np.ndarray] = []
 
     def observe(self) -> np.ndarray:
-        return self.scene.surface
+        self.observed.append(self.scene.surface)
+        return self.observed[-1]
 
     def execute(self, action: np.ndarray) -> None:
         self.applied.append(np.array(action))
@@ -123,6 +188,7 @@ def record(**fields) -> dict:
         "action_rx": 0.3,
         "action_ry": 0.4,
         "grasp_valid": True,
+        "grasp_valid_step1": True,
         "tp": 3,
         "fn": 1,
         "fp": 0.5,

@@ -2,38 +2,94 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
-from helpers import World, tiny_model
+from helpers import FoldScene, StandInModel, World, hand_off_the_bed, still, tiny_model
 
-from robe.planning.cmaes import plan
+from robe.geometry.objective import f_score
+from robe.model.network import graph_settings
+from robe.planning.cmaes import Problem, plan
 from robe.planning.multistep import MAX_STEPS, check_steps, uncover
 from robe.planning.settings import PlanConfig
 
 CFG = PlanConfig(iterations=3, population=4)
 
 
-def test_the_first_action_is_single_step_robe_and_the_loop_executes_what_it_plans():
+def same_plan(a, b) -> bool:
+    """Two plans alike in everything but the time they took."""
+    return {k: v for k, v in a.to_json().items() if k != "seconds"} == {
+        k: v for k, v in b.to_json().items() if k != "seconds"
+    }
+
+
+def gain(model, episode, cloud, result, target, pose, body) -> float:
+    """A plan's predicted F1 over that of the cloth as observed before it, both counted from
+    the episode's start: what the stop rule reads, computed here through the planner's own
+    coverage (``Problem``)."""
+    problem = Problem(cloud, pose, body, target, CFG, graph_settings(model))
+    now = f_score(problem.target_mask, episode.start, problem.before, problem.head_mask).f1
+    return result.predicted_f1 - now
+
+
+def test_the_first_action_is_single_step_robe_and_the_loop_stops_by_its_rule():
     model, world = tiny_model(), World()
     scene = world.scene
-    single = plan(model, scene.surface, scene.pose, scene.body, "right_leg", CFG)
+    pose, body = scene.pose, scene.body
+    single = plan(model, scene.surface, pose, body, "right_leg", CFG)
     episode = uncover(
-        model,
-        world.observe,
-        world.execute,
-        scene.pose,
-        scene.body,
-        "right_leg",
-        CFG,
-        max_steps=3,
-        min_gain=0.0,
+        model, world.observe, world.execute, pose, body, "right_leg", CFG, max_steps=3, min_gain=0.0
     )
     np.testing.assert_array_equal(episode.actions[0], single.action)
-    assert 1 <= episode.steps <= 3
+    assert same_plan(episode.plans[0], single)
+    np.testing.assert_array_equal(episode.start, single.covered_before)
     assert len(world.applied) == episode.steps == len(episode.plans)
     for done, planned in zip(world.applied, episode.actions, strict=True):
         np.testing.assert_array_equal(done, planned)
-    assert episode.stopped in ("max_steps", "small_gain")
+    # Every later action was planned to gain at least min_gain over the cloth observed
+    # before it; the loop stops on a plan that gains less, else at its budget.
+    for k in range(1, episode.steps):
+        assert (
+            gain(model, episode, world.observed[k], episode.plans[k], "right_leg", pose, body) >= 0
+        )
+    if episode.stopped == "small_gain":
+        assert episode.steps < 3
+        cloud = world.observed[episode.steps]
+        assert gain(model, episode, cloud, episode.declined, "right_leg", pose, body) < 0
+    else:
+        assert (episode.stopped, episode.steps, episode.declined) == ("max_steps", 3, None)
+
+
+def test_a_model_that_predicts_no_change_stops_at_the_first_replan_unless_no_gain_is_asked():
+    model, target = StandInModel(still), "left_leg"
+    world = World()
+    pose, body = world.scene.pose, world.scene.body
+    stop = uncover(model, world.observe, world.execute, pose, body, target, CFG, min_gain=0.01)
+    assert (stop.steps, stop.stopped) == (1, "small_gain")
+    assert gain(model, stop, world.observed[1], stop.declined, target, pose, body) == 0.0
+    world = World()
+    on = uncover(model, world.observe, world.execute, pose, body, target, CFG, min_gain=0.0)
+    assert (on.steps, on.stopped, on.declined) == (3, "max_steps", None)
+    assert len(world.applied) == 3
+
+
+def test_a_3d_models_loop_starts_from_single_step_robes_plan_on_a_draped_blanket():
+    """A blanket hanging over the mattress's side and a hand stretched out over it: a 2D
+    model unfolds the hanging cloth over the hand, a 3D model sees the hand bare. The loop
+    counts from the coverage the 3D model's own plan reads."""
+    model, target = tiny_model(dim=3), "left_leg"
+    world = World(FoldScene(drape=True, pose=hand_off_the_bed()))
+    scene = world.scene
+    pose, body = scene.pose, scene.body
+    single = plan(model, scene.surface, pose, body, target, CFG)
+    unfolded = Problem(scene.surface, pose, body, target, CFG, {**model.graph, "mode": "2d"})
+    assert (unfolded.before & ~single.covered_before).any()  # the two readings differ here
+    episode = uncover(
+        model, world.observe, world.execute, pose, body, target, CFG, max_steps=2, min_gain=0.0
+    )
+    assert same_plan(episode.plans[0], single)
+    np.testing.assert_array_equal(episode.start, single.covered_before)
 
 
 def test_a_large_min_gain_stops_after_the_first_action():
@@ -70,3 +126,134 @@ def test_one_step_budget_acts_once():
 def test_bad_budgets_are_refused(steps, gain):
     with pytest.raises(ValueError, match=r"max_steps|min_gain"):
         check_steps(steps, gain)
+
+
+# --------------------------------------------------------------------------- in the evaluation
+
+
+def shard(monkeypatch, model, scene_of, *methods, action_space="sim", multistep=None):
+    """``evaluate_shard`` records of one rollout of ``methods`` (robe, robe_multi) with
+    ``model`` on the stand-in scene ``scene_of()`` (a fresh one per rollout) instead of a
+    simulated one."""
+    from robe.evaluation import rollouts
+
+    monkeypatch.setattr(rollouts, "settled_scene", lambda d, seed, *a, **k: (scene_of(), seed))
+    monkeypatch.setattr(rollouts, "load_group", lambda *a: lambda spec, target: model)
+    params = rollouts.EvalParams(
+        "robe_multi-tiny",
+        tuple(rollouts.MethodSpec(m, "tiny", "reference") for m in methods),
+        "training",
+        0,
+        1,
+        action_space=action_space,
+        plan={"iterations": 3, "population": 4},
+        multistep={"max_steps": 3, "min_gain": 0.0, **(multistep or {})},
+    )
+    records = rollouts.evaluate_shard(params)
+    return {r["method"]: r for r in records}
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("space", ["sim", "robot"])
+def test_the_loops_first_action_is_robes_in_every_action_space_and_model_mode(
+    monkeypatch, space, dim
+):
+    from robe.geometry.bed import ACTION_SPACES
+
+    def scene():
+        return FoldScene(drape=True, pose=hand_off_the_bed())
+
+    got = shard(
+        monkeypatch,
+        tiny_model(dim),
+        scene,
+        "robe",
+        "robe_multi",
+        action_space=space,
+        multistep={"max_steps": 1},
+    )
+    one, loop = got["robe"], got["robe_multi"]
+    action = [f"action_{c}" for c in ("gx", "gy", "rx", "ry")]
+    assert [loop[k] for k in action] == [one[k] for k in action]
+    low, high = ACTION_SPACES[space]
+    assert np.all(np.array([one[k] for k in action]) >= low)
+    assert np.all(np.array([one[k] for k in action]) <= high)
+    for key in ("predicted_f1", "f1", "grasp_valid", "steps", "status"):
+        assert loop[key] == one[key], key
+
+
+def failing_at(monkeypatch, call: int) -> None:
+    """The loop's ``call``-th plan (1 = the first) raises."""
+    from robe.planning import multistep
+
+    real, calls = multistep.plan, []
+
+    def flaky(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == call:
+            raise RuntimeError("the planner failed")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(multistep, "plan", flaky)
+
+
+def test_a_failed_later_step_keeps_the_f1_reached_before_it(monkeypatch, caplog):
+    failing_at(monkeypatch, 2)
+    with caplog.at_level("WARNING", logger="robe.evaluation.rollouts"):
+        rec = shard(monkeypatch, tiny_model(), FoldScene, "robe_multi")["robe_multi"]
+    assert rec["status"] == "plan_failed"
+    assert rec["steps"] == 1
+    assert rec["f1"] == rec["f1_step1"]
+    assert rec["grasp_valid"] == rec["grasp_valid_step1"] in (0.0, 1.0)
+    assert np.isnan(rec["f1_step2"])
+    assert np.isnan(rec["grasp_valid_step2"])
+    assert np.isfinite(rec["predicted_f1"])
+    assert "step 2 of the loop failed to plan" in caplog.text
+    assert "Traceback" in caplog.text
+    assert "the planner failed" in caplog.text
+
+
+def test_an_explosion_at_a_later_step_keeps_the_f1_reached_before_it(monkeypatch):
+    rec = shard(monkeypatch, tiny_model(), lambda: FoldScene(explode_at=2), "robe_multi")
+    rec = rec["robe_multi"]
+    assert rec["status"] == "exploded"
+    assert rec["steps"] == 1
+    assert rec["f1"] == rec["f1_step1"]
+    assert np.isnan(rec["grasp_valid_step2"])
+
+
+def test_a_loop_whose_first_plan_fails_records_no_grasp(monkeypatch):
+    failing_at(monkeypatch, 1)
+    rec = shard(monkeypatch, tiny_model(), FoldScene, "robe_multi")["robe_multi"]
+    assert (rec["status"], rec["steps"], rec["f1"]) == ("plan_failed", 0, 0.0)
+    assert np.isnan(rec["grasp_valid"])  # nothing was executed: not a missed grasp
+    assert np.isnan(rec["action_gx"])
+
+
+def test_a_failed_plan_is_recorded_as_such_with_no_grasp_for_either_method(monkeypatch, caplog):
+    broken = StandInModel(lambda nodes, actions: np.full((len(actions), *nodes.shape), np.nan))
+    with caplog.at_level("WARNING", logger="robe.evaluation.rollouts"):
+        got = shard(monkeypatch, broken, FoldScene, "robe", "robe_multi")
+    for rec in got.values():
+        assert (rec["status"], rec["steps"], rec["f1"]) == ("plan_failed", 0, 0.0)
+        assert np.isnan(rec["grasp_valid"])
+    assert caplog.text.count("predicted displacement is not finite") >= 2
+
+
+def test_planning_time_leaves_out_the_simulators(monkeypatch):
+    """Each action of this scene takes 1000 s on the clock that every timer reads; planning
+    a tiny model's 12 candidates takes a fraction of one. Neither method's planning time
+    holds the actions."""
+    real, spent = time.perf_counter, [0.0]
+    monkeypatch.setattr(time, "perf_counter", lambda: real() + spent[0])
+
+    class Slow(FoldScene):
+        def apply(self, action, *, fork: bool = True):
+            spent[0] += 1000.0
+            return super().apply(action, fork=fork)
+
+    got = shard(monkeypatch, tiny_model(), Slow, "robe", "robe_multi", multistep={"max_steps": 2})
+    assert got["robe_multi"]["steps"] >= 1
+    assert spent[0] >= 2000.0  # both methods acted
+    for rec in got.values():
+        assert 0 < rec["planning_s"] < 1000.0

@@ -322,6 +322,43 @@ def test_a_risk_averse_ensemble_row_is_set_against_the_same_ensemble_planned_wit
     assert (gain["n"] == N_SEEDS).all()
 
 
+def test_grasp_figures_count_the_actions_executed_and_nothing_else(tmp_path):
+    """A failed plan made no grasp (it used to count as a missed one); a closed loop's every
+    action counts once."""
+    from robe.evaluation.rollouts import write_records
+
+    nan = math.nan
+    failed = {"f1": 0.0, "steps": 0, "grasp_valid": nan, "grasp_valid_step1": nan}
+    multi = {"method": "robe_multi", "variant": MAIN, "planner": "reference"}
+    rows = [
+        record(scene_seed=1, grasp_valid=True, grasp_valid_step1=True),
+        record(scene_seed=2, grasp_valid=False, grasp_valid_step1=False),
+        record(scene_seed=3, status="plan_failed", **failed),
+        record(
+            scene_seed=1,
+            **multi,
+            steps=3,
+            grasp_valid=1.0,
+            grasp_valid_step1=1.0,
+            grasp_valid_step2=0.0,
+            grasp_valid_step3=1.0,
+        ),
+        record(scene_seed=2, **multi, status="plan_failed", **failed),
+        record(scene_seed=3, **multi, status="exploded", **failed),
+    ]
+    df = load_records(write_records(rows, tmp_path / "r.parquet"))
+    assert df["grasp_valid"].dtype == float
+    long = table1_long(df, MAIN).set_index(["distribution", "label"])
+    geo, loop = long.loc[("training", "Geometric")], long.loc[("training", "RoBE multi-step")]
+    assert (geo["grasps"], geo["grasp_valid"]) == (2, 0.5)
+    assert (loop["grasps"], loop["grasp_valid"]) == (3, pytest.approx(2 / 3))
+    assert (geo["plan_failed"], loop["plan_failed"], loop["exploded"]) == (1, 1, 1)
+    header, md_rows = tables._diagnostics_display(long.reset_index())
+    cells = {r[1]: dict(zip(header, r, strict=True)) for r in md_rows}
+    column = "Grasp on cloth (of actions executed)"
+    assert (cells["Geometric"][column], cells["RoBE multi-step"][column]) == ("50%", "67%")
+
+
 # --------------------------------------------------------------------------- writers, figure
 
 

@@ -21,7 +21,11 @@ from robe.sim.distributions import DISTRIBUTIONS
 _NAN = float("nan")
 #: The one record schema: every column of a record file, in order, with the value a rollout
 #: starts from before anything is measured (a missing number is NaN, a count 0). Written by
-#: the evaluation and required by the tables; ``RECORD_COLUMNS`` is its keys.
+#: the evaluation (each column with its default's type) and required by the tables;
+#: ``RECORD_COLUMNS`` is its keys. ``grasp_valid`` is 1.0 where the (first) action's grasp
+#: held cloth, 0.0 where it did not, NaN where no action was executed and scored (the plan
+#: failed, the cloth exploded); ``grasp_valid_step<k>`` the same for action k of an episode,
+#: beside its ``f1_step<k>``; ``steps`` counts those actions.
 RECORD_DEFAULTS: dict[str, object] = {
     "method": "",
     "variant": "",
@@ -36,7 +40,7 @@ RECORD_DEFAULTS: dict[str, object] = {
     "action_gy": _NAN,
     "action_rx": _NAN,
     "action_ry": _NAN,
-    "grasp_valid": False,
+    "grasp_valid": _NAN,
     "tp": 0,
     "fn": 0,
     "fp": 0.0,
@@ -50,6 +54,9 @@ RECORD_DEFAULTS: dict[str, object] = {
     "f1_step1": _NAN,
     "f1_step2": _NAN,
     "f1_step3": _NAN,
+    "grasp_valid_step1": _NAN,
+    "grasp_valid_step2": _NAN,
+    "grasp_valid_step3": _NAN,
     "planning_s": _NAN,
     # Upper bounds (``robe.evaluation.ceiling``): the best F1 among the candidates
     # simulated, and how many were.
@@ -59,7 +66,7 @@ RECORD_DEFAULTS: dict[str, object] = {
 RECORD_COLUMNS: tuple[str, ...] = tuple(RECORD_DEFAULTS)
 
 #: What happened to a rollout: scored normally, the planner raised, the cloth exploded (the
-#: last two count with F1 0).
+#: last two count with F1 0, or in a closed loop with the F1 its earlier actions reached).
 STATUSES: tuple[str, ...] = ("ok", "plan_failed", "exploded")
 
 #: Columns the table functions need (a frame may omit the others).

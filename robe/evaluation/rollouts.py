@@ -15,8 +15,10 @@ the grid is paired; targets cycle through the ten in order, so every cell holds 
 equally often and rollout k has the same target in every distribution.
 
 Nothing is dropped: a plan that raises and an action whose cloth explodes are recorded with
-their ``status`` and F1 0; a scene that explodes while settling is replaced, for every
-method alike, by the next seed of its own stream.
+their ``status`` and F1 0 (a closed loop with the F1 its earlier actions reached), and their
+traceback is logged; a scene that explodes while settling is replaced, for every method
+alike, by the next seed of its own stream. ``planning_s`` times planning alone for every
+method, never the simulator; a grasp's validity is recorded for the actions executed only.
 """
 
 from __future__ import annotations
@@ -245,8 +247,9 @@ def _rollout(
         )
         return {**record, "status": "exploded"}
     score = scorer.score(scene.samples.points(outcome.cloth), a)
-    record.update(steps=1, f1_step1=score.f1)
-    return {**record, **score.record(), "grasp_valid": bool(outcome.grasp_valid)}
+    valid = float(outcome.grasp_valid)
+    record.update(steps=1, f1_step1=score.f1, grasp_valid=valid, grasp_valid_step1=valid)
+    return {**record, **score.record()}
 
 
 def _upper_bound(
@@ -282,7 +285,10 @@ def _upper_bound(
             "scene %d, %s: failed: %s\n%s", seed, _name(record), err, traceback.format_exc()
         )
         return {**record, "status": "plan_failed", "planning_s": time.perf_counter() - t0}
-    return {**record, **row}
+    row = {**record, **row}
+    # A grasp's validity where its outcome was scored, as for every method.
+    row["grasp_valid"] = float(row["grasp_valid"]) if row["status"] == "ok" else float("nan")
+    return {**row, "grasp_valid_step1": row["grasp_valid"]}
 
 
 def _multistep(
@@ -298,69 +304,104 @@ def _multistep(
 ) -> dict:
     """RoBE in a closed loop (``robe.planning.multistep``) on a fork of the settled scene:
     the actions one after another on the same blanket, each outcome scored from the
-    episode's start; the record holds the final scores and the F1 after every step."""
-    from robe.planning.multistep import uncover
+    episode's start; the record holds the first action, the scores after the last action
+    scored, and the F1 and grasp validity after every step. The loop plans under the same
+    config as single-step RoBE (action space, seed), so its first action is RoBE's. A step
+    that fails ends the episode with its status; the actions before it keep their F1."""
+    from robe.planning.multistep import EpisodeFailed, uncover
 
     settings = params.multistep
+    cfg = replace(cfg, action_space=params.action_space, seed=seed % 2**31)
 
     def episode(world) -> dict[str, np.ndarray]:
-        f1s, final = [], []
+        valid, scores = [], []
 
         def execute(action: np.ndarray) -> None:
             out = world.apply(action, fork=False)
-            final[:] = [world.samples.points(out.cloth), action]
-            f1s.append(scorer.score(final[0], action).f1)
+            scores.append(scorer.score(world.samples.points(out.cloth), action))
+            valid.append(float(out.grasp_valid))
 
-        result = uncover(
-            model,
-            lambda: _observation(spec, model, world),
-            execute,
-            world.pose,
-            world.body,
-            target,
-            replace(cfg, seed=seed % 2**31),
-            max_steps=int(settings.get("max_steps", 3)),
-            min_gain=float(settings.get("min_gain", 0.02)),
-        )
-        score = scorer.score(*final)
+        status, error, attempted = "ok", "", None
+        try:
+            result = uncover(
+                model,
+                lambda: _observation(spec, model, world),
+                execute,
+                world.pose,
+                world.body,
+                target,
+                cfg,
+                max_steps=int(settings.get("max_steps", 3)),
+                min_gain=float(settings.get("min_gain", 0.02)),
+            )
+        except EpisodeFailed as err:
+            result, attempted = err.episode, err.attempted
+            exploded = isinstance(err.__cause__, ClothExplodedError)
+            status = "exploded" if exploded else "plan_failed"
+            error = f"{err}\n" + "".join(traceback.format_exception(err.__cause__))
+        # The first action planned, and the prediction of the state the episode reached (as
+        # single-step RoBE's record, the attempted action's where none was carried out).
+        first = result.plans[0] if result.plans else attempted
+        last = result.plans[-1] if result.plans else attempted
         return {
-            "actions": np.array(result.actions),
-            "f1s": np.array(f1s),
-            "predicted": np.array(result.plans[-1].predicted_f1),
-            "seconds": np.array(result.seconds),
-            "scores": np.array(
-                [score.tp, score.fn, score.fp, score.f1, score.f1_paper, score.objective]
+            "status": np.array(status),
+            "error": np.array(error),
+            "first": np.array(np.full(4, np.nan) if first is None else first.action),
+            "valid": np.array(valid, dtype=float),
+            "f1s": np.array([s.f1 for s in scores], dtype=float),
+            "scores": np.array(_scores(scores[-1]) if scores else np.full(6, np.nan)),
+            "predicted": np.array(
+                np.full(3, np.nan)
+                if last is None
+                else [last.predicted_f1, last.predicted_f1_low, last.predicted_f1_high]
             ),
+            "planning_s": np.array(result.planning_s),
         }
 
     t0 = time.perf_counter()
     try:
         out = scene.run_forked(episode)
-    except ClothExplodedError as err:
-        log.warning("scene %d, %s: the cloth exploded: %s", seed, _name(record), err)
-        return {**record, "status": "exploded", "planning_s": time.perf_counter() - t0}
-    except Exception as err:  # the planner (or anything else) failed in the child
-        log.warning("scene %d, %s: the episode failed: %s", seed, _name(record), err)
-        return {**record, "status": "plan_failed", "planning_s": time.perf_counter() - t0}
-    tp, fn, fp, f1, f1_paper, objective = out["scores"].tolist()
-    first = out["actions"][0]
+    except Exception as err:  # the episode itself could not run: nothing was scored
+        status = "exploded" if isinstance(err, ClothExplodedError) else "plan_failed"
+        log.warning(
+            "scene %d, %s: the episode failed: %s\n%s",
+            seed,
+            _name(record),
+            err,
+            traceback.format_exc(),
+        )
+        return {**record, "status": status, "planning_s": time.perf_counter() - t0}
+    status = str(out["status"])
+    if status != "ok":
+        log.warning("scene %d, %s: %s", seed, _name(record), str(out["error"]))
+    f1s, valid = out["f1s"].tolist(), out["valid"].tolist()
     record.update(
-        {f"action_{c}": float(v) for c, v in zip(("gx", "gy", "rx", "ry"), first, strict=True)}
+        {
+            f"action_{c}": float(v)
+            for c, v in zip(("gx", "gy", "rx", "ry"), out["first"], strict=True)
+        }
     )
-    record.update({f"f1_step{k + 1}": float(v) for k, v in enumerate(out["f1s"])})
+    record.update({f"f1_step{k + 1}": v for k, v in enumerate(f1s)})
+    record.update({f"grasp_valid_step{k + 1}": v for k, v in enumerate(valid)})
+    predicted, low, high = out["predicted"].tolist()
+    if f1s:
+        tp, fn, fp, f1, f1_paper, objective = out["scores"].tolist()
+        record.update(tp=int(tp), fn=int(fn), fp=fp, f1=f1, f1_paper=f1_paper, objective=objective)
     return {
         **record,
-        "grasp_valid": True,
-        "tp": int(tp),
-        "fn": int(fn),
-        "fp": fp,
-        "f1": f1,
-        "f1_paper": f1_paper,
-        "objective": objective,
-        "steps": len(out["f1s"]),
-        "predicted_f1": float(out["predicted"]),
-        "planning_s": float(out["seconds"]),
+        "status": status,
+        "grasp_valid": valid[0] if valid else float("nan"),
+        "steps": len(f1s),
+        "predicted_f1": predicted,
+        "predicted_f1_low": low,
+        "predicted_f1_high": high,
+        "planning_s": float(out["planning_s"]),
     }
+
+
+def _scores(score) -> list[float]:
+    """An outcome's record numbers in a fixed order (the child's array of them)."""
+    return [score.tp, score.fn, score.fp, score.f1, score.f1_paper, score.objective]
 
 
 def write_records(records: list[dict], out: str | Path) -> Path:
@@ -368,4 +409,7 @@ def write_records(records: list[dict], out: str | Path) -> Path:
     import pandas as pd
 
     frame = pd.DataFrame.from_records(records, columns=list(RECORD_COLUMNS))
-    return write_parquet(out, frame)
+    # Numbers that may be missing (NaN) are floats in every file, whatever the rows hold
+    # (a grasp's validity is True, False or NaN).
+    floats = [c for c, v in RECORD_DEFAULTS.items() if isinstance(v, float)]
+    return write_parquet(out, frame.astype(dict.fromkeys(floats, float)))

@@ -97,16 +97,36 @@ def _stats(f1: pd.Series) -> tuple[int, float, float]:
 # --------------------------------------------------------------------------- Table I
 
 
+#: A record's per-action grasp validity (``robe.evaluation.records.RECORD_DEFAULTS``).
+GRASP_STEPS = ("grasp_valid_step1", "grasp_valid_step2", "grasp_valid_step3")
+
+
+def _grasps(cell: pd.DataFrame) -> np.ndarray:
+    """The grasp validity (1.0 / 0.0) of every action the cell's rollouts executed, each
+    once: a closed loop's every step, a one-action rollout's one; nothing for a rollout
+    whose plan failed or whose cloth exploded (no grasp was made and scored)."""
+    steps = [c for c in GRASP_STEPS if c in cell]
+    held = cell[steps].apply(pd.to_numeric, errors="coerce").to_numpy(float)
+    held = held.reshape(len(cell), len(steps))
+    if "grasp_valid" in cell:  # a record without per-step columns filled: its one action
+        one = pd.to_numeric(cell["grasp_valid"], errors="coerce").to_numpy(float)
+        none = ~np.isfinite(held).any(axis=1)
+        held = np.column_stack([held, np.where(none, one, np.nan)])
+    return held[np.isfinite(held)]
+
+
 def _cell_stats(cell: pd.DataFrame) -> dict:
-    """Numbers of one table cell: F1 (reference) and paper-text F1 mean/std, how often the
-    grasp held cloth, how many plans failed or exploded, and the mean predicted-minus-simulated
-    F1 where the method predicts (RoBE)."""
+    """Numbers of one table cell: F1 (reference) and paper-text F1 mean/std, how often an
+    executed action's grasp held cloth, how many plans failed or exploded, and the mean
+    predicted-minus-simulated F1 where the method predicts (RoBE)."""
     n, mean, std = _stats(cell["f1"]) if len(cell) else (0, math.nan, math.nan)
     out = {"n": n, "mean": mean, "std": std}
     if "f1_paper" in cell:
         _, out["paper_f1_mean"], out["paper_f1_std"] = _stats(cell["f1_paper"])
-    if "grasp_valid" in cell:
-        out["grasp_valid"] = float(cell["grasp_valid"].mean()) if n else math.nan
+    if "grasp_valid" in cell or GRASP_STEPS[0] in cell:
+        held = _grasps(cell)
+        out["grasps"] = int(held.size)
+        out["grasp_valid"] = float(np.sort(held).mean()) if held.size else math.nan
     if "status" in cell:
         for status in ("plan_failed", "exploded"):
             out[status] = int((cell["status"] == status).sum())
@@ -276,14 +296,14 @@ def _differences_display(diffs: pd.DataFrame):
 
 
 def _diagnostics_display(long: pd.DataFrame):
-    """Per cell: rollouts, grasps on the cloth, failed plans, explosions, actions per rollout,
-    the mean predicted-minus-simulated F1 (RoBE) and how often an ensemble's interval held
-    the simulated F1, from ``table1_long``."""
+    """Per cell: rollouts, the share of executed actions whose grasp held cloth, failed plans,
+    explosions, actions per rollout, the mean predicted-minus-simulated F1 (RoBE) and how
+    often an ensemble's interval held the simulated F1, from ``table1_long``."""
     header = [
         "Distribution",
         "Method",
         "n",
-        "Grasp on cloth",
+        "Grasp on cloth (of actions executed)",
         "Plan failed",
         "Exploded",
         "Actions",
@@ -301,7 +321,7 @@ def _diagnostics_display(long: pd.DataFrame):
                 DISTRIBUTION_NAMES.get(r.distribution, r.distribution),
                 r.label,
                 str(r.n),
-                f"{100 * r.grasp_valid:.0f}%",
+                "—" if not math.isfinite(r.grasp_valid) else f"{100 * r.grasp_valid:.0f}%",
                 str(r.plan_failed),
                 str(r.exploded),
                 num(r.actions, ".2f"),
@@ -361,8 +381,10 @@ def write_tables(
     header, md_rows = _diagnostics_display(t1)
     put(
         "diagnostics.md",
-        "Per cell: how often the grasp held cloth, failed plans and cloth explosions "
-        "(counted with F1 0), actions per rollout, RoBE's mean predicted minus simulated F1, "
+        "Per cell: how often an executed action's grasp held cloth (every action of a "
+        "closed loop; none where the plan failed or the cloth exploded), failed plans and "
+        "cloth explosions (counted with F1 0; a closed loop keeps the F1 its earlier actions "
+        "reached), actions per rollout, RoBE's mean predicted minus simulated F1, "
         "and how often an ensemble's predicted interval held the simulated F1\n\n"
         + to_markdown(header, md_rows, left=2),
     )

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial import cKDTree
 
-from robe.data.cloud import process_observation
+from robe.data.cloud import ProcessedCloud, process_observation
 from robe.data.dataset import NODES_OF
 from robe.data.graph import build_graph
 from robe.geometry.bed import GRASP_RADIUS, scale_action, unscale_action
@@ -122,6 +122,31 @@ class PlanResult:
         }
 
 
+#: How a plan builds its graph where the model does not say (``Problem``'s ``graph``).
+DEFAULT_GRAPH = {"voxel": 0.05, "radius": 0.06, "mode": "2d", "observation": "surface"}
+
+
+def observed_nodes(cloud: np.ndarray, graph: dict | None = None) -> ProcessedCloud:
+    """The planner's nodes of an observed (N, 3) cloud under a model's graph settings
+    (``DEFAULT_GRAPH`` where not given): a 2D model's unfold the overhang, a 3D model's keep
+    it. Coverage read off anything else is not what the plan counts from."""
+    graph = {**DEFAULT_GRAPH, **(graph or {})}
+    return process_observation(
+        np.asarray(cloud, dtype=float),
+        float(graph["voxel"]),
+        graph["mode"],
+        NODES_OF[graph["observation"]],
+    )
+
+
+def observed_coverage(
+    cloud: np.ndarray, points: np.ndarray, graph: dict | None, radius: float
+) -> np.ndarray:
+    """(P,) bool: the body points covered under an observed cloud as the planner sees it
+    (``observed_nodes``): ``Problem.before`` when no coverage is passed."""
+    return covered(points, observed_nodes(cloud, graph).initial[:, :2], radius)
+
+
 class Problem:
     """Everything fixed during one plan: the graph, body points, coverage before, limits."""
 
@@ -139,31 +164,23 @@ class Problem:
         voxel, radius, mode); default 5 cm voxels, 6 cm edges, 2D. ``covered_before``: the
         body points' coverage the objective counts from (default: under this cloud; a
         multi-step episode passes its start's)."""
-        graph = {
-            "voxel": 0.05,
-            "radius": 0.06,
-            "mode": "2d",
-            "observation": "surface",
-            **(graph or {}),
-        }
-        voxel, radius, mode = float(graph["voxel"]), float(graph["radius"]), graph["mode"]
-        nodes = NODES_OF[graph["observation"]]
+        graph = {**DEFAULT_GRAPH, **(graph or {})}
         self.cfg = cfg
         self.target = target
         self.low, self.high = cfg.space()
         cloud = np.asarray(cloud, dtype=float)
-        proc = process_observation(cloud, voxel, mode, nodes)
+        proc = observed_nodes(cloud, graph)
         self._proc = proc
         self.nodes = proc.initial  # (M, D)
         self.nodes_2d = self.nodes[:, :2]
-        self.radius = radius
-        self.graph = build_graph(self.nodes, np.zeros(4), radius)
+        self.radius = float(graph["radius"])
+        self.graph = build_graph(self.nodes, np.zeros(4), self.radius)
         self._cloth_index = cKDTree(cloud[:, :2])  # built once for every population
         tp = TargetPoints.of(pose, body, target)
         self.points, self.roles = tp.points, tp.roles
         self.target_mask, self.head_mask = tp.target_mask, tp.head_mask
         self.before = (
-            covered(tp.points, self.nodes_2d, cfg.cover_radius)
+            covered(tp.points, self.nodes_2d, cfg.cover_radius)  # = observed_coverage
             if covered_before is None
             else np.asarray(covered_before, dtype=bool)
         )

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -308,6 +310,42 @@ def test_a_grasp_with_no_cloth_under_it_moves_along_the_pull_to_the_cloth() -> N
     assert leg.snapped
     assert leg.grasp[1] == pytest.approx(0.60, abs=0.01)
     assert leg.grasp[1] < leg.p1[1]
+
+
+def test_a_plan_names_its_fallbacks() -> None:
+    assert geometric_action(DEFAULT_POSE, SHEET, "upper_body").fallback == ""
+    assert geometric_action(DEFAULT_POSE, np.empty((0, 2)), "right_arm").fallback == "edge"
+    assert geometric_action(DEFAULT_POSE, _draped(y0=-0.52), "upper_body").fallback == "snapped"
+    both = GeometricPlan(np.zeros(4), "lower_body", "right_leg", *np.zeros((4, 2)), None)
+    assert replace(both, edge_fallback=True, snapped=True).fallback == "edge+snapped"
+
+
+def test_the_fallbacks_reach_the_records_and_the_diagnostics(monkeypatch, tmp_path) -> None:
+    """Two stand-in scenes: the blanket pushed off the right side (the right arm's edge search
+    finds no cloth and takes the bed's edge), and pulled 30 cm toward the feet (nothing under
+    the point between the shoulders: the grasp moves down to the blanket)."""
+    from helpers import FoldScene
+
+    from robe.evaluation import rollouts, tables
+    from robe.evaluation.records import load_records
+
+    def scene(seed: int) -> FoldScene:
+        out = FoldScene()
+        out._cloth[:, :2] += [-0.6, 0.0] if seed == 1 else [0.0, 0.3]
+        return out
+
+    monkeypatch.setattr(rollouts, "rollout_plan", lambda *a: [(1, "right_arm"), (2, "upper_body")])
+    monkeypatch.setattr(rollouts, "settled_scene", lambda d, seed, *a, **k: (scene(seed), seed))
+    params = rollouts.EvalParams("geometric", (rollouts.MethodSpec("geometric"),), "training", 0, 2)
+    records = rollouts.evaluate_shard(params)
+    assert [r["fallback"] for r in records] == ["edge", "snapped"]
+    df = load_records(rollouts.write_records(records, tmp_path / "shard.parquet"))
+    long = tables.table1_long(df, "gnn2d")
+    cell = long[(long["distribution"] == "training") & (long["label"] == "Geometric")].iloc[0]
+    assert (cell["fallback_edge"], cell["fallback_snapped"]) == (1, 1)
+    header, rows = tables._diagnostics_display(long)
+    row = dict(zip(header, next(r for r in rows if r[1] == "Geometric"), strict=True))
+    assert row["Geometric fallbacks (edge / grasp snapped)"] == "1 / 1"
 
 
 @pytest.mark.slow

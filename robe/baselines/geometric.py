@@ -103,6 +103,10 @@ EDGE_WIDTH = 0.04
 #: Cloth this far (m) below the mattress top still counts as top surface (resting cloth sits
 #: a collision margin above it; hanging cloth is far below).
 TOP_TOLERANCE = 0.01
+#: Names of the fallbacks (``GeometricPlan.fallback``): the edge search found no cloth and
+#: took the bed's edge (``edge_fallback``); the grasp had no cloth under it and moved along the
+#: pull to the first cloth (``snapped``).
+FALLBACKS = ("edge", "snapped")
 
 _J = {name: k for k, name in enumerate(JOINTS)}
 
@@ -170,6 +174,13 @@ class GeometricPlan:
     edge: np.ndarray | None
     edge_fallback: bool = False
     snapped: bool = False
+
+    @property
+    def fallback(self) -> str:
+        """The fallbacks the rule took, as an evaluation record holds them: ``FALLBACKS``
+        names joined by "+" ("edge", "snapped", "edge+snapped"), "" for none."""
+        taken = (self.edge_fallback, self.snapped)
+        return "+".join(n for n, on in zip(FALLBACKS, taken, strict=True) if on)
 
     @property
     def grasp(self) -> np.ndarray:

@@ -62,12 +62,21 @@ RECORD_DEFAULTS: dict[str, object] = {
     # simulated, and how many were.
     "f1_best_seen": _NAN,
     "simulated": 0,
+    # The geometric rule's fallbacks (``robe.baselines.geometric.GeometricPlan.fallback``):
+    # "edge" (no cloth on the edge search's line: the bed's edge taken instead), "snapped"
+    # (no cloth under the strategy's grasp: moved along the pull to the first cloth), joined
+    # by "+"; "" for none and for every other method.
+    "fallback": "",
 }
 RECORD_COLUMNS: tuple[str, ...] = tuple(RECORD_DEFAULTS)
 
 #: What happened to a rollout: scored normally, the planner raised, the cloth exploded (the
 #: last two count with F1 0, or in a closed loop with the F1 its earlier actions reached).
 STATUSES: tuple[str, ...] = ("ok", "plan_failed", "exploded")
+
+#: ``fallback``'s parts (``robe.baselines.geometric.FALLBACKS``; kept here so that the tables
+#: need no baseline code).
+FALLBACKS: tuple[str, ...] = ("edge", "snapped")
 
 #: Columns the table functions need (a frame may omit the others).
 TABLE_COLUMNS: tuple[str, ...] = ("method", "variant", "distribution", "scene_seed", "target", "f1")

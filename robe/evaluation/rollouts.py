@@ -235,6 +235,7 @@ def _rollout(
         {f"action_{c}": float(v) for c, v in zip(("gx", "gy", "rx", "ry"), a, strict=True)}
     )
     record["planning_s"] = float(result.seconds)
+    record["fallback"] = str(result.extra.get("fallback", ""))
     if result.plan is not None:
         record["predicted_f1"] = float(result.plan.predicted_f1)
         for end in ("low", "high"):

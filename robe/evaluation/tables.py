@@ -24,6 +24,7 @@ from robe.evaluation.bootstrap import all_paired_differences
 from robe.evaluation.formats import tex_cell, tex_escape, to_csv, to_latex, to_markdown
 from robe.evaluation.records import (
     DISTRIBUTION_NAMES,
+    FALLBACKS,
     OVERALL,
     TARGET_NAMES,
     distribution_order,
@@ -130,6 +131,10 @@ def _cell_stats(cell: pd.DataFrame) -> dict:
     if "status" in cell:
         for status in ("plan_failed", "exploded"):
             out[status] = int((cell["status"] == status).sum())
+    if "fallback" in cell:
+        taken = cell["fallback"].fillna("").astype(str).str.split("+")
+        for name in FALLBACKS:
+            out[f"fallback_{name}"] = int(taken.map(lambda parts, n=name: n in parts).sum())
     if "steps" in cell:
         out["actions"] = float(cell["steps"].mean()) if n else math.nan
     if "predicted_f1_low" in cell:
@@ -297,8 +302,9 @@ def _differences_display(diffs: pd.DataFrame):
 
 def _diagnostics_display(long: pd.DataFrame):
     """Per cell: rollouts, the share of executed actions whose grasp held cloth, failed plans,
-    explosions, actions per rollout, the mean predicted-minus-simulated F1 (RoBE) and how
-    often an ensemble's interval held the simulated F1, from ``table1_long``."""
+    explosions, the geometric rule's fallbacks (edge search, snapped grasp), actions per
+    rollout, the mean predicted-minus-simulated F1 (RoBE) and how often an ensemble's interval
+    held the simulated F1, from ``table1_long``."""
     header = [
         "Distribution",
         "Method",
@@ -306,6 +312,7 @@ def _diagnostics_display(long: pd.DataFrame):
         "Grasp on cloth (of actions executed)",
         "Plan failed",
         "Exploded",
+        "Geometric fallbacks (edge / grasp snapped)",
         "Actions",
         "Predicted - simulated F1",
         "Inside predicted 80% interval",
@@ -324,6 +331,7 @@ def _diagnostics_display(long: pd.DataFrame):
                 "—" if not math.isfinite(r.grasp_valid) else f"{100 * r.grasp_valid:.0f}%",
                 str(r.plan_failed),
                 str(r.exploded),
+                f"{r.fallback_edge} / {r.fallback_snapped}" if r.label == "Geometric" else "—",
                 num(r.actions, ".2f"),
                 num(r.bias, "+.3f"),
                 "—" if not math.isfinite(r.calibration) else f"{100 * r.calibration:.0f}%",
@@ -384,7 +392,9 @@ def write_tables(
         "Per cell: how often an executed action's grasp held cloth (every action of a "
         "closed loop; none where the plan failed or the cloth exploded), failed plans and "
         "cloth explosions (counted with F1 0; a closed loop keeps the F1 its earlier actions "
-        "reached), actions per rollout, RoBE's mean predicted minus simulated F1, "
+        "reached), how often the geometric rule fell back (its edge search to the bed's edge, "
+        "its grasp snapped to the cloth), actions per rollout, RoBE's mean predicted minus "
+        "simulated F1, "
         "and how often an ensemble's predicted interval held the simulated F1\n\n"
         + to_markdown(header, md_rows, left=2),
     )

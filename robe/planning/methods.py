@@ -158,7 +158,7 @@ def plan_with(
             pose,
             body,
             cloth_2d,
-            extra={"strategy": geo.strategy},
+            extra={"strategy": geo.strategy, "fallback": geo.fallback},
         )
     if method == "ppo":
         from robe.baselines.ppo.policy import ppo_action

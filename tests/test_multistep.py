@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 from helpers import FoldScene, StandInModel, World, hand_off_the_bed, still, tiny_model
 
 from robe.geometry.objective import f_score
@@ -257,3 +259,86 @@ def test_planning_time_leaves_out_the_simulators(monkeypatch):
     assert spent[0] >= 2000.0  # both methods acted
     for rec in got.values():
         assert 0 < rec["planning_s"] < 1000.0
+
+
+TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
+
+
+@pytest.mark.slow
+def test_a_real_shard_of_the_loop_beside_single_step_robe(monkeypatch, caplog, tmp_path):
+    """Two settled training scenes, the small trained model of tests/data, single-step RoBE
+    and the loop (at most two actions) under the robot's action space and a small CMA-ES
+    budget; the second episode's second plan fails. Every pick-and-place adds 1000 s to the
+    clock the timers of its process read, so a planning time that held one would show it."""
+    from robe.evaluation.records import load_records
+    from robe.evaluation.rollouts import EvalParams, MethodSpec, evaluate_shard, write_records
+    from robe.geometry.bed import ACTION_SPACES
+    from robe.geometry.body import TARGETS
+    from robe.planning import multistep
+    from robe.sim.scene import Scene
+
+    real_plan, calls = multistep.plan, []
+
+    def flaky(model, cloud, pose, body, target, *args, **kwargs):
+        calls.append(target)  # per episode: each runs in its own forked child
+        if target == TARGETS[1] and len(calls) == 2:
+            raise RuntimeError("the planner failed at step 2")
+        return real_plan(model, cloud, pose, body, target, *args, **kwargs)
+
+    real_clock, spent, real_execute = time.perf_counter, [0.0], Scene._execute
+
+    def slow_execute(self, *args, **kwargs):
+        out = real_execute(self, *args, **kwargs)
+        spent[0] += 1000.0
+        return out
+
+    monkeypatch.setattr(multistep, "plan", flaky)
+    monkeypatch.setattr(time, "perf_counter", lambda: real_clock() + spent[0])
+    monkeypatch.setattr(Scene, "_execute", slow_execute)
+    params = EvalParams(
+        "robe_multi-gnn2d",
+        (MethodSpec("robe", "gnn2d", "reference"), MethodSpec("robe_multi", "gnn2d", "reference")),
+        "training",
+        0,
+        2,
+        action_space="robot",
+        plan={"iterations": 3, "population": 4},
+        multistep={"max_steps": 2, "min_gain": 0.0},
+    )
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)  # as the evaluation job does: a forked child that plans must
+    try:  # not inherit a thread pool busy in the parent (it deadlocks)
+        with caplog.at_level("WARNING", logger="robe.evaluation.rollouts"):
+            records = evaluate_shard(params, model_path=str(TRAINED))
+    finally:
+        torch.set_num_threads(threads)
+    df = load_records(write_records(records, tmp_path / "shard-0.parquet"))
+    one, loop = (df[df["method"] == m].reset_index(drop=True) for m in ("robe", "robe_multi"))
+    action = [f"action_{c}" for c in ("gx", "gy", "rx", "ry")]
+    low, high = ACTION_SPACES["robot"]
+    # 1-2: the loop's first action is single-step RoBE's, in the configured action space.
+    np.testing.assert_array_equal(loop[action].to_numpy(), one[action].to_numpy())
+    assert np.all(one[action].to_numpy() >= low)
+    assert np.all(one[action].to_numpy() <= high)
+    # 3: a grasp's validity for every action carried out, and for nothing else.
+    assert one["status"].tolist() == ["ok", "ok"]
+    assert one["grasp_valid"].isin([0.0, 1.0]).all()
+    for _, rec in loop.iterrows():
+        steps = int(rec["steps"])
+        valid = rec[["grasp_valid_step1", "grasp_valid_step2"]].to_numpy(float)
+        assert np.isfinite(valid[:steps]).all()
+        assert np.isnan(valid[steps:]).all()
+        assert rec["grasp_valid"] == rec["grasp_valid_step1"]
+    assert loop.loc[0, "f1_step1"] == pytest.approx(one.loc[0, "f1"])  # the same first action
+    # 4: planning time without the simulator's, for both methods (the loop's clock jumped
+    # in its child after every action it took; single-step RoBE's acts in a child of its own).
+    assert loop["steps"].sum() >= 2
+    assert ((df["planning_s"] > 0) & (df["planning_s"] < 1000.0)).all()
+    # 5: the failed second step keeps the first step's F1, with its status and traceback.
+    failed = loop.loc[1]
+    assert (failed["status"], failed["steps"]) == ("plan_failed", 1)
+    assert failed["f1"] == pytest.approx(failed["f1_step1"])
+    assert failed["f1_step1"] == pytest.approx(one.loc[1, "f1"])
+    assert "step 2 of the loop failed to plan" in caplog.text
+    assert "Traceback" in caplog.text
+    assert loop.loc[0, "status"] == "ok"

@@ -120,7 +120,7 @@ properties:
       properties:
         mode: {type: string, enum: [2d, 3d], default: 2d, description: 2D graphs (the paper's main model) or 3D.}
         observation: {type: string, enum: [surface, vertices], default: surface, description: "What the model observes of the blanket: its surface points (as a depth camera) or the simulator's mesh vertices (the reference's way)."}
-        file: {type: string, description: "A model file (robe plan's format) to evaluate instead of training one: copied in and logged as its own run, with the metrics.json beside it if there is one."}
+        file: {type: string, description: "A model file (robe plan's format; a relative path is relative to the repository) to evaluate instead of training one: copied in and logged as its own run, with the metrics.json beside it if there is one."}
         heldout: {type: boolean, description: "With file: also measure the model on this run's held-out distributions, as a trained variant is."}
         ensemble_of: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "An ensemble variant: the base variant whose settings its members share (the base, then the base with seeds train.seed + 1, ...); no other keys."}
         members: {type: integer, minimum: 1, maximum: 20, description: "An ensemble's number of members K (one training job each)."}

@@ -90,8 +90,9 @@ def imported_heldout(wildcards):
 
 
 def model_file(wildcards):
-    """An input function: the file an imported model variant is read from."""
-    return config["models"][wildcards.variant]["file"]
+    """An input function: the file an imported model variant is read from (a relative path
+    is relative to the repository, where the shipped models are)."""
+    return os.path.join(workflow.basedir, config["models"][wildcards.variant]["file"])
 
 
 def group_methods(wildcards):

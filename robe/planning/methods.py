@@ -17,6 +17,8 @@ from robe.geometry.body import body_points, head_mask, target_mask
 from robe.geometry.objective import covered
 
 METHODS = ("robe", "geometric", "ppo")
+#: Fields of a plan's JSON that ``MethodResult`` holds as its own.
+_OWN = ("action", "target", "objective", "predicted_f1", "seconds")
 
 
 @dataclass(frozen=True)
@@ -34,6 +36,8 @@ class MethodResult:
     predicted_objective: float | None = None
     predicted_f1: float | None = None
     extra: dict[str, Any] = field(default_factory=dict)
+    #: RoBE's plan behind it (``robe.planning.cmaes.PlanResult``), unrounded; else None.
+    plan: Any = None
 
     def to_json(self) -> dict[str, Any]:
         out = {
@@ -56,7 +60,12 @@ class MethodResult:
         after_cloth = self.cloth_2d if self.predicted_cloth is None else self.predicted_cloth
         after = covered(bp.points, after_cloth[:, :2])
         title = f"{self.method}: {self.target}"
-        if self.predicted_f1 is not None:
+        if self.plan is not None and self.plan.ensemble:
+            title += (
+                f" (members' mean F1 {self.predicted_f1:.2f}; drawn: member "
+                f"{self.plan.predicted_cloth_member}'s prediction)"
+            )
+        elif self.predicted_f1 is not None:
             title += f" (predicted F1 {self.predicted_f1:.2f})"
         return draw_outcome(
             path,
@@ -89,13 +98,6 @@ def load_method(method: str, path: str | Path | None):
     return load_policy(path)
 
 
-def _interval(res) -> dict[str, float]:
-    """An ensemble plan's predicted-F1 interval; nothing for a single model."""
-    if not np.isfinite(res.predicted_f1_low):
-        return {}
-    return {"predicted_f1_low": res.predicted_f1_low, "predicted_f1_high": res.predicted_f1_high}
-
-
 def plan_with(
     method: str,
     model,
@@ -104,24 +106,28 @@ def plan_with(
     body: np.ndarray,
     target: str,
     *,
-    action_space: str = "sim",
-    seed: int = 0,
-    iterations: int = 38,
+    action_space: str | None = None,
+    seed: int | None = None,
+    iterations: int | None = None,
     plan_config=None,
 ) -> MethodResult:
     """The action of ``method`` for a raw (N, 3) cloud and a person (pose 28, body 9).
 
     ``model`` is the dynamics model (robe), a loaded PPO policy (ppo) or None (geometric).
+    ``plan_config`` (a ``PlanConfig``; default ``PlanConfig()``) is the planner's settings, and
+    the baselines read its action space; ``action_space``, ``seed`` and ``iterations`` override
+    it only where given, so a caller's config is never replaced by a default behind its back.
     """
+    from dataclasses import replace
+
+    from robe.planning.settings import PlanConfig
+
     t0 = time.perf_counter()
+    given = {"action_space": action_space, "seed": seed, "iterations": iterations}
+    cfg = replace(plan_config or PlanConfig(), **{k: v for k, v in given.items() if v is not None})
     if method == "robe":
-        from dataclasses import replace
-
         from robe.planning.cmaes import plan
-        from robe.planning.settings import PlanConfig
 
-        cfg = plan_config or PlanConfig()
-        cfg = replace(cfg, action_space=action_space, seed=seed, iterations=iterations)
         res = plan(model, cloud, pose, body, target, cfg)
         return MethodResult(
             "robe",
@@ -134,19 +140,16 @@ def plan_with(
             res.predicted_cloth,
             res.objective,
             res.predicted_f1,
-            {
-                "evaluations": res.evaluations,
-                "iterations": res.iterations,
-                "stopped_early": res.stopped_early,
-                "terms": {k: round(v, 4) for k, v in res.terms.items()},
-                **_interval(res),
-            },
+            # What the planner reports, under the names of ``PlanResult.to_json`` (an
+            # ensemble's interval, spread and risk-adjusted score included).
+            {k: v for k, v in res.to_json().items() if k not in _OWN},
+            plan=res,
         )
     cloth_2d = process_observation(np.asarray(cloud, dtype=float)).initial
     if method == "geometric":
         from robe.baselines.geometric import geometric_action
 
-        geo = geometric_action(pose, cloud, target, action_space)
+        geo = geometric_action(pose, cloud, target, cfg.action_space)
         return MethodResult(
             "geometric",
             target,
@@ -155,13 +158,13 @@ def plan_with(
             pose,
             body,
             cloth_2d,
-            extra={"strategy": geo.strategy},
+            extra={"strategy": geo.strategy, "fallback": geo.fallback},
         )
     if method == "ppo":
         from robe.baselines.ppo.policy import ppo_action
 
         if model.target != target:
             raise ValueError(f"this PPO policy was trained for {model.target!r}, not {target!r}")
-        action = ppo_action(model, pose, action_space)
+        action = ppo_action(model, pose, cfg.action_space)
         return MethodResult("ppo", target, action, time.perf_counter() - t0, pose, body, cloth_2d)
     raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")

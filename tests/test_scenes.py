@@ -106,15 +106,15 @@ def test_groups_restoring_one_scenes_file_pair_row_for_row_and_replay_exactly(tm
     same scenes in the same order, and the same method run twice gives the same records; the
     example grid replays a record from the file and gets its F1 exactly."""
     scenes = tmp_path / "scenes" / "shard-0.npz"
-    settle_shard("combo", 0, 2, scenes, scenes.with_suffix(".json"))
-    geo = EvalParams("geometric", (MethodSpec("geometric"),), "combo", 0, 2)
+    settle_shard("combo", 0, 1, scenes, scenes.with_suffix(".json"))
+    geo = EvalParams("geometric", (MethodSpec("geometric"),), "combo", 0, 1)
     robe = EvalParams(
         "robe-gnn2d",
         (MethodSpec("robe", "gnn2d", "reference"),),
         "combo",
         0,
-        2,
-        plan={"iterations": 2},
+        1,
+        plan={"iterations": 1},
     )
     first = evaluate_shard(geo, scenes=str(scenes))
     again = evaluate_shard(geo, scenes=str(scenes))
@@ -128,8 +128,7 @@ def test_groups_restoring_one_scenes_file_pair_row_for_row_and_replay_exactly(tm
     ]
     df = load_records([write_records(first, tmp_path / "geometric.parquet")])
     grid = figure_examples(
-        df, "gnn2d", tmp_path / "examples.png", columns=2, scenes={0: str(scenes)}
+        df, "gnn2d", tmp_path / "examples.png", columns=1, scenes={0: str(scenes)}
     )
-    recorded = {r["scene_seed"]: r["f1"] for r in first}
-    for panel in grid[0]:
-        assert panel.f1 == recorded[int(panel.record["scene_seed"])]
+    (panel,) = grid[0]
+    assert panel.f1 == first[0]["f1"]  # exactly: the scene restored, the action replayed

@@ -120,6 +120,11 @@ def evaluate_shard(
     (``RECORD_COLUMNS``). ``scenes``: the shard's settled-scenes file
     (``robe.evaluation.scenes.settle_shard``), each scene restored from it; without it every
     scene is settled here."""
+    import torch
+
+    # One core per job, and never a busy thread pool in the parent when a rollout forks: a
+    # forked child of a process whose OpenMP pool has run can hang on its first forward.
+    torch.set_num_threads(1)
     artifacts = load_group(params.methods, model_path, policies or {})
     base_plan = PlanConfig(**params.plan)
     records = []

@@ -171,6 +171,7 @@ properties:
       stop_at: {type: number, description: Stop once the best objective reaches this.}
       reading: {type: string, x-robe-names: readings, description: Reading of the objective (robe.geometry.objective).}
       start: {type: string, enum: [reference, geometric], description: "Where CMA-ES starts: the reference's mean per target region, or the geometric baseline's action (scored first)."}
+      margin: {type: number, minimum: 0, description: "With start geometric: keep the rule's action unless the best candidate's objective beats it by this much."}
       grasp: {type: string, enum: [any, cloth], description: "Grasps CMA-ES tries: anywhere in the action space (the reference's), or moved to the nearest observed cloth point (every candidate holds cloth)."}
       risk: {type: number, minimum: 0, description: "With an ensemble model: score candidates by the members' mean objective minus risk times their spread."}
   aggregation:
@@ -181,7 +182,7 @@ properties:
     properties:
       rounds: {type: integer, minimum: 0, default: 0, description: "Rounds R (0: no aggregation); adds the variants <base>_r1 .. <base>_rR."}
       base: {type: string, pattern: "^[A-Za-z0-9_]+$", default: gnn2d, description: The trained variant of round 0 (random data only).}
-      planner: {type: [string, "null"], pattern: "^(reference|paper|fscore)(-warm)?(-cloth)?$", default: null, description: "The planner that collects (null: evaluate.readings[0], the main planner)."}
+      planner: {type: [string, "null"], pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?)?(-cloth)?$", default: null, description: "The planner that collects (null: evaluate.readings[0], the main planner)."}
       shards: {type: integer, minimum: 1, default: 4, description: Collection jobs per round.}
       scenes_per_shard: {type: integer, minimum: 1, default: 10, description: Fresh scenes per job.}
       actions_per_scene: {type: integer, minimum: 1, default: 4, description: "Actions executed per scene: the plan, then the search's next-best distinct candidates (exploration)."}
@@ -212,10 +213,10 @@ properties:
         default: [gnn2d]
       main_variant: {type: string, default: gnn2d, description: The variant reported as "RoBE" in the tables.}
       readings:
-        description: "RoBE's planners, evaluated on the main variant without retraining: an objective reading (robe.geometry.objective: reference, paper, fscore), optionally with -warm (CMA-ES starts from the geometric action, scored first) and -cloth (grasps moved to the nearest observed cloth point); the first is the main RoBE row, and the only one for the other variants."
+        description: "RoBE's planners, evaluated on the main variant without retraining: an objective reading (robe.geometry.objective: reference, paper, fscore), optionally with -warm (CMA-ES starts from the geometric action, scored first), -margin<m> after it (keep the rule's action unless a candidate's objective beats it by m) and -cloth (grasps moved to the nearest observed cloth point); the first is the main RoBE row, and the only one for the other variants."
         type: array
         minItems: 1
-        items: &planner {type: string, pattern: "^(reference|paper|fscore)(-warm)?(-cloth)?$"}
+        items: &planner {type: string, pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?)?(-cloth)?$"}
         default: [reference, paper]
       ceiling:
         description: "Upper bound per planner (method ceiling, robe.evaluation.ceiling): CMA-ES with every candidate simulated instead of predicted, what a perfect model would give. On the first shards of the main rows' scenes."

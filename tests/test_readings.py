@@ -170,3 +170,26 @@ def test_the_objective_experiment_plans_ceilings_on_the_main_rows_scenes():
     assert grid.group_methods(config, "ceiling-fscore-warm") == [
         {"method": "ceiling", "variant": "", "planner": "fscore-warm"}
     ]
+
+
+def test_a_margin_keeps_the_rule_unless_the_model_predicts_a_bigger_gain():
+    torch.manual_seed(0)
+    model = ClothDynamics(ModelConfig(hidden=16, steps=2)).eval()
+    cloud = sheet()
+    rule = geometric_action(DEFAULT_POSE, cloud, "left_leg").action
+    free = PlanConfig(iterations=2, start="geometric", reading="fscore")
+    kept = PlanConfig(iterations=2, start="geometric", reading="fscore", margin=1000.0)
+    a = plan(model, cloud, DEFAULT_POSE, DEFAULT_BODY, "left_leg", free, keep_search=True)
+    b = plan(model, cloud, DEFAULT_POSE, DEFAULT_BODY, "left_leg", kept, keep_search=True)
+    np.testing.assert_allclose(b.action, rule, atol=1e-9)
+    assert b.objective == pytest.approx(a.search.values[0])  # the rule's predicted objective
+    assert b.evaluations == a.evaluations  # the search ran; its result was not trusted
+    assert planner_settings("fscore-warm-margin5") == {
+        "reading": "fscore",
+        "start": "geometric",
+        "margin": 5.0,
+    }
+    assert planner_name("fscore", start="geometric", margin=5.0) == "fscore-warm-margin5"
+    assert method_label("robe", "g", "fscore-warm-margin5", "g", "fscore-warm") == (
+        "RoBE (margin 5)"
+    )

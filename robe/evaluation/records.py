@@ -194,6 +194,12 @@ def planner_parts(planner: str) -> tuple[str, str, bool, bool]:
     return reading, risk, "warm" in tokens, "cloth" in tokens
 
 
+def _margin(planner: str) -> str:
+    """The warm start's acceptance margin of a planner name, as written ("" for none)."""
+    tokens = planner.split("-")[1:]
+    return next((t.removeprefix("margin") for t in tokens if t.startswith("margin")), "")
+
+
 def without_risk(planner: str) -> str:
     """The planner name with its ensemble risk weight taken out: the same planner scoring the
     members' mean."""
@@ -209,6 +215,9 @@ def _planner_label(planner: str, main_planner: str) -> list[str]:
     parts += [f"mean - {risk} x spread"] if risk else []
     if reading and warm != main_warm:
         parts.append("warm start" if warm else "reference start")
+    margin, main_margin = _margin(planner), _margin(main_planner)
+    if reading and margin != main_margin:
+        parts.append(f"margin {margin}" if margin else "no margin")
     if reading and cloth != main_cloth:
         parts.append("grasps on cloth" if cloth else "grasps anywhere")
     return parts
@@ -234,6 +243,7 @@ def method_label(
     if method in UPPER_BOUNDS:
         reading, _, warm, cloth = planner_parts(planner)
         parts = [PLANNER_NAMES.get(reading, reading)] + (["warm start"] if warm else [])
+        parts += [f"margin {_margin(planner)}"] if _margin(planner) else []
         parts += ["grasps on cloth"] if cloth else []
         what = "Ceiling (simulator" if method == "ceiling" else f"Headroom ({variant}"
         return f"{what}, {', '.join(parts)})"

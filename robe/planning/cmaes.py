@@ -9,7 +9,7 @@ batched model call (the candidates share one graph) and its coverage is scored v
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -395,6 +395,7 @@ def plan(
     t0 = time.perf_counter()
     problem = Problem(cloud, pose, body, target, cfg, graph_settings(model), covered_before)
     best: list = [-np.inf, None]
+    first: list = []  # the first candidate's prediction: the warm start's
 
     def evaluate(actions: np.ndarray) -> np.ndarray:
         disp = predict_population(model, problem, actions, batched)
@@ -402,11 +403,18 @@ def plan(
         k = int(np.argmax(total))
         if total[k] > best[0]:
             best[:] = [float(total[k]), disp[..., k, :, :]]
+        if not first:
+            first.append(disp[..., 0, :, :])
         return total
 
     start = start_point(problem, cloud, pose, target, cfg)
-    found = search(evaluate, problem, start, cfg, try_start=cfg.start == "geometric")
+    warm = cfg.start == "geometric"
+    found = search(evaluate, problem, start, cfg, try_start=warm)
     action, disp = found.actions[found.best], best[1]
+    if warm and found.values[found.best] < found.values[0] + cfg.margin:
+        # Not predicted better than the rule by the margin: keep the rule's action.
+        found = replace(found, best=0)
+        action, disp = found.actions[0], first[0]
     if disp.ndim == 3:
         report = _members_report(model, problem, action, disp, cfg.risk)
     else:

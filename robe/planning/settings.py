@@ -46,6 +46,11 @@ class PlanConfig:
     #: off the blanket moves nothing), or "cloth": every candidate's grasp moved to the
     #: nearest observed cloth point.
     grasp: str = "any"
+    #: With the geometric start: keep the rule's action unless the best candidate's objective
+    #: beats the rule's by this much (0: any predicted gain). The planner's argmax is
+    #: optimistic by construction (it selects the model's most flattering errors), so a
+    #: predicted gain smaller than that optimism is not evidence of a real one.
+    margin: float = 0.0
 
     def __post_init__(self) -> None:
         if self.start not in STARTS:
@@ -63,13 +68,19 @@ class PlanConfig:
 
 
 def planner_name(
-    reading: str, risk: float = 0.0, start: str = "reference", grasp: str = "any"
+    reading: str,
+    risk: float = 0.0,
+    start: str = "reference",
+    grasp: str = "any",
+    margin: float = 0.0,
 ) -> str:
     """A record's planner: the objective reading, with "-risk<k>" for an ensemble planner
     that scores the members' mean O minus k times their spread, "-warm" for CMA-ES started
-    from the geometric action and "-cloth" for grasps kept on the cloth."""
+    from the geometric action, "-margin<m>" for the warm start's acceptance margin and
+    "-cloth" for grasps kept on the cloth."""
     name = reading if risk == 0 else f"{reading}-risk{risk:g}"
     name += f"-{WARM}" if start == "geometric" else ""
+    name += f"-margin{margin:g}" if margin else ""
     return name + ("-cloth" if grasp == "cloth" else "")
 
 
@@ -84,6 +95,8 @@ def planner_settings(planner: str) -> dict:
             out["grasp"] = "cloth"
         elif token.startswith("risk"):
             out["risk"] = float(token.removeprefix("risk"))
+        elif token.startswith("margin"):
+            out["margin"] = float(token.removeprefix("margin"))
         else:
             raise ValueError(f"planner {planner!r}: unknown part {token!r}")
     return out

@@ -17,7 +17,7 @@ evaluate:
   distributions: [training, combo]
   shards: 2
   ceiling:
-    readings: [reference, fscore]
+    readings: [reference, fscore, fscore-warm]
     distributions: [training, combo]
     shards: 1
     iterations: 6

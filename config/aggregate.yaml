@@ -11,7 +11,10 @@
 # run's held-out sets (one pull per scene against four, at equal samples). Two aggregation
 # rounds of 160 planned samples each (40 fresh scenes: the plan and the search's 3 next-best
 # candidates) give gnn2d_r1 and gnn2d_r2; gnn2d_random, the equal-budget control, trains on
-# the same random data plus 320 more random samples (8 more shards).
+# the same random data plus 320 more random samples (8 more shards). The main planner is the
+# F-score objective with the geometric warm start; the base model is also planned with the
+# others (the reference objective, with grasps anywhere and on the cloth; a margin of 0.10
+# F1 before leaving the rule), and its headroom measured.
 data:
   samples_per_shard: 40
   actions_per_scene: 4
@@ -31,7 +34,7 @@ evaluate:
   methods: [robe, geometric, headroom]
   variants: [gnn2d, gnn2d_r1, gnn2d_r2, gnn2d_random, gnn2d_n400, gnn2d_n100, shipped]
   main_variant: gnn2d
-  readings: [fscore-warm]
+  readings: [fscore-warm, fscore, reference, reference-cloth, fscore-warm-margin10]
   distributions: [training, blanket, combo]
   shards: 2
   variant_shards: 2

@@ -13,6 +13,7 @@ rule ablation:
         "logs/ablation/ablation.log",
     params:
         baseline=config["evaluate"]["main_variant"],
+        planner=config["evaluate"]["readings"][0],
         seed=config["seed"],
         code=script_hash("ablation"),
     threads: 1

@@ -35,9 +35,12 @@ def ablation_long(
     baseline: str,
     n_boot: int = 2000,
     seed: int = 0,
+    planner: str | None = None,
 ) -> pd.DataFrame:
     """Tidy ablation: one row per (variant, measure, distribution) with ``value`` and, for
-    the paired differences, ``ci_low`` / ``ci_high``."""
+    the paired differences, ``ci_low`` / ``ci_high``. Every variant is compared under one
+    planner (``planner``; default the first in the records): the main variant's other
+    readings are not ablation rows."""
     rows = []
     for variant, m in metrics.items():
         for section in AGREEMENT:
@@ -57,7 +60,10 @@ def ablation_long(
                     }
                 )
     robe = records[records["method"] == "robe"]
-    labelled = with_labels(robe, baseline, robe["planner"].iloc[0] if len(robe) else "")
+    if planner is None:
+        planner = robe["planner"].iloc[0] if len(robe) else ""
+    robe = robe[robe["planner"] == planner]
+    labelled = with_labels(robe, baseline, planner)
     for (variant, dist), cell in robe.groupby(["variant", "distribution"], sort=True):
         f1 = np.sort(cell["f1"].to_numpy(float))
         pred = cell["predicted_f1"].to_numpy(float)
@@ -142,6 +148,7 @@ def write_ablation(
     out_md: str | os.PathLike,
     out_csv: str | os.PathLike,
     seed: int = 0,
+    planner: str | None = None,
 ) -> pd.DataFrame:
     """Read the variants' metrics.json (results/models/{variant}/metrics.json) and RoBE's
     evaluation records; write the ablation as Markdown and a tidy CSV."""
@@ -149,7 +156,7 @@ def write_ablation(
 
     metrics = {Path(p).parent.name: json.loads(Path(p).read_text()) for p in metrics_paths}
     records = load_records(record_paths)
-    long = ablation_long(metrics, records, baseline, seed=seed)
+    long = ablation_long(metrics, records, baseline, seed=seed, planner=planner)
     header, rows = _display(long, list(metrics), baseline)
     note = (
         "Model ablation. Agreement on held-out data (test = the training distribution's "

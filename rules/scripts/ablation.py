@@ -12,5 +12,6 @@ long = write_ablation(
     snakemake.output.md,
     snakemake.output.csv,
     seed=int(snakemake.params.seed),
+    planner=snakemake.params.planner,
 )
 logging.info("%d ablation rows", len(long))

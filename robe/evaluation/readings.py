@@ -1,5 +1,6 @@
 """The planner's objective readings judged by their ceiling: one table, per distribution x
-planner, of what the model-planned RoBE reaches, what a perfect model would reach under the
+planner, on the scenes its upper bounds were measured on, of what the model-planned RoBE
+reaches, what a perfect model would reach under the
 same reading (the ceiling, ``robe.evaluation.ceiling``) and how far the model misleads the
 planner, each set against the geometric baseline on the same scenes.
 
@@ -91,19 +92,22 @@ def readings_long(
             mine = bounds[(bounds["distribution"] == dist) & (bounds["planner"] == planner)]
             if mine.empty:
                 continue
+            # Every column on the same scenes: those the upper bounds were measured on.
+            scenes = set(mine["scene_seed"])
+            df_s, best_s, both_s = (f[f["scene_seed"].isin(scenes)] for f in (df, best, both))
             row = {
                 "distribution": dist,
                 "planner": planner,
                 "n": int(mine.groupby("method").size().max()),
-                "planned": _mean(df, robe, dist),
-                "bias": _mean(df.assign(f1=df["predicted_f1"] - df["f1"]), robe, dist),
-                "ceiling": _mean(df, ceil, dist),
-                "best_seen": _mean(best, f"{ceil} best seen", dist),
-                "headroom": _mean(df, head, dist),
-                "geometric": _mean(df, "Geometric", dist),
+                "planned": _mean(df_s, robe, dist),
+                "bias": _mean(df_s.assign(f1=df_s["predicted_f1"] - df_s["f1"]), robe, dist),
+                "ceiling": _mean(df_s, ceil, dist),
+                "best_seen": _mean(best_s, f"{ceil} best seen", dist),
+                "headroom": _mean(df_s, head, dist),
+                "geometric": _mean(df_s, "Geometric", dist),
             }
             for name, label in (("ceiling", ceil), ("planned", robe), ("headroom", head)):
-                d = _diff(both, label, "Geometric", dist, n_boot, seed)
+                d = _diff(both_s, label, "Geometric", dist, n_boot, seed)
                 for suffix, v in zip(("", "_lo", "_hi"), d, strict=True):
                     row[f"{name}_minus_geometric{suffix}"] = v
             rows.append(row)

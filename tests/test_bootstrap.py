@@ -76,7 +76,7 @@ def test_resamples_keep_each_targets_count():
 def test_interval_width_is_the_stratified_standard_error():
     """With noise within targets, the percentile interval's half-width is about 1.96 times
     the stratified standard error sqrt(sum_t n_t s_t^2) / n (s_t: the within-target
-    standard deviation, ddof=0), not the much larger unstratified one."""
+    standard deviation, ddof=1), not the much larger unstratified one."""
     rng = np.random.default_rng(5)
     targets = balanced_targets(200)
     gain = EFFECT[[TARGETS.index(t) for t in targets]]
@@ -84,20 +84,35 @@ def test_interval_width_is_the_stratified_standard_error():
     b = np.clip(0.5 + rng.normal(0, 0.05, 200), 0, 1)
     row = diff(paired_records(a, b, targets), n_boot=4000)
     d = pd.Series(a - b).groupby(np.array(targets))
-    se = np.sqrt((d.count() * d.var(ddof=0)).sum()) / 200
+    se = np.sqrt((d.count() * d.var(ddof=1)).sum()) / 200
     assert (row["ci_high"] - row["ci_low"]) / 2 == pytest.approx(1.96 * se, rel=0.1)
     assert np.std(a - b) / np.sqrt(200) > 3 * se  # what ignoring the targets would give
 
 
 def test_stratified_means_draws_within_strata():
     rng = np.random.default_rng(0)
-    d = np.array([0.0, 0.0, 1.0, 1.0, 1.0, 5.0])
-    strata = np.array(["x", "x", "y", "y", "y", "z"])
+    d = np.array([0.0, 0.0, 1.0, 1.0, 1.0, 5.0, 5.0])
+    strata = np.array(["x", "x", "y", "y", "y", "z", "z"])
     boot = stratified_means(d, strata, 50, rng)
     np.testing.assert_allclose(boot, d.mean())  # each stratum is constant
     one = stratified_means(np.arange(4.0), np.zeros(4), 1000, np.random.default_rng(1))
     assert set(np.unique(one * 4)) <= set(range(13))  # sums of four draws from 0..3
     assert one.std() > 0
+
+
+def test_small_strata_are_not_falsely_exact():
+    """Two pairs per target: a plain within-target resample has half the sampling variance;
+    the rescaled one has the stratified standard error with the sample variance (ddof 1).
+    One pair per target: nothing is known of a target's variance, so the strata are
+    ignored (the ordinary bootstrap), never a zero-width interval."""
+    rng = np.random.default_rng(3)
+    strata = np.repeat(np.arange(10), 2)
+    d = rng.normal(0, 1, 20) + strata  # targets differ, noise within
+    boot = stratified_means(d, strata, 20_000, np.random.default_rng(4))
+    se = np.sqrt(sum(2 * d[strata == h].var(ddof=1) for h in range(10))) / 20
+    assert boot.std() == pytest.approx(se, rel=0.05)
+    single = stratified_means(d[::2], strata[::2], 20_000, np.random.default_rng(4))
+    assert single.std() == pytest.approx(d[::2].std() / np.sqrt(10), rel=0.05)
 
 
 # --------------------------------------------------------------------------- against scipy

@@ -5,7 +5,10 @@ The evaluation is a balanced design: in every (method, distribution) cell rollou
 target k mod 10, so each target is held equally often, and targets differ a lot in F1. The
 bootstrap therefore resamples within targets (a stratified bootstrap): each resample draws,
 for every target, as many pairs as that target has, with replacement from its own pairs, so
-the resampled means vary only as much as the within-target differences make them.
+the resampled means vary only as much as the within-target differences make them. Small
+targets get the rescaled bootstrap's correction (``stratified_means``), and with fewer than
+two pairs for some target the targets are ignored, since one pair says nothing of a
+target's spread.
 
 Each interval is at its own 95% level; a table shows many. ``all_paired_differences``
 therefore adds a multiplicity-aware reading: each row's two-sided p-value of a zero
@@ -58,13 +61,26 @@ def stratified_means(
 ) -> np.ndarray:
     """``n_boot`` bootstrap means of ``d`` (n,), each from a resample that keeps every
     stratum's count: for each stratum (in sorted order), as many values drawn with
-    replacement from that stratum's values as it holds. One stratum: the ordinary bootstrap."""
+    replacement from that stratum's values as it holds, their deviations from the stratum's
+    mean scaled by sqrt(n_h / (n_h - 1)).
+
+    The scaling is the rescaled bootstrap's small-stratum correction: a plain resample of
+    n_h values has variance (n_h - 1) / n_h times the stratum's sample variance, half of it
+    at two pairs per target, none at one, so unscaled intervals are too narrow. A stratum of
+    one pair says nothing about its variance: when any stratum has fewer than two values the
+    strata are ignored (the ordinary bootstrap, wider but not falsely exact). One stratum:
+    the ordinary bootstrap."""
     d = np.asarray(d, dtype=float)
     strata = np.asarray(strata)
+    names, counts = np.unique(strata, return_counts=True)
+    if len(names) == 1 or counts.min() < 2:
+        return d[rng.integers(0, len(d), size=(n_boot, len(d)))].mean(axis=1)
     total = np.zeros(n_boot)
-    for stratum in np.unique(strata):
+    for stratum in names:
         x = d[strata == stratum]
-        total += x[rng.integers(0, len(x), size=(n_boot, len(x)))].sum(axis=1)
+        n_h, m_h = len(x), x.mean()
+        drawn = x[rng.integers(0, n_h, size=(n_boot, n_h))].mean(axis=1)
+        total += n_h * (m_h + math.sqrt(n_h / (n_h - 1)) * (drawn - m_h))
     return total / len(d)
 
 

@@ -218,6 +218,11 @@ properties:
         minItems: 1
         items: &planner {type: string, pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?)?(-cloth)?$"}
         default: [reference, paper]
+      variant_readings:
+        description: "Planners of a variant other than the main one, by variant (default: the first of readings), e.g. the paper's recipe {gnn2d: [reference]} beside an aggregated main variant."
+        type: object
+        default: {}
+        additionalProperties: {type: array, minItems: 1, items: *planner}
       ceiling:
         description: "Upper bound per planner (method ceiling, robe.evaluation.ceiling): CMA-ES with every candidate simulated instead of predicted, what a perfect model would give. On the first shards of the main rows' scenes."
         type: object

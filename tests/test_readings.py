@@ -193,3 +193,16 @@ def test_a_margin_keeps_the_rule_unless_the_model_predicts_a_bigger_gain():
     assert method_label("robe", "g", "fscore-warm-margin5", "g", "fscore-warm") == (
         "RoBE (margin 5)"
     )
+
+
+def test_a_variant_can_be_planned_with_its_own_readings():
+    config = effective_config(
+        [ROOT / "config" / "config.yaml", ROOT / "config" / "aggregate.yaml"],
+        ROOT / "config" / "schema.yaml",
+    )
+    config["evaluate"]["variant_readings"] = {"gnn2d_r2": ["reference", "fscore"]}
+    assert [m["planner"] for m in grid.group_methods(config, "robe-gnn2d_r2")] == [
+        "reference",
+        "fscore",
+    ]
+    assert [m["planner"] for m in grid.group_methods(config, "robe-gnn2d_r1")] == ["fscore-warm"]

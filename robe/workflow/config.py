@@ -126,6 +126,9 @@ def cross_key_problems(config: dict) -> list[str]:
     rounds = [f"{agg['base']}_r{r}" for r in range(1, agg["rounds"] + 1)]
     rounds += [f"{agg['base']}_random"] if agg["rounds"] and agg["control_shards"] else []
     unknown = [v for v in ev["variants"] if v not in models and v not in rounds]
+    stray = [v for v in ev["variant_readings"] if v not in ev["variants"]]
+    if stray:
+        problems.append(f"evaluate.variant_readings: {stray} are not in evaluate.variants")
     if unknown:
         problems.append(f"evaluate.variants: unknown model variants {unknown} (see models)")
     if "robe" in ev["methods"] and ev["main_variant"] not in ev["variants"]:

@@ -137,6 +137,7 @@ def group_methods(config: dict, group: str) -> list[dict]:
     if kind == "robe":
         main = variant == ev["main_variant"]
         readings = ev["readings"] if main else ev["readings"][:1]
+        readings = ev["variant_readings"].get(variant, readings)
         out = [{"method": "robe", "variant": variant, "planner": r} for r in readings]
         if "ensemble_of" in config["models"].get(variant, {}):
             out += [

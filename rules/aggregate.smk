@@ -1,7 +1,7 @@
 # On-policy data aggregation (config key `aggregation`): round r plans with the round r-1
 # model on fresh training scenes, then <base>_r<r> trains on the random data and every round
-# so far (train_model, with the round's manifest); <base>_random, the equal-budget control,
-# on the random data and as many more random samples (more training shards).
+# so far (train_model, with the round's manifest); a variant with extra_shards (such as
+# <base>_random, the rounds' equal-budget control) on the random data and more random shards.
 
 
 rule collect_round:
@@ -36,7 +36,7 @@ rule collect_round:
 
 rule merge_round:
     wildcard_constraints:
-        variant=constraint(ROUNDS + CONTROL),
+        variant=constraint(ROUNDS + EXTRA),
     input:
         npz=round_shards("npz"),
         meta=round_shards("json"),

@@ -15,7 +15,7 @@ ENSEMBLES = [v for v in VARIANTS if "ensemble_of" in config["models"][v]]
 IMPORTED = [v for v in VARIANTS if "file" in config["models"][v]]
 TRAINED = [v for v in VARIANTS if v not in ENSEMBLES + IMPORTED]
 ROUNDS = grid.round_variants(config)
-CONTROL = grid.control_variant(config)
+EXTRA = grid.extra_variants(config)
 
 
 def constraint(names):
@@ -43,8 +43,10 @@ def shard_files(ext):
 
 
 def variant_config(wildcards):
-    """A params function: the config of one model variant."""
-    return config["models"][wildcards.variant]
+    """A params function: the config of one model variant (the keys that say where its data
+    comes from are the workflow's, not the training's)."""
+    spec = config["models"][wildcards.variant]
+    return {k: v for k, v in spec.items() if k not in ("extra_shards",)}
 
 
 def ppo_settings(section):

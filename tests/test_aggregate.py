@@ -47,8 +47,11 @@ def test_rounds_train_on_the_random_data_and_every_round_so_far():
     assert control[30:] == [f"results/data/training/shard-{k}.npz" for k in range(30, 38)]
     # The same settings as the base, on all of their data.
     base = config["models"]["gnn2d"]
-    for v in ("gnn2d_r1", "gnn2d_r2", "gnn2d_random"):
+    for v in ("gnn2d_r1", "gnn2d_r2"):
         assert config["models"][v] == {**base, "train_samples": None}
+    assert config["models"]["gnn2d_random"] == {**base, "train_samples": None, "extra_shards": 8}
+    assert grid.extra_variants(config) == ["gnn2d_random"]
+    for v in ("gnn2d_r1", "gnn2d_r2", "gnn2d_random"):
         assert grid.training_manifest(config, v) == f"results/data/rounds/{v}/manifest.json"
     assert grid.training_manifest(config, "gnn2d") == "results/data/training/manifest.json"
 

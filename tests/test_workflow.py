@@ -255,7 +255,7 @@ def test_the_objective_experiment_plans_no_data_and_no_training(tmp_path):
     counts = job_counts(planned(proc))
     assert counts["import_model"] == 1
     assert counts["settle_scenes"] == 2 * 2
-    assert counts["evaluate"] == 2 * 2 + 2 * 2 + 2 * 2 * 1  # robe, geometric, 2 ceilings
+    assert counts["evaluate"] == 2 * 2 + 2 * 2 + 3 * 2 * 1  # robe, geometric, 3 ceilings
     assert not {"collect_shard", "train_model"} & set(counts)
 
 

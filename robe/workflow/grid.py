@@ -75,10 +75,19 @@ def control_variant(config: dict) -> list[str]:
 def expand_rounds(config: dict) -> None:
     """Add every aggregation round's variant, and the random control, to
     ``config["models"]`` (in place): the base variant's settings, trained on all of its
-    dataset (random data and the rounds so far, or more random data)."""
-    base = config["aggregation"]["base"]
-    for name in round_variants(config) + control_variant(config):
-        config["models"].setdefault(name, {**config["models"][base], "train_samples": None})
+    dataset (random data and the rounds so far, or ``control_shards`` more random shards)."""
+    agg = config["aggregation"]
+    base = {**config["models"][agg["base"]], "train_samples": None}
+    for name in round_variants(config):
+        config["models"].setdefault(name, dict(base))
+    for name in control_variant(config):
+        config["models"].setdefault(name, {**base, "extra_shards": int(agg["control_shards"])})
+
+
+def extra_variants(config: dict) -> list[str]:
+    """Variants trained on the random data and ``extra_shards`` more random training shards
+    (the aggregation's control, a larger random dataset)."""
+    return [v for v, spec in config["models"].items() if spec.get("extra_shards")]
 
 
 def round_of(config: dict, variant: str) -> int:
@@ -94,14 +103,15 @@ def previous_model(config: dict, variant: str) -> str:
 
 def round_shards(config: dict, variant: str, ext: str) -> list[str]:
     """What a round's dataset holds: the random training shards, then every round's shards
-    up to this one (retrain on everything so far); the random control's: the random
-    training shards and ``control_shards`` more (shards numbered after them, so their scenes
-    and pulls are fresh draws of the same random process)."""
+    up to this one (retrain on everything so far); a variant's with ``extra_shards`` (the
+    rounds' random control, a larger random dataset): the random training shards and that
+    many more (numbered after them, so their scenes and pulls are fresh draws of the same
+    random process)."""
     agg, base = config["aggregation"], shard_files(config, "training", ext)
-    if variant in control_variant(config):
+    extra = config["models"].get(variant, {}).get("extra_shards")
+    if extra:
         n = config["data"]["shards"]["training"]
-        more = range(n, n + int(agg["control_shards"]))
-        return base + [f"results/data/training/shard-{k}.{ext}" for k in more]
+        return base + [f"results/data/training/shard-{k}.{ext}" for k in range(n, n + extra)]
     rounds = round_variants(config)[: round_of(config, variant)]
     return base + [
         f"results/data/rounds/{v}/shard-{k}.{ext}" for v in rounds for k in range(agg["shards"])
@@ -111,7 +121,7 @@ def round_shards(config: dict, variant: str, ext: str) -> list[str]:
 def training_manifest(config: dict, variant: str) -> str:
     """The dataset a variant trains on: its round's (or the control's), or the random
     training data."""
-    if variant in round_variants(config) + control_variant(config):
+    if variant in round_variants(config) + extra_variants(config):
         return f"results/data/rounds/{variant}/manifest.json"
     return "results/data/training/manifest.json"
 

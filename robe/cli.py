@@ -56,6 +56,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
     except FileNotFoundError as err:
         raise UsageError(f"{args.model}: no such file") from err
 
+    from robe.planning.settings import PlanConfig, planner_settings
+
+    try:
+        planner = PlanConfig(**planner_settings(args.planner))
+    except (ValueError, TypeError) as err:
+        raise UsageError(f"--planner {args.planner}: {err}") from err
     result = plan_with(
         args.method,
         model,
@@ -66,14 +72,22 @@ def cmd_plan(args: argparse.Namespace) -> int:
         action_space=args.action_space,
         seed=args.seed,
         iterations=args.iterations,
+        plan_config=planner,
     )
     if args.png:
         result.draw(args.png)
     out = result.to_json()
     if args.model:
         out["model"] = str(args.model)
-    print(json.dumps(out))
+    print(json.dumps(out, default=_plain))
     return 0
+
+
+def _plain(value):
+    """JSON for the numpy scalars a result may hold (a numpy bool is not a bool)."""
+    if hasattr(value, "item"):
+        return value.item()
+    raise TypeError(f"{type(value).__name__} is not JSON serializable")
 
 
 def cmd_config(args: argparse.Namespace) -> int:
@@ -145,6 +159,13 @@ def build_parser() -> argparse.ArgumentParser:
         choices=["sim", "robot"],
         default="sim",
         help="search bounds: the whole bed (sim) or the robot's reach (robot)",
+    )
+    pl.add_argument(
+        "--planner",
+        default="fscore-warm",
+        help="RoBE's planner: an objective reading (fscore, reference, paper) with optional "
+        "-warm (start from the geometric action), -margin<m>, -cloth (default fscore-warm, "
+        "which measured best; reference is the paper's code)",
     )
     pl.add_argument("--seed", type=int, default=0, help="CMA-ES seed (default 0)")
     pl.add_argument("--iterations", type=int, default=38, help="CMA-ES iterations (38)")

@@ -161,7 +161,7 @@ def test_plan_cli(tmp_path, model, capsys):
     assert ok.returncode == 0, ok.stderr
     result = json.loads(ok.stdout)
     assert len(result["action"]) == 4
-    assert result["evaluations"] == 16
+    assert result["evaluations"] == 1 + 16  # the geometric start, then 2 generations of 8
     assert (tmp_path / "plan.png").stat().st_size > 5000
     geo = _cli(*base, "--target", "upper_body", "--method", "geometric")
     assert json.loads(geo.stdout)["strategy"] == "upper_body"

@@ -150,6 +150,7 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
         "demo_rollout": 1,
         "collect_shard": 6,
         "merge_data": 5,
+        "settle_scenes": 5,
         "train_model": 3,
         "train_ppo_sim": 10,
         "train_ppo_model": 10,
@@ -158,7 +159,7 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
         "examples": 1,
         "learning_curves": 1,
         "all": 1,
-        "total": 69,
+        "total": 74,
     }
     bed.write_text(original[bed])
     edit(tables)  # only the tables (and their figure) read it

@@ -349,7 +349,7 @@ def search(evaluate, problem: Problem, start, cfg: PlanConfig, *, try_start: boo
         acts_all.append(problem.to_metric(z0))
         vals_all.append(np.asarray(evaluate(acts_all[0]), dtype=float))
     iterations = 0
-    stopped = bool(vals_all) and vals_all[0].max() >= cfg.stop_at
+    stopped = bool(vals_all) and bool(vals_all[0].max() >= cfg.stop_at)
     while iterations < cfg.iterations and not stopped:
         zs = np.asarray(es.ask())
         actions = problem.to_metric(zs)

@@ -83,7 +83,10 @@ evaluate:
   methods: [robe, geometric, ppo_sim, ppo_model]
   variants: [gnn2d, gnn3d, gnn2d_n100]
   main_variant: gnn2d
-  readings: [reference, paper]
+  # The main planner plans on the predicted F-score from the geometric action (the reading
+  # whose upper bound and model-planned F1 measured best, docs/planning.md); the reference
+  # code's objective stays as a labelled row.
+  readings: [fscore-warm, reference]
   distributions: [training, body, pose, blanket, combo]
   shards: 10
   variant_shards: 5

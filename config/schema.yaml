@@ -218,7 +218,7 @@ properties:
         type: array
         minItems: 1
         items: &planner {type: string, pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?)?(-cloth)?$"}
-        default: [reference, paper]
+        default: [fscore-warm, reference]
       variant_readings:
         description: "Planners of a variant other than the main one, by variant (default: the first of readings), e.g. the paper's recipe {gnn2d: [reference]} beside an aggregated main variant."
         type: object

@@ -119,7 +119,7 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
     table1 = (tmp_path / "results/tables/table1.md").read_text()
     assert "0.77" in table1  # the paper's value beside ours
     records = pd.read_parquet(tmp_path / "results/eval/robe-gnn2d/combo/shard-0.parquet")
-    assert list(records["planner"]) == ["reference", "paper"]  # two readings, one scene
+    assert list(records["planner"]) == ["fscore-warm", "reference"]  # two readings, one scene
     assert records["scene_seed"].nunique() == 1
     assert ((records["f1"] >= 0.0) & (records["f1"] <= 1.0)).all()
     assert (tmp_path / "results/figures/ppo_learning_curves.png").stat().st_size > 10_000

@@ -66,7 +66,7 @@ def main() -> None:
     from robe.planning.methods import plan_with
     from robe.planning.shipped import default_model
     from robe.sim.distributions import make_scene
-    from robe.workflow.tracking import TrackingConfig, run
+    from robe.workflow.tracking import TrackingConfig, run, setup_store
 
     path = args.model or str(default_model())
     model, load_s = _timed(load_model, path)
@@ -106,6 +106,7 @@ def main() -> None:
         tracking = TrackingConfig(
             f"sqlite:///{tmp}/mlflow.db", str(Path(tmp) / "artifacts"), "bench"
         )
+        setup_store(tracking, Path(tmp) / "experiment.json")  # once per workflow, not timed
 
         def log_run() -> None:
             with run(tracking, "bench-evaluate", tags={"rule": "evaluate"}):

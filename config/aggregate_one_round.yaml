@@ -5,15 +5,20 @@
 #       --configfile config/aggregate.yaml config/aggregate_one_round.yaml
 #
 # One round (160 planned samples from 40 fresh scenes) against its equal-budget control
-# (160 more random samples), planned with the main planner only on 20 training and 20 combo
-# scenes: about 5 h of wall time on 2 cores instead of the full design's ~12.
+# (160 more random samples), planned with the main planner on 20 training and 20 combo scenes;
+# the base also with grasps on the cloth, and its headroom (8 best distinct candidates
+# simulated) on the first 10 of each; shipped (one pull per scene) beside gnn2d (four).
 aggregation:
   rounds: 1
   control_shards: 4
 evaluate:
-  methods: [robe, geometric]
-  variants: [gnn2d, gnn2d_r1, gnn2d_random]
-  readings: [fscore-warm]
+  methods: [robe, geometric, headroom]
+  variants: [gnn2d, gnn2d_r1, gnn2d_random, shipped]
+  readings: [fscore-warm, fscore-warm-cloth]
   distributions: [training, combo]
   shards: 2
   variant_shards: 2
+  headroom:
+    readings: [fscore-warm]
+    distributions: [training, combo]
+    shards: 1

@@ -70,3 +70,29 @@ def test_table_shows_only_the_evaluated_distributions(tmp_path):
     assert "0.55 ± 0.13 (n=4; +0.20)" in md
     assert "+0.100 [+0.100, +0.100]" in md
     assert len(pd.read_csv(tmp_path / "a.csv")) > 0
+
+
+def test_every_variant_is_paired_against_geometric_when_its_records_are_given(tmp_path):
+    records = _records(0.1)
+    geo = records[records["variant"] == "base"].assign(method="geometric", variant="", planner="")
+    geo["f1"] = geo["f1"] - 0.05
+    both = pd.concat([records, geo], ignore_index=True)
+    long = ablation_long({"base": _metrics(0.04), "other": _metrics(0.05)}, both, "base")
+    get = long.set_index(["variant", "measure", "distribution"])["value"]
+    assert get["base", "planned_f1_minus_geometric", "combo"] == pytest.approx(0.05)
+    assert get["other", "planned_f1_minus_geometric", "blanket"] == pytest.approx(0.15)
+    assert get["base", "planned_f1", "combo"] == pytest.approx(0.55)  # geometric is no variant
+
+    metrics = []
+    for variant, err in (("base", 0.04), ("other", 0.05)):
+        path = tmp_path / variant / "metrics.json"
+        path.parent.mkdir()
+        path.write_text(json.dumps(_metrics(err)))
+        metrics.append(path)
+    path = tmp_path / "records.parquet"
+    both.to_parquet(path)
+    write_ablation(metrics, [path], "base", tmp_path / "a.md", tmp_path / "a.csv")
+    header = next(
+        line for line in (tmp_path / "a.md").read_text().splitlines() if line.startswith("| Var")
+    )
+    assert "Combo. Dist.: minus geometric" in header

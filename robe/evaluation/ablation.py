@@ -4,9 +4,9 @@ One row per model variant: how well its predicted outcomes agree with the simula
 held-out distribution (``metrics.json``: mean |predicted - simulated F1|, their correlation,
 the mean predicted - simulated F1), and how RoBE plans with it on the evaluated distributions
 (F1 of the simulated outcome, the mean predicted - simulated F1 of the planned actions, and
-the paired difference to the baseline variant on the same scenes, with a bootstrap 95%
-interval). ``config/ablation.yaml`` runs it: ``snakemake results/ablation/ablation.md
---configfile config/ablation.yaml``.
+the paired differences to the baseline variant and, where its records are given, to the
+geometric baseline on the same scenes, with bootstrap 95% intervals). ``config/ablation.yaml``
+runs it: ``snakemake results/ablation/ablation.md --configfile config/ablation.yaml``.
 """
 
 from __future__ import annotations
@@ -63,7 +63,8 @@ def ablation_long(
     if planner is None:
         planner = robe["planner"].iloc[0] if len(robe) else ""
     robe = robe[robe["planner"] == planner]
-    labelled = with_labels(robe, baseline, planner)
+    geometric = records[records["method"] == "geometric"]
+    labelled = with_labels(pd.concat([robe, geometric], ignore_index=True), baseline, planner)
     for (variant, dist), cell in robe.groupby(["variant", "distribution"], sort=True):
         f1 = np.sort(cell["f1"].to_numpy(float))
         pred = cell["predicted_f1"].to_numpy(float)
@@ -99,11 +100,28 @@ def ablation_long(
             }
             for r in diff.itertuples(index=False)
         ]
+    if len(geometric):  # does the model make RoBE beat the rule? (same scenes, paired)
+        for variant in sorted(set(robe["variant"])):
+            diff = paired_differences(labelled, labels[variant], "Geometric", n_boot, seed)
+            rows += [
+                {
+                    "variant": variant,
+                    "measure": "planned_f1_minus_geometric",
+                    "distribution": r.distribution,
+                    "value": r.mean_diff,
+                    "ci_low": r.ci_low,
+                    "ci_high": r.ci_high,
+                    "n": r.n,
+                }
+                for r in diff.itertuples(index=False)
+            ]
     cols = ["variant", "measure", "distribution", "value", "std", "n", "ci_low", "ci_high"]
     return pd.DataFrame(rows).reindex(columns=cols)
 
 
 def _display(long: pd.DataFrame, variants: list[str], baseline: str):
+    get = {(r.variant, r.measure, r.distribution): r for r in long.itertuples(index=False)}
+    keys = set(get)
     planned = set(long.loc[long["measure"] == "planned_f1", "distribution"])
     dists = [d for d in distribution_order(planned) if d in planned]  # the evaluated ones
     header = ["Variant"]
@@ -112,8 +130,9 @@ def _display(long: pd.DataFrame, variants: list[str], baseline: str):
     ]
     header += [f"{DISTRIBUTION_NAMES.get(d, d)}: planned F1 (bias)" for d in dists]
     header += [f"{DISTRIBUTION_NAMES.get(d, d)}: minus {baseline}" for d in dists]
+    geo = [d for d in dists if any(k[1:] == ("planned_f1_minus_geometric", d) for k in keys)]
+    header += [f"{DISTRIBUTION_NAMES.get(d, d)}: minus geometric" for d in geo]
     rows = []
-    get = {(r.variant, r.measure, r.distribution): r for r in long.itertuples(index=False)}
 
     def val(v, m, d):
         r = get.get((v, m, d))
@@ -134,9 +153,15 @@ def _display(long: pd.DataFrame, variants: list[str], baseline: str):
                 if r is None
                 else f"{r.value:.2f} ± {r.std:.2f} (n={int(r.n)}; {val(v, 'planned_bias', d):+.2f})"
             )
-        for d in dists:
-            r = get.get((v, "planned_f1_minus_baseline", d))
-            row.append("—" if r is None else f"{r.value:+.3f} [{r.ci_low:+.3f}, {r.ci_high:+.3f}]")
+        for measure, ds in (
+            ("planned_f1_minus_baseline", dists),
+            ("planned_f1_minus_geometric", geo),
+        ):
+            for d in ds:
+                r = get.get((v, measure, d))
+                row.append(
+                    "—" if r is None else f"{r.value:+.3f} [{r.ci_low:+.3f}, {r.ci_high:+.3f}]"
+                )
         rows.append(row)
     return header, rows
 
@@ -163,8 +188,8 @@ def write_ablation(
         "test split): mean |predicted - simulated F1| / correlation / mean predicted - "
         "simulated F1, over every sample x target. Planned F1: RoBE's simulated F1 "
         "(mean ± std, n rollouts; in brackets the mean predicted - simulated F1 of the "
-        "planned actions); the paired difference to the baseline on the same scenes with "
-        "a bootstrap 95% interval."
+        "planned actions); the paired differences to the baseline and to the geometric "
+        "baseline (where evaluated) on the same scenes with bootstrap 95% intervals."
     )
     write_text(out_md, note + "\n\n" + to_markdown(header, rows))
     write_text(out_csv, to_csv(long))

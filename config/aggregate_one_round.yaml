@@ -8,6 +8,11 @@
 # (160 more random samples), planned with the main planner on 20 training and 20 combo scenes;
 # the base also with grasps on the cloth, and its headroom (8 best distinct candidates
 # simulated) on the first 10 of each; shipped (one pull per scene) beside gnn2d (four).
+# 20 epochs instead of the default's 60 for the three trained models (base, round, control),
+# so that the three trainings fit in an afternoon on 2 cores (about 50 s per epoch here);
+# the shipped model (60 epochs) is therefore no like-for-like baseline of gnn2d.
+train:
+  epochs: 20
 aggregation:
   rounds: 1
   control_shards: 4

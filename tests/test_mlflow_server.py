@@ -25,7 +25,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
-from helpers import load_screenshots, workflow_cmd
+import yaml
+from helpers import ROOT, load_screenshots, workflow_cmd
 
 from robe.workflow.tracking import TrackingConfig, run, setup_store
 
@@ -233,12 +234,15 @@ def test_workflow_logs_to_a_tracking_server(server, tmp_path):
         stored = server.artifacts / "robe" / run_id / "artifacts" / "model.pt"
         assert stored.read_bytes() == local.read_bytes()
 
+    main_planner = yaml.safe_load((ROOT / "config/config.yaml").read_text())["evaluate"][
+        "readings"
+    ][0]
     for variant in VARIANTS:
         r = runs[f"eval-robe-{variant}-training-0"]
         assert tags(r)["mlflow.parentRunId"] == train_ids[variant]
         assert tags(r)["group"] == f"robe-{variant}"
         metrics = {m["key"] for m in r["data"]["metrics"]}
-        assert f"robe_{variant}_reference.f1_mean" in metrics
+        assert f"robe_{variant}_{main_planner}.f1_mean" in metrics  # every variant's planner
 
     # Whether the two trainings' runs overlapped is up to the scheduler (one can finish before
     # the other starts); runs open at once for certain are the barrier test below.

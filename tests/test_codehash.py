@@ -34,6 +34,14 @@ def test_collection_covers_the_simulator_and_the_bed() -> None:
     assert "robe/evaluation/tables.py" not in files
 
 
+def test_names_a_package_exports_lazily_are_in_the_closure(tmp_path) -> None:
+    script = tmp_path / "s.py"
+    script.write_text("from robe.sim import make_scene\n")  # robe/sim/__init__.py: by name
+    files = rel([p for p in module_closure(script, ROOT) if p != script.resolve()])
+    assert "robe/sim/distributions.py" in files
+    assert "robe/sim/scene.py" in files
+
+
 def test_tables_do_not_depend_on_the_model_or_the_planner() -> None:
     files = rel(module_closure(SCRIPTS / "tables.py", ROOT))
     assert "robe/evaluation/tables.py" in files

@@ -100,6 +100,9 @@ def test_cloud_files(tmp_path):
         np.save(tmp_path / name, arr)
         with pytest.raises(InputError, match=name):
             load_cloud(tmp_path / name)
+    (tmp_path / "odd.ply").write_text(header.replace("float z", "quaternion z") + "0 0 0\n")
+    with pytest.raises(InputError, match="unknown PLY property 'quaternion z'"):
+        load_cloud(tmp_path / "odd.ply")
     (tmp_path / "junk.npz").write_bytes(b"not a zip")
     for name in ("junk.npz", "missing.npy", "x.txt"):
         with pytest.raises(InputError):

@@ -140,6 +140,8 @@ def _read_ply(path: Path) -> np.ndarray:
         elif words[0] == "property" and in_vertex:
             if words[1] == "list":
                 raise InputError(f"{path}: list properties on vertices are not supported")
+            if len(words) < 3 or words[1] not in _PLY_TYPES:
+                raise InputError(f"{path}: unknown PLY property {' '.join(words[1:])!r}")
             props.append((words[2], _PLY_TYPES[words[1]]))
     names = [p[0] for p in props]
     if not {"x", "y", "z"} <= set(names):

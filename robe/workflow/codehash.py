@@ -29,7 +29,8 @@ def _module_file(root: Path, name: str) -> Path | None:
 
 def _imported(path: Path) -> set[str]:
     """Module names a file imports from ``robe`` (absolute imports; ``from robe.x import y``
-    yields both ``robe.x`` and ``robe.x.y``, the latter kept only if it is a module)."""
+    yields both ``robe.x`` and ``robe.x.y``, the latter kept only if it is a module; a string
+    that is a dotted ``robe`` name counts as an import by name)."""
     names: set[str] = set()
     for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
         if isinstance(node, ast.Import):
@@ -41,6 +42,15 @@ def _imported(path: Path) -> set[str]:
         ):
             names.add(node.module)
             names.update(f"{node.module}.{a.name}" for a in node.names)
+        elif (
+            isinstance(node, ast.Constant)
+            and isinstance(node.value, str)
+            and node.value.split(".")[0] == PACKAGE
+            and all(part.isidentifier() for part in node.value.split("."))
+        ):
+            # A module named in a string is imported by name (a package's lazy exports,
+            # importlib.import_module); kept only if it is a module, as above.
+            names.add(node.value)
     return names
 
 

@@ -6,7 +6,7 @@
 #
 # Two rounds (160 planned samples from 40 fresh scenes each) against their equal-budget
 # control (320 more random samples), planned with the main planner on 20 training and 20
-# combo scenes;
+# combo scenes (gnn2d_r1 is measured by the second round's own plans on fresh scenes);
 # the base also with grasps on the cloth, and its headroom (8 best distinct candidates
 # simulated) on the first 10 of each; shipped (one pull per scene) beside gnn2d (four).
 # 20 epochs instead of the default's 60 for the four trained models (base, rounds, control),
@@ -16,7 +16,7 @@ train:
   epochs: 20
 evaluate:
   methods: [robe, geometric, headroom]
-  variants: [gnn2d, gnn2d_r1, gnn2d_r2, gnn2d_random, shipped]
+  variants: [gnn2d, gnn2d_r2, gnn2d_random, shipped]
   readings: [fscore-warm, fscore-warm-cloth]
   distributions: [training, combo]
   shards: 2

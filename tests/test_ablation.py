@@ -40,6 +40,16 @@ def _metrics(err: float) -> dict:
     return {"test": section, "body": section, "blanket": {**section, "f1_abs_error": 2 * err}}
 
 
+def _metrics_files(tmp_path) -> list:
+    paths = []
+    for variant, err in (("base", 0.04), ("other", 0.05)):
+        path = tmp_path / variant / "metrics.json"
+        path.parent.mkdir()
+        path.write_text(json.dumps(_metrics(err)))
+        paths.append(path)
+    return paths
+
+
 def test_planned_f1_bias_and_paired_difference():
     long = ablation_long({"base": _metrics(0.04), "other": _metrics(0.05)}, _records(0.1), "base")
     get = long.set_index(["variant", "measure", "distribution"])["value"]
@@ -52,12 +62,7 @@ def test_planned_f1_bias_and_paired_difference():
 
 
 def test_table_shows_only_the_evaluated_distributions(tmp_path):
-    metrics = []
-    for variant, err in (("base", 0.04), ("other", 0.05)):
-        path = tmp_path / variant / "metrics.json"
-        path.parent.mkdir()
-        path.write_text(json.dumps(_metrics(err)))
-        metrics.append(path)
+    metrics = _metrics_files(tmp_path)
     records = tmp_path / "records.parquet"
     _records(0.1).to_parquet(records)
     write_ablation(metrics, [records], "base", tmp_path / "a.md", tmp_path / "a.csv")
@@ -83,12 +88,7 @@ def test_every_variant_is_paired_against_geometric_when_its_records_are_given(tm
     assert get["other", "planned_f1_minus_geometric", "blanket"] == pytest.approx(0.15)
     assert get["base", "planned_f1", "combo"] == pytest.approx(0.55)  # geometric is no variant
 
-    metrics = []
-    for variant, err in (("base", 0.04), ("other", 0.05)):
-        path = tmp_path / variant / "metrics.json"
-        path.parent.mkdir()
-        path.write_text(json.dumps(_metrics(err)))
-        metrics.append(path)
+    metrics = _metrics_files(tmp_path)
     path = tmp_path / "records.parquet"
     both.to_parquet(path)
     write_ablation(metrics, [path], "base", tmp_path / "a.md", tmp_path / "a.csv")

@@ -86,12 +86,18 @@ def ablation_long(
             {"variant": variant, "measure": "planned_bias", "distribution": dist, "value": bias},
         ]
     labels = dict(zip(labelled["variant"], labelled["label"], strict=True))
-    for variant in sorted(set(robe["variant"]) - {baseline}):
-        diff = paired_differences(labelled, labels[variant], labels[baseline], n_boot, seed)
+    variants = sorted(set(robe["variant"]))
+    against = [
+        ("planned_f1_minus_baseline", v, labels[baseline]) for v in variants if v != baseline
+    ]
+    if len(geometric):  # does the model make RoBE beat the rule? (same scenes, paired)
+        against += [("planned_f1_minus_geometric", v, "Geometric") for v in variants]
+    for measure, variant, other in against:
+        diff = paired_differences(labelled, labels[variant], other, n_boot, seed)
         rows += [
             {
                 "variant": variant,
-                "measure": "planned_f1_minus_baseline",
+                "measure": measure,
                 "distribution": r.distribution,
                 "value": r.mean_diff,
                 "ci_low": r.ci_low,
@@ -100,21 +106,6 @@ def ablation_long(
             }
             for r in diff.itertuples(index=False)
         ]
-    if len(geometric):  # does the model make RoBE beat the rule? (same scenes, paired)
-        for variant in sorted(set(robe["variant"])):
-            diff = paired_differences(labelled, labels[variant], "Geometric", n_boot, seed)
-            rows += [
-                {
-                    "variant": variant,
-                    "measure": "planned_f1_minus_geometric",
-                    "distribution": r.distribution,
-                    "value": r.mean_diff,
-                    "ci_low": r.ci_low,
-                    "ci_high": r.ci_high,
-                    "n": r.n,
-                }
-                for r in diff.itertuples(index=False)
-            ]
     cols = ["variant", "measure", "distribution", "value", "std", "n", "ci_low", "ci_high"]
     return pd.DataFrame(rows).reindex(columns=cols)
 

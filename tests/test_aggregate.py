@@ -86,3 +86,17 @@ def test_a_round_shard_holds_the_plan_and_its_next_best_candidates(tmp_path):
     arrays, rows, _ = load_split(manifest, "all")
     assert len(rows) == 5
     np.testing.assert_array_equal(arrays["action"][2:], data["action"])
+
+    # Scored on the round: the plan (rank 0) and its next-best candidates, for its target.
+    from robe.evaluation.round_bias import main as round_bias
+    from robe.evaluation.round_bias import round_samples
+
+    arrays, targets, ranks, _ = round_samples(tmp_path / "rounds")
+    assert targets == ["right_arm"] * 3
+    assert ranks == [0, 1, 2]
+    result = round_bias(["--round", str(tmp_path / "rounds"), "--model", str(TRAINED)])
+    plan = result[f"rounds/{TRAINED.parent.name}/plan"]
+    assert plan["n"] == 1
+    assert result[f"rounds/{TRAINED.parent.name}/next-best"]["n"] == 2
+    assert 0.0 <= plan["simulated"] <= 1.0
+    assert plan["bias"] == pytest.approx(plan["predicted"] - plan["simulated"], abs=2e-4)

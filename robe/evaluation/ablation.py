@@ -134,7 +134,9 @@ def _display(long: pd.DataFrame, variants: list[str], baseline: str):
         for s in AGREEMENT:
             if s in set(long["distribution"]):
                 row.append(
-                    f"{val(v, 'agreement_abs', s):.3f} / {val(v, 'agreement_corr', s):.3f}"
+                    "—"  # not measured (a model read from a file has no test split here)
+                    if math.isnan(val(v, "agreement_abs", s))
+                    else f"{val(v, 'agreement_abs', s):.3f} / {val(v, 'agreement_corr', s):.3f}"
                     f" / {val(v, 'agreement_bias', s):+.3f}"
                 )
         for d in dists:

@@ -112,8 +112,8 @@ def ablation_long(
 
 def _display(long: pd.DataFrame, variants: list[str], baseline: str):
     get = {(r.variant, r.measure, r.distribution): r for r in long.itertuples(index=False)}
-    keys = set(get)
     planned = set(long.loc[long["measure"] == "planned_f1", "distribution"])
+    paired_geo = set(long.loc[long["measure"] == "planned_f1_minus_geometric", "distribution"])
     dists = [d for d in distribution_order(planned) if d in planned]  # the evaluated ones
     header = ["Variant"]
     header += [
@@ -121,7 +121,7 @@ def _display(long: pd.DataFrame, variants: list[str], baseline: str):
     ]
     header += [f"{DISTRIBUTION_NAMES.get(d, d)}: planned F1 (bias)" for d in dists]
     header += [f"{DISTRIBUTION_NAMES.get(d, d)}: minus {baseline}" for d in dists]
-    geo = [d for d in dists if any(k[1:] == ("planned_f1_minus_geometric", d) for k in keys)]
+    geo = [d for d in dists if d in paired_geo]
     header += [f"{DISTRIBUTION_NAMES.get(d, d)}: minus geometric" for d in geo]
     rows = []
 

@@ -32,10 +32,9 @@ import torch
 
 from robe.data.collect import load_shard
 from robe.data.dataset import GraphSettings, Mesh, _graphs
-from robe.geometry.body import body_points, head_mask, target_mask
-from robe.geometry.objective import COVER_RADIUS, covered, f_score
 from robe.model.files import graph_settings
 from robe.model.loading import load_model
+from robe.model.quality import sample_f1
 
 
 def round_samples(folder: Path) -> tuple[dict, list[str], list[int], Mesh]:
@@ -63,20 +62,16 @@ def scored(model, arrays: dict, targets: list[str], mesh: Mesh) -> np.ndarray:
     """(n, 2): predicted and simulated F1 of each sample for its target."""
     g = graph_settings(model)
     settings = GraphSettings(g["voxel"], g["radius"], g["mode"], g["observation"])
-    out = []
+    graphs = _graphs(arrays, settings, None, mesh)
     model.eval()
     with torch.no_grad():
-        graphs = _graphs(arrays, settings, None, mesh)
-        for k, (graph, target) in enumerate(zip(graphs, targets, strict=True)):
-            bp = body_points(arrays["pose"][k], arrays["body"][k])
-            pos = graph.pos.numpy()[:, :2]
-            before = covered(bp.points, pos, COVER_RADIUS)
-            t, head = target_mask(target, bp.segments), head_mask(bp.segments)
-            f1 = []
-            for after in (pos + model.predict(graph).numpy()[:, :2], pos + graph.y.numpy()[:, :2]):
-                f1.append(f_score(t, before, covered(bp.points, after, COVER_RADIUS), head).f1)
-            out.append(f1)
-    return np.asarray(out, dtype=float)
+        return np.asarray(
+            [
+                sample_f1(model, graph, arrays["pose"][k], arrays["body"][k], [target])[0]
+                for k, (graph, target) in enumerate(zip(graphs, targets, strict=True))
+            ],
+            dtype=float,
+        )
 
 
 def main(argv: list[str] | None = None) -> dict:

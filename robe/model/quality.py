@@ -24,23 +24,12 @@ def f1_agreement(
     model's view of an outcome, the mean difference (predicted - simulated, ``f1_bias``)
     whether it is optimistic.
     """
-    pred_f1, sim_f1 = [], []
+    pairs = []
     model.eval()
     with torch.no_grad():
         for g, pose, body in zip(dataset, dataset.raw["pose"], dataset.raw["body"], strict=True):
-            bp = body_points(pose, body)
-            pos = g.pos.numpy()[:, :2]
-            before = covered(bp.points, pos, radius)
-            pred = pos + model.predict(g).numpy()[:, :2]
-            sim = pos + g.y.numpy()[:, :2]
-            after_pred = covered(bp.points, pred, radius)
-            after_sim = covered(bp.points, sim, radius)
-            head = head_mask(bp.segments)
-            for target in TARGETS:
-                t = target_mask(target, bp.segments)
-                pred_f1.append(f_score(t, before, after_pred, head).f1)
-                sim_f1.append(f_score(t, before, after_sim, head).f1)
-    p, s = np.asarray(pred_f1), np.asarray(sim_f1)
+            pairs += sample_f1(model, g, pose, body, TARGETS, radius)
+    p, s = np.asarray(pairs).T
     corr = float(np.corrcoef(p, s)[0, 1]) if p.std() > 0 and s.std() > 0 else float("nan")
     return {
         "f1_abs_error": float(np.mean(np.abs(p - s))),
@@ -49,6 +38,27 @@ def f1_agreement(
         "f1_predicted_mean": float(p.mean()),
         "f1_simulated_mean": float(s.mean()),
     }
+
+
+def sample_f1(
+    model: ClothDynamics, g, pose, body, targets, radius: float = COVER_RADIUS
+) -> list[tuple[float, float]]:
+    """(predicted, simulated) F1 of one sample's graph for each of ``targets``: the F-scores
+    of the model's predicted and of the simulated final node positions (call under
+    ``torch.no_grad()`` with the model in eval mode)."""
+    bp = body_points(pose, body)
+    pos = g.pos.numpy()[:, :2]
+    before = covered(bp.points, pos, radius)
+    after_pred = covered(bp.points, pos + model.predict(g).numpy()[:, :2], radius)
+    after_sim = covered(bp.points, pos + g.y.numpy()[:, :2], radius)
+    head = head_mask(bp.segments)
+    out = []
+    for target in targets:
+        t = target_mask(target, bp.segments)
+        out.append(
+            (f_score(t, before, after_pred, head).f1, f_score(t, before, after_sim, head).f1)
+        )
+    return out
 
 
 def quality(model: ClothDynamics, dataset: ClothGraphDataset) -> dict[str, float]:

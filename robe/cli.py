@@ -79,15 +79,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
     out = result.to_json()
     if args.model:
         out["model"] = str(args.model)
-    print(json.dumps(out, default=_plain))
+    print(json.dumps(out))
     return 0
-
-
-def _plain(value):
-    """JSON for the numpy scalars a result may hold (a numpy bool is not a bool)."""
-    if hasattr(value, "item"):
-        return value.item()
-    raise TypeError(f"{type(value).__name__} is not JSON serializable")
 
 
 def cmd_config(args: argparse.Namespace) -> int:

@@ -257,5 +257,10 @@ properties:
         x-robe-default: distributions
       shards: {type: integer, minimum: 1, default: 10, description: Shards (jobs) per cell of the main rows.}
       variant_shards: {type: integer, minimum: 1, default: 5, description: Shards per cell of the other RoBE variants (at most shards).}
+      variant_distributions:
+        description: "Distributions of the other RoBE rows (the other variants and the closed loop), of those in the grid: the model ablation needs no five-distribution grid to rank variants."
+        type: array
+        items: {type: string, x-robe-names: distributions}
+        x-robe-default: distributions
       rollouts_per_shard: {type: integer, minimum: 1, default: 10, description: "Rollouts per shard; rollout k has target k mod 10, so 10 gives every target once per shard (paper: 500 per cell, random targets)."}
       action_space: {type: string, enum: [sim, robot], default: sim, description: Action space of every method.}

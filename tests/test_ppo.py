@@ -258,6 +258,27 @@ def test_train_save_load_act(tmp_path) -> None:
         torch.testing.assert_close(v, blob["state_dict"][k], rtol=0, atol=0)
 
 
+def test_snapshots_keep_the_policy_before_training_and_after_every_update(tmp_path) -> None:
+    final = tmp_path / "p.pt"
+    snaps = tmp_path / "snaps"
+    train_policy("right_arm", TINY, final, scene_factory=PaperFoldScene, snapshots=snaps)
+    assert sorted(f.name for f in snaps.iterdir()) == [
+        "policy-0.pt",
+        "policy-32.pt",
+        "policy-64.pt",
+    ]
+    blobs = {t: torch.load(snaps / f"policy-{t}.pt", weights_only=True) for t in (0, 32, 64)}
+    end = torch.load(final, weights_only=True)["state_dict"]
+    for k, v in end.items():
+        torch.testing.assert_close(blobs[64]["state_dict"][k], v, rtol=0, atol=0)
+    moved = [k for k, v in blobs[0]["state_dict"].items() if not torch.equal(v, end[k])]
+    assert moved  # the first snapshot is the untrained policy
+    actors = {t: load_policy(snaps / f"policy-{t}.pt") for t in (0, 32, 64)}
+    assert [actors[t].meta["timesteps"] for t in (0, 32, 64)] == [0, 32, 64]
+    assert [len(actors[t].meta["history"]) for t in (0, 32, 64)] == [0, 1, 2]
+    assert actors[32].action(PaperFoldScene(5).pose).shape == (4,)
+
+
 def test_load_policy_rejects_other_files(tmp_path) -> None:
     bad = tmp_path / "bad.pt"
     torch.save({"format": "something else"}, bad)

@@ -206,3 +206,18 @@ def test_a_variant_can_be_planned_with_its_own_readings():
         "fscore",
     ]
     assert [m["planner"] for m in grid.group_methods(config, "robe-gnn2d_r1")] == ["fscore-warm"]
+
+
+def test_the_other_variants_can_be_evaluated_on_fewer_distributions():
+    config = effective_config(
+        [ROOT / "config" / "config.yaml"],
+        ROOT / "config" / "schema.yaml",
+    )
+    ev = config["evaluate"]
+    ev["variant_distributions"] = ["combo", "training"]
+    main, other = f"robe-{ev['main_variant']}", f"robe-{ev['variants'][-1]}"
+    assert grid.group_distributions(config, main) == ev["distributions"]
+    assert grid.group_distributions(config, "geometric") == ev["distributions"]
+    assert grid.group_distributions(config, other) == ["training", "combo"]  # the grid's order
+    files = grid.evaluation_outputs(config)
+    assert {f.split("/")[3] for f in files if f.split("/")[2] == other} == {"training", "combo"}

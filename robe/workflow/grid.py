@@ -170,6 +170,11 @@ def group_methods(config: dict, group: str) -> list[dict]:
     return [{"method": kind, "variant": "", "planner": ""}]
 
 
+def _other_robe(config: dict, group: str) -> bool:
+    """Whether a group is one of the other RoBE rows (not the main variant's one action)."""
+    return group.startswith("robe") and group != f"robe-{config['evaluate']['main_variant']}"
+
+
 def group_shards(config: dict, group: str) -> int:
     """Shards of a group: every shard for the main rows, ``variant_shards`` for the other
     RoBE rows (at least 50 rollouts per cell by default)."""
@@ -177,15 +182,20 @@ def group_shards(config: dict, group: str) -> int:
     kind = group.partition("-")[0]
     if kind in UPPER_BOUNDS:
         return min(ev[kind]["shards"], ev["shards"])  # on the main rows' scenes
-    other = group.startswith("robe") and group != f"robe-{ev['main_variant']}"
-    return min(ev["variant_shards"], ev["shards"]) if other else ev["shards"]
+    return min(ev["variant_shards"], ev["shards"]) if _other_robe(config, group) else ev["shards"]
 
 
 def group_distributions(config: dict, group: str) -> list[str]:
-    """Distributions a group is evaluated on: the grid's, or an upper bound's own."""
+    """Distributions a group is evaluated on: the grid's, an upper bound's own, or
+    ``variant_distributions`` for the other RoBE rows (always in the grid's order)."""
     ev = config["evaluate"]
     kind = group.partition("-")[0]
-    dists = ev[kind]["distributions"] if kind in UPPER_BOUNDS else ev["distributions"]
+    if kind in UPPER_BOUNDS:
+        dists = ev[kind]["distributions"]
+    elif _other_robe(config, group):
+        dists = ev["variant_distributions"]
+    else:
+        dists = ev["distributions"]
     return [d for d in ev["distributions"] if d in dists]
 
 

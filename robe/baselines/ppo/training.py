@@ -37,7 +37,13 @@ _TRAIN_KEYS = {
 }
 
 
-def _make_callback(total: int, target: str, on_update: UpdateHook | None, history: list):
+def _make_callback(
+    total: int,
+    target: str,
+    on_update: UpdateHook | None,
+    history: list,
+    snapshot: Callable[[Any, int], None] | None = None,
+):
     from stable_baselines3.common.callbacks import BaseCallback
 
     class ReportUpdates(BaseCallback):
@@ -49,6 +55,8 @@ def _make_callback(total: int, target: str, on_update: UpdateHook | None, histor
             self._f1: list[float] = []
             self._valid: list[bool] = []
             self._pending: dict[str, Any] | None = None
+            if snapshot is not None:
+                snapshot(self.model, 0)
 
         def _on_rollout_start(self) -> None:
             self._flush()
@@ -101,6 +109,8 @@ def _make_callback(total: int, target: str, on_update: UpdateHook | None, histor
             )
             if on_update is not None:
                 on_update(dict(stats))
+            if snapshot is not None:
+                snapshot(self.model, done)
 
     return ReportUpdates()
 
@@ -114,6 +124,7 @@ def train_policy(
     scene_factory: SceneFactory | None = None,
     sim_config: Any = None,
     make_env: Callable[[int], Any] | None = None,
+    snapshots: str | Path | None = None,
 ) -> dict[str, Any]:
     """Train the PPO policy of ``target``; save it to ``out_path``; return a summary.
 
@@ -124,6 +135,8 @@ def train_policy(
     ``scene_factory`` / ``sim_config`` go to each ``BeddingEnv``; with ``n_envs`` > 1 each
     environment runs in its own forked subprocess with its own pool (stream = its index).
     ``make_env(stream)`` replaces the simulator's environment (e.g. ``ModelBeddingEnv``).
+    ``snapshots``: a folder that gets the policy as it was before training and after every
+    update (``policy-<timesteps>.pt``), to measure what a smaller budget would have given.
     """
     import stable_baselines3
     import torch
@@ -158,6 +171,26 @@ def train_policy(
     venv = SubprocVecEnv(fns, start_method="fork") if cfg.n_envs > 1 else DummyVecEnv(fns)
     history: list[dict[str, Any]] = []
     t0 = time.perf_counter()
+
+    def _meta(model: Any, seconds: float) -> dict[str, Any]:
+        return {
+            "format": POLICY_FORMAT,
+            "target": target,
+            "action_space": cfg.action_space,
+            "config": cfg.as_dict(),
+            "timesteps": int(model.num_timesteps),
+            "seconds": seconds,
+            "history": list(history),
+            "versions": {
+                "stable_baselines3": stable_baselines3.__version__,
+                "torch": torch.__version__,
+            },
+        }
+
+    def snapshot(model: Any, timesteps: int) -> None:
+        path = Path(snapshots) / f"policy-{timesteps}.pt"
+        save_policy(path, _meta(model, time.perf_counter() - t0), model.policy.state_dict())
+
     try:
         model = PPO(
             "MlpPolicy",
@@ -178,22 +211,12 @@ def train_policy(
         )
         model.learn(
             total_timesteps=cfg.timesteps,
-            callback=_make_callback(cfg.timesteps, target, on_update, history),
+            callback=_make_callback(
+                cfg.timesteps, target, on_update, history, snapshot if snapshots else None
+            ),
         )
         seconds = time.perf_counter() - t0
-        meta = {
-            "format": POLICY_FORMAT,
-            "target": target,
-            "action_space": cfg.action_space,
-            "config": cfg.as_dict(),
-            "timesteps": int(model.num_timesteps),
-            "seconds": seconds,
-            "history": history,
-            "versions": {
-                "stable_baselines3": stable_baselines3.__version__,
-                "torch": torch.__version__,
-            },
-        }
+        meta = _meta(model, seconds)
         save_policy(out, meta, model.policy.state_dict())
     finally:
         venv.close()

@@ -127,6 +127,7 @@ properties:
         features: {type: string, enum: [absolute, relative], default: absolute, description: "Node inputs: positions in the bed frame (the paper's) or seen from the grasp (robe.model.features)."}
         train_samples: {type: [integer, "null"], minimum: 1, default: null, description: Training graphs used (a prefix of the training split; null = all).}
         extra_shards: {type: integer, minimum: 1, description: "Train on the random training shards and this many more (numbered after them; a dataset of its own, results/data/rounds/<variant>/), e.g. a larger random dataset beside the default's."}
+        data_of: {type: string, description: "Train on the dataset of this aggregation round's variant or of a variant with extra_shards (for example a round's data at another number of epochs)."}
         hidden: {type: integer, minimum: 4, description: Latent width (default the model's).}
         steps: {type: integer, minimum: 1, description: Message-passing steps (default 4).}
         epochs: {type: integer, minimum: 1, description: Overrides train.epochs.}

@@ -46,7 +46,7 @@ def variant_config(wildcards):
     """A params function: the config of one model variant (the keys that say where its data
     comes from are the workflow's, not the training's)."""
     spec = config["models"][wildcards.variant]
-    return {k: v for k, v in spec.items() if k not in ("extra_shards",)}
+    return {k: v for k, v in spec.items() if k not in ("extra_shards", "data_of")}
 
 
 def ppo_settings(section):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 from pathlib import Path
 
@@ -13,7 +14,7 @@ from robe.data.collect import SHARD_KEYS, CollectParams, collect_shard, load_sha
 from robe.data.dataset import SplitSettings, load_split, merge
 from robe.evaluation.scenes import rollout_plan
 from robe.workflow import grid
-from robe.workflow.config import effective_config
+from robe.workflow.config import cross_key_problems, effective_config
 
 TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
 ROOT = Path(__file__).resolve().parents[1]
@@ -54,6 +55,21 @@ def test_rounds_train_on_the_random_data_and_every_round_so_far():
     for v in ("gnn2d_r1", "gnn2d_r2", "gnn2d_random"):
         assert grid.training_manifest(config, v) == f"results/data/rounds/{v}/manifest.json"
     assert grid.training_manifest(config, "gnn2d") == "results/data/training/manifest.json"
+
+
+def test_a_variant_can_train_on_a_rounds_dataset_with_its_own_settings():
+    files = ["config.yaml", "aggregate.yaml", "aggregate_small.yaml", "datasize_small.yaml"]
+    config = effective_config([ROOT / "config" / f for f in files], ROOT / "config" / "schema.yaml")
+    rounds = "results/data/rounds"
+    assert grid.training_manifest(config, "gnn2d_r2_e60") == f"{rounds}/gnn2d_r2/manifest.json"
+    assert grid.training_manifest(config, "gnn2d_n1216_e60") == (
+        f"{rounds}/gnn2d_n1216_e60/manifest.json"
+    )
+    assert grid.training_manifest(config, "gnn2d_e60") == "results/data/training/manifest.json"
+    assert config["models"]["gnn2d_r2_e60"]["epochs"] == 60
+    bad = copy.deepcopy(config)
+    bad["models"]["gnn2d_e60"]["data_of"] = "gnn2d"  # random data is no round's dataset
+    assert any("models.gnn2d_e60.data_of" in p for p in cross_key_problems(bad))
 
 
 @pytest.mark.slow

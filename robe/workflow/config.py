@@ -150,7 +150,13 @@ def cross_key_problems(config: dict) -> list[str]:
         clash = [v for v in rounds if v in models]
         if clash:
             problems.append(f"models: {clash} are names of aggregation rounds' variants")
+    datasets = rounds + [v for v, spec in models.items() if spec.get("extra_shards")]
     for name, spec in models.items():
+        if "data_of" in spec and (spec["data_of"] not in datasets or "extra_shards" in spec):
+            problems.append(
+                f"models.{name}.data_of: {spec['data_of']!r} is not an aggregation round's "
+                "variant nor a variant with extra_shards (and a variant has one dataset)"
+            )
         if "file" in spec and "ensemble_of" in spec:
             problems.append(f"models.{name}: a variant is read from a file or an ensemble")
     if config["data"]["shards"].get("training", 0) < 1:

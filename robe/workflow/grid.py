@@ -119,10 +119,11 @@ def round_shards(config: dict, variant: str, ext: str) -> list[str]:
 
 
 def training_manifest(config: dict, variant: str) -> str:
-    """The dataset a variant trains on: its round's (or the control's), or the random
-    training data."""
-    if variant in round_variants(config) + extra_variants(config):
-        return f"results/data/rounds/{variant}/manifest.json"
+    """The dataset a variant trains on: its round's (or the control's), the one of the
+    variant named by its ``data_of``, or the random training data."""
+    source = config["models"].get(variant, {}).get("data_of", variant)
+    if source in round_variants(config) + extra_variants(config):
+        return f"results/data/rounds/{source}/manifest.json"
     return "results/data/training/manifest.json"
 
 

@@ -15,5 +15,6 @@ evaluate:
   main_variant: gnn2d_vertices
   readings: [reference]
   distributions: [blanket, combo]
+  variant_distributions: [blanket, combo]
   shards: 5
   variant_shards: 5

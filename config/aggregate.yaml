@@ -36,6 +36,7 @@ evaluate:
   main_variant: gnn2d
   readings: [fscore-warm, fscore, reference, reference-cloth, fscore-warm-margin10]
   distributions: [training, blanket, combo]
+  variant_distributions: [training, blanket, combo]
   shards: 2
   variant_shards: 2
   headroom:

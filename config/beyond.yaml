@@ -9,3 +9,5 @@ models:
 evaluate:
   methods: [robe, robe_multi, geometric, ppo_sim, ppo_model]
   variants: [gnn2d, gnn3d, gnn2d_n100, gnn2d_ens]
+  # The ensemble and the closed loop are judged on every distribution.
+  variant_distributions: [training, body, pose, blanket, combo]

@@ -17,7 +17,9 @@ demo:
 
 # Random-interaction data (paper Sec. III-A): per distribution, shards x samples_per_shard
 # samples. Training uses the "training" distribution; the small held-out sets of the others
-# measure how the model generalises.
+# measure how the model generalises. Four pulls per settled scene (each on a fork of it) pay
+# a quarter of the settles; measured against one pull at the same size and training, the
+# model agrees and plans the same (docs/data.md).
 data:
   shards:
     training: 24
@@ -26,7 +28,7 @@ data:
     blanket: 1
     combo: 1
   samples_per_shard: 50
-  actions_per_scene: 1
+  actions_per_scene: 4
   max_retries: 200
   split:
     seed: 0
@@ -77,8 +79,9 @@ ppo_model:
 plan: {}
 
 # The evaluation grid (paper Sec. IV): methods x distributions, shards x rollouts_per_shard
-# rollouts per cell (100 for the main rows, 50 for the other model variants) on scenes and
-# targets shared by every method; targets cycle through the ten.
+# rollouts per cell (100 for the main rows; 50 for the other model variants, on the training
+# and combo distributions only) on scenes and targets shared by every method; targets cycle
+# through the ten.
 evaluate:
   methods: [robe, geometric, ppo_sim, ppo_model]
   variants: [gnn2d, gnn3d, gnn2d_n100]
@@ -90,5 +93,6 @@ evaluate:
   distributions: [training, body, pose, blanket, combo]
   shards: 10
   variant_shards: 5
+  variant_distributions: [training, combo]
   rollouts_per_shard: 10
   action_space: sim

@@ -24,3 +24,4 @@ ppo:
 evaluate:
   shards: 10
   rollouts_per_shard: 50
+  variant_distributions: [training, body, pose, blanket, combo]

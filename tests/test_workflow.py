@@ -60,7 +60,8 @@ def test_dry_run_lists_expected_jobs(tmp_path):
     assert counts["merge_data"] == 5
     assert counts["train_model"] == 3
     assert counts["train_ppo_sim"] == counts["train_ppo_model"] == 10
-    assert counts["evaluate"] == 30  # (3 RoBE variants + 3 baselines) x 5 distributions
+    # (RoBE + 3 baselines) x 5 distributions + 2 other variants x (training, combo)
+    assert counts["evaluate"] == 4 * 5 + 2 * 2
     assert counts["tables"] == counts["examples"] == counts["learning_curves"] == 1
     assert counts["all"] == 1
 
@@ -136,7 +137,7 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
     change.write_text("models:\n  gnn3d: {mode: 3d, hidden: 32}\n")
     proc = snakemake(tmp_path, "-n", "--configfile", str(CI_CONFIG), str(change))
     counts = job_counts(proc.stdout + proc.stderr)
-    assert counts == {"train_model": 1, "evaluate": 5, "tables": 1, "all": 1, "total": 8}
+    assert counts == {"train_model": 1, "evaluate": 2, "tables": 1, "all": 1, "total": 5}
 
     # Changed code reruns exactly what runs it: the hashes follow each script's imports. The
     # finished run is read through a copy of the workflow whose code the test edits.
@@ -154,12 +155,12 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
         "train_model": 3,
         "train_ppo_sim": 10,
         "train_ppo_model": 10,
-        "evaluate": 30,
+        "evaluate": 24,
         "tables": 1,
         "examples": 1,
         "learning_curves": 1,
         "all": 1,
-        "total": 74,
+        "total": 68,
     }
     bed.write_text(original[bed])
     edit(tables)  # only the tables (and their figure) read it
@@ -217,7 +218,9 @@ def test_beyond_adds_the_ensemble_and_the_closed_loop_without_rerunning_the_rest
     )
     assert more["train_model"] == base["train_model"] + 4
     assert more["combine_ensemble"] == 1
-    assert more["evaluate"] == base["evaluate"] + 2 * 5  # robe-gnn2d_ens, robe_multi-gnn2d
+    # robe-gnn2d_ens and robe_multi-gnn2d on every distribution, and the two other variants
+    # on the three that the default leaves out for them
+    assert more["evaluate"] == base["evaluate"] + 2 * 5 + 2 * 3
 
 
 def test_beyond_small_plans_the_laptop_size_comparison(tmp_path):

@@ -12,7 +12,7 @@ Measures, single-threaded (one core):
    trained model (``--model``): seconds per env step and timesteps per second of a whole PPO
    training run on it, updates included;
 
-and prints core-hours per policy at ``--timesteps`` (default 200, this project's default
+and prints core-hours per policy at ``--timesteps`` (default 100, this project's default
 budget) and the paper's 1,000,000, and the timesteps per second of both environments,
 measured in one run. The last line is one JSON object.
 

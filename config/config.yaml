@@ -62,8 +62,10 @@ models:
   gnn2d_n100: {mode: 2d, features: relative, train_samples: 100}
 
 # PPO baseline: one policy per target (paper Sec. IV-B: 1,000,000 timesteps, [100, 100]).
-# One timestep is one simulated pick-and-place, so the default budget (200 timesteps) is
-# sized to finish on a laptop, not to converge.
+# One timestep is one simulated pick-and-place, so the default budget (100 timesteps: one
+# PPO update) is sized to finish on a laptop, not to converge. Measured with
+# bench/ppo_budget.py, a policy scores the same after 100 timesteps as after 200 (F1 within
+# 0.001 on 20 paired scenes, two targets), so the second update is not paid for.
 ppo: {}
 
 # PPO on the learned dynamics model (an extra row): one model prediction per timestep, so

@@ -23,7 +23,7 @@ class PPOConfig:
     applies during training only.
     """
 
-    timesteps: int = 200
+    timesteps: int = 100
     n_steps: int = 100
     batch_size: int = 25
     n_epochs: int = 10

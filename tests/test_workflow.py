@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
 from robe.data.collect import CollectParams, collect_shard
 
@@ -202,9 +203,13 @@ def test_killed_collection_job_is_completed_by_a_rerun(tmp_path):
     data = np.load(tmp_path / target, allow_pickle=False)
     meta = json.loads((tmp_path / "results/data/training/shard-0.json").read_text())
     assert len(data["action"]) == meta["samples"] == 3  # nothing lost, nothing duplicated
-    assert len(set(data["scene_seed"].tolist())) == 3
+    per_scene = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["data"][
+        "actions_per_scene"
+    ]
+    assert len(set(data["scene_seed"].tolist())) == -(-3 // per_scene)
     direct = tmp_path / "direct"
-    collect_shard(CollectParams("training", 0, 3), direct / "s.npz", direct / "s.json")
+    params = CollectParams("training", 0, 3, actions_per_scene=per_scene)
+    collect_shard(params, direct / "s.npz", direct / "s.json")
     np.testing.assert_array_equal(np.load(direct / "s.npz")["cloth_final"], data["cloth_final"])
 
 

@@ -31,7 +31,7 @@ from robe.model.settings import DEVICES, TrainConfig
 from robe.planning.methods import METHODS
 from robe.planning.settings import PlanConfig
 from robe.sim.distributions import DISTRIBUTIONS
-from robe.workflow.grid import EVAL_METHODS, expand_ensembles, expand_rounds
+from robe.workflow.grid import EVAL_METHODS, expand_ensembles, expand_rounds, extra_variants
 
 NAMES: dict[str, tuple[str, ...]] = {
     "distributions": DISTRIBUTIONS,
@@ -150,7 +150,7 @@ def cross_key_problems(config: dict) -> list[str]:
         clash = [v for v in rounds if v in models]
         if clash:
             problems.append(f"models: {clash} are names of aggregation rounds' variants")
-    datasets = rounds + [v for v, spec in models.items() if spec.get("extra_shards")]
+    datasets = rounds + extra_variants(config)
     for name, spec in models.items():
         if "data_of" in spec and (spec["data_of"] not in datasets or "extra_shards" in spec):
             problems.append(

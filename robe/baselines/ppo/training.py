@@ -42,7 +42,7 @@ def _make_callback(
     target: str,
     on_update: UpdateHook | None,
     history: list,
-    snapshot: Callable[[Any, int], None] | None = None,
+    snapshot: Callable[[Any], None] | None = None,
 ):
     from stable_baselines3.common.callbacks import BaseCallback
 
@@ -56,7 +56,7 @@ def _make_callback(
             self._valid: list[bool] = []
             self._pending: dict[str, Any] | None = None
             if snapshot is not None:
-                snapshot(self.model, 0)
+                snapshot(self.model)
 
         def _on_rollout_start(self) -> None:
             self._flush()
@@ -110,7 +110,7 @@ def _make_callback(
             if on_update is not None:
                 on_update(dict(stats))
             if snapshot is not None:
-                snapshot(self.model, done)
+                snapshot(self.model)
 
     return ReportUpdates()
 
@@ -187,8 +187,8 @@ def train_policy(
             },
         }
 
-    def snapshot(model: Any, timesteps: int) -> None:
-        path = Path(snapshots) / f"policy-{timesteps}.pt"
+    def snapshot(model: Any) -> None:
+        path = Path(snapshots) / f"policy-{model.num_timesteps}.pt"
         save_policy(path, _meta(model, time.perf_counter() - t0), model.policy.state_dict())
 
     try:

@@ -195,6 +195,36 @@ def test_a_margin_keeps_the_rule_unless_the_model_predicts_a_bigger_gain():
     )
 
 
+def test_a_trust_region_searches_only_near_the_rule():
+    torch.manual_seed(0)
+    model = ClothDynamics(ModelConfig(hidden=16, steps=2)).eval()
+    cloud = sheet()
+    rule = geometric_action(DEFAULT_POSE, cloud, "left_leg").action
+    cfg = PlanConfig(iterations=3, start="geometric", reading="fscore", trust=0.05)
+    res = plan(model, cloud, DEFAULT_POSE, DEFAULT_BODY, "left_leg", cfg, keep_search=True)
+    tried = res.search.actions
+    assert len(tried) == res.evaluations > 1
+    np.testing.assert_allclose(tried[0], rule, atol=1e-9)  # the rule is scored first
+    assert np.abs(tried - rule).max() <= 0.05 + 1e-9  # and nothing farther is tried
+    assert np.abs(res.action - rule).max() <= 0.05 + 1e-9
+    with pytest.raises(ValueError, match="trust"):
+        PlanConfig(trust=0.05)  # a box around the rule needs the rule's start
+    with pytest.raises(ValueError, match="trust"):
+        PlanConfig(start="geometric", trust=-0.1)
+    assert planner_settings("fscore-warm-trust0.1") == {
+        "reading": "fscore",
+        "start": "geometric",
+        "trust": 0.1,
+    }
+    assert planner_name("fscore", start="geometric", trust=0.1) == "fscore-warm-trust0.1"
+    assert method_label("robe", "g", "fscore-warm-trust0.1", "g", "fscore-warm") == (
+        "RoBE (trust 0.1 m)"
+    )
+    assert method_label("robe", "g", "fscore-warm", "g", "fscore-warm-trust0.1") == (
+        "RoBE (no trust)"
+    )
+
+
 def test_a_variant_can_be_planned_with_its_own_readings():
     config = effective_config(
         [ROOT / "config" / "config.yaml", ROOT / "config" / "aggregate.yaml"],

@@ -194,10 +194,11 @@ def planner_parts(planner: str) -> tuple[str, str, bool, bool]:
     return reading, risk, "warm" in tokens, "cloth" in tokens
 
 
-def _margin(planner: str) -> str:
-    """The warm start's acceptance margin of a planner name, as written ("" for none)."""
+def _setting(planner: str, name: str) -> str:
+    """A numbered part of a planner name, as written ("" for none): the warm start's
+    acceptance "margin" or its "trust" region."""
     tokens = planner.split("-")[1:]
-    return next((t.removeprefix("margin") for t in tokens if t.startswith("margin")), "")
+    return next((t.removeprefix(name) for t in tokens if t.startswith(name)), "")
 
 
 def without_risk(planner: str) -> str:
@@ -215,9 +216,10 @@ def _planner_label(planner: str, main_planner: str) -> list[str]:
     parts += [f"mean - {risk} x spread"] if risk else []
     if reading and warm != main_warm:
         parts.append("warm start" if warm else "reference start")
-    margin, main_margin = _margin(planner), _margin(main_planner)
-    if reading and margin != main_margin:
-        parts.append(f"margin {margin}" if margin else "no margin")
+    for name, unit in (("margin", ""), ("trust", " m")):
+        value, main_value = _setting(planner, name), _setting(main_planner, name)
+        if reading and value != main_value:
+            parts.append(f"{name} {value}{unit}" if value else f"no {name}")
     if reading and cloth != main_cloth:
         parts.append("grasps on cloth" if cloth else "grasps anywhere")
     return parts
@@ -243,7 +245,8 @@ def method_label(
     if method in UPPER_BOUNDS:
         reading, _, warm, cloth = planner_parts(planner)
         parts = [PLANNER_NAMES.get(reading, reading)] + (["warm start"] if warm else [])
-        parts += [f"margin {_margin(planner)}"] if _margin(planner) else []
+        parts += [f"margin {_setting(planner, 'margin')}"] if _setting(planner, "margin") else []
+        parts += [f"trust {_setting(planner, 'trust')} m"] if _setting(planner, "trust") else []
         parts += ["grasps on cloth"] if cloth else []
         what = "Ceiling (simulator" if method == "ceiling" else f"Headroom ({variant}"
         return f"{what}, {', '.join(parts)})"

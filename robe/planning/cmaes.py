@@ -323,6 +323,17 @@ def start_point(problem: Problem, cloud, pose, target: str, cfg: PlanConfig) -> 
     return np.clip(unscale_action(action, (problem.low, problem.high)), -1.0, 1.0)
 
 
+def trust_region(cfg: PlanConfig, cloud, pose, target: str) -> PlanConfig:
+    """``cfg`` with its action space cut to the box of half-width ``cfg.trust`` (m) around the
+    geometric rule's action, inside the plan's own space."""
+    from robe.baselines.geometric import geometric_action
+
+    low, high = cfg.space()
+    rule = np.clip(geometric_action(pose, cloud, target).action, low, high)
+    box = np.maximum(low, rule - cfg.trust), np.minimum(high, rule + cfg.trust)
+    return replace(cfg, bounds=tuple(tuple(float(v) for v in b) for b in box))
+
+
 def search(evaluate, problem: Problem, start, cfg: PlanConfig, *, try_start: bool = False):
     """CMA-ES over the problem's normalised action space from ``start`` (4,), maximising
     ``evaluate(actions (B, 4) metric) -> (B,)``: the planner's loop, whatever scores the
@@ -393,6 +404,8 @@ def plan(
     if target not in START_MEANS:
         raise ValueError(f"unknown target {target!r}; choose one of {', '.join(START_MEANS)}")
     t0 = time.perf_counter()
+    if cfg.trust > 0:
+        cfg = trust_region(cfg, cloud, pose, target)
     problem = Problem(cloud, pose, body, target, cfg, graph_settings(model), covered_before)
     best: list = [-np.inf, None]
     first: list = []  # the first candidate's prediction: the warm start's

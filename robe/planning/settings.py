@@ -51,8 +51,14 @@ class PlanConfig:
     #: optimistic by construction (it selects the model's most flattering errors), so a
     #: predicted gain smaller than that optimism is not evidence of a real one.
     margin: float = 0.0
+    #: With the geometric start: search only actions within this distance (m, on each of
+    #: the four coordinates) of the rule's action (0: the whole action space). The model is
+    #: accurate on the rule's action and over-rates the far moves the search finds.
+    trust: float = 0.0
 
     def __post_init__(self) -> None:
+        if self.trust < 0 or (self.trust > 0 and self.start != "geometric"):
+            raise ValueError(f"plan trust needs start geometric and >= 0, got {self.trust!r}")
         if self.start not in STARTS:
             raise ValueError(f"plan start must be one of {', '.join(STARTS)}, got {self.start!r}")
         if self.grasp not in GRASPS:
@@ -73,14 +79,16 @@ def planner_name(
     start: str = "reference",
     grasp: str = "any",
     margin: float = 0.0,
+    trust: float = 0.0,
 ) -> str:
     """A record's planner: the objective reading, with "-risk<k>" for an ensemble planner
     that scores the members' mean O minus k times their spread, "-warm" for CMA-ES started
-    from the geometric action, "-margin<m>" for the warm start's acceptance margin and
-    "-cloth" for grasps kept on the cloth."""
+    from the geometric action, "-margin<m>" for the warm start's acceptance margin,
+    "-trust<r>" for its trust region (m) and "-cloth" for grasps kept on the cloth."""
     name = reading if risk == 0 else f"{reading}-risk{risk:g}"
     name += f"-{WARM}" if start == "geometric" else ""
     name += f"-margin{margin:g}" if margin else ""
+    name += f"-trust{trust:g}" if trust else ""
     return name + ("-cloth" if grasp == "cloth" else "")
 
 
@@ -97,6 +105,8 @@ def planner_settings(planner: str) -> dict:
             out["risk"] = float(token.removeprefix("risk"))
         elif token.startswith("margin"):
             out["margin"] = float(token.removeprefix("margin"))
+        elif token.startswith("trust"):
+            out["trust"] = float(token.removeprefix("trust"))
         else:
             raise ValueError(f"planner {planner!r}: unknown part {token!r}")
     return out

@@ -175,6 +175,8 @@ properties:
       start: {type: string, enum: [reference, geometric], description: "Where CMA-ES starts: the reference's mean per target region, or the geometric baseline's action (scored first)."}
       margin: {type: number, minimum: 0, description: "With start geometric: keep the rule's action unless the best candidate's objective beats it by this much."}
       trust: {type: number, minimum: 0, description: "With start geometric: search only actions within this distance (m, per coordinate) of the rule's action (0: the whole action space)."}
+      jitter: {type: number, minimum: 0, description: "Score each candidate as the mean objective over itself and jitter_samples - 1 copies moved by Gaussian offsets of this standard deviation (m), the same offsets for every candidate of a plan (0: the candidate alone)."}
+      jitter_samples: {type: integer, minimum: 1, description: "How many actions a jittered candidate's score averages, itself included."}
       grasp: {type: string, enum: [any, cloth], description: "Grasps CMA-ES tries: anywhere in the action space (the reference's), or moved to the nearest observed cloth point (every candidate holds cloth)."}
       risk: {type: number, minimum: 0, description: "With an ensemble model: score candidates by the members' mean objective minus risk times their spread."}
   aggregation:
@@ -185,7 +187,7 @@ properties:
     properties:
       rounds: {type: integer, minimum: 0, default: 0, description: "Rounds R (0: no aggregation); adds the variants <base>_r1 .. <base>_rR."}
       base: {type: string, pattern: "^[A-Za-z0-9_]+$", default: gnn2d, description: The trained variant of round 0 (random data only).}
-      planner: {type: [string, "null"], pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?(-trust[0-9.]+)?)?(-cloth)?$", default: null, description: "The planner that collects (null: evaluate.readings[0], the main planner)."}
+      planner: {type: [string, "null"], pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?(-trust[0-9.]+)?)?(-jitter[0-9.]+)?(-cloth)?$", default: null, description: "The planner that collects (null: evaluate.readings[0], the main planner)."}
       shards: {type: integer, minimum: 1, default: 4, description: Collection jobs per round.}
       scenes_per_shard: {type: integer, minimum: 1, default: 10, description: Fresh scenes per job.}
       actions_per_scene: {type: integer, minimum: 1, default: 4, description: "Actions executed per scene: the plan, then the search's next-best distinct candidates (exploration)."}
@@ -216,10 +218,10 @@ properties:
         default: [gnn2d]
       main_variant: {type: string, default: gnn2d, description: The variant reported as "RoBE" in the tables.}
       readings:
-        description: "RoBE's planners, evaluated on the main variant without retraining: an objective reading (robe.geometry.objective: reference, paper, fscore), optionally with -warm (CMA-ES starts from the geometric action, scored first), -margin<m> after it (keep the rule's action unless a candidate's objective beats it by m), -trust<r> (search only within r metres of the rule's action, per coordinate) and -cloth (grasps moved to the nearest observed cloth point); the first is the main RoBE row, and the only one for the other variants."
+        description: "RoBE's planners, evaluated on the main variant without retraining: an objective reading (robe.geometry.objective: reference, paper, fscore), optionally with -warm (CMA-ES starts from the geometric action, scored first), -margin<m> after it (keep the rule's action unless a candidate's objective beats it by m), -trust<r> (search only within r metres of the rule's action, per coordinate), -jitter<s> (each candidate scored as its mean over jittered copies, s metres) and -cloth (grasps moved to the nearest observed cloth point); the first is the main RoBE row, and the only one for the other variants."
         type: array
         minItems: 1
-        items: &planner {type: string, pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?(-trust[0-9.]+)?)?(-cloth)?$"}
+        items: &planner {type: string, pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?(-trust[0-9.]+)?)?(-jitter[0-9.]+)?(-cloth)?$"}
         default: [fscore-warm, reference]
       variant_readings:
         description: "Planners of a variant other than the main one, by variant (default: the first of readings), e.g. the paper's recipe {gnn2d: [reference]} beside an aggregated main variant."

@@ -157,8 +157,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--planner",
         default="fscore-warm",
         help="RoBE's planner: an objective reading (fscore, reference, paper) with optional "
-        "-warm (start from the geometric action), -margin<m>, -trust<r>, -cloth (default "
-        "fscore-warm, which measured best; reference is the paper's code)",
+        "-warm (start from the geometric action), -margin<m>, -trust<r>, -jitter<s>, -cloth "
+        "(default fscore-warm, which measured best; reference is the paper's code)",
     )
     pl.add_argument("--seed", type=int, default=0, help="CMA-ES seed (default 0)")
     pl.add_argument("--iterations", type=int, default=38, help="CMA-ES iterations (38)")

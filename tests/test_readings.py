@@ -15,8 +15,16 @@ from robe.geometry.bed import unscale_action
 from robe.geometry.body import body_points, head_mask, target_mask
 from robe.geometry.objective import f1_batch, f_score, objective_terms_batch
 from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
+from robe.model.files import graph_settings
 from robe.model.network import ClothDynamics, ModelConfig
-from robe.planning.cmaes import Problem, Search, plan, start_point
+from robe.planning.cmaes import (
+    Problem,
+    Search,
+    jitter_offsets,
+    plan,
+    predict_population,
+    start_point,
+)
 from robe.planning.settings import PlanConfig, planner_name, planner_settings
 from robe.workflow import grid
 from robe.workflow.config import effective_config
@@ -223,6 +231,39 @@ def test_a_trust_region_searches_only_near_the_rule():
     assert method_label("robe", "g", "fscore-warm", "g", "fscore-warm-trust0.1") == (
         "RoBE (no trust)"
     )
+
+
+def test_jitter_scores_each_candidate_as_its_mean_over_the_same_offsets():
+    torch.manual_seed(0)
+    model = ClothDynamics(ModelConfig(hidden=16, steps=2)).eval()
+    cloud = sheet()
+    cfg = PlanConfig(iterations=2, start="geometric", reading="fscore", jitter=0.03)
+    offsets = jitter_offsets(cfg)
+    assert offsets.shape == (4, 4)
+    assert not offsets[0].any()
+    assert offsets[1:].any()
+    np.testing.assert_array_equal(offsets, jitter_offsets(cfg))  # from the plan's seed
+    assert jitter_offsets(PlanConfig()).shape == (1, 4)
+    res = plan(model, cloud, DEFAULT_POSE, DEFAULT_BODY, "left_leg", cfg, keep_search=True)
+    problem = Problem(cloud, DEFAULT_POSE, DEFAULT_BODY, "left_leg", cfg, graph_settings(model))
+    for i in (0, len(res.search.values) - 1):
+        copies = np.clip(res.search.actions[i] + offsets, problem.low, problem.high)
+        own = problem.score(copies, predict_population(model, problem, copies))[0]
+        assert res.search.values[i] == pytest.approx(own.mean(), rel=1e-5)
+    # The plan reports the chosen action's own prediction, not the neighbourhood's mean.
+    alone = problem.score(res.action[None], predict_population(model, problem, res.action[None]))
+    assert res.objective == pytest.approx(float(alone[0][0]), rel=1e-5)
+    assert planner_settings("fscore-warm-jitter0.03") == {
+        "reading": "fscore",
+        "start": "geometric",
+        "jitter": 0.03,
+    }
+    assert planner_name("fscore", start="geometric", jitter=0.03) == "fscore-warm-jitter0.03"
+    assert method_label("robe", "g", "fscore-warm-jitter0.03", "g", "fscore-warm") == (
+        "RoBE (jitter 0.03 m)"
+    )
+    with pytest.raises(ValueError, match="jitter"):
+        PlanConfig(jitter=-0.01)
 
 
 def test_a_variant_can_be_planned_with_its_own_readings():

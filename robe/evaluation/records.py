@@ -196,7 +196,7 @@ def planner_parts(planner: str) -> tuple[str, str, bool, bool]:
 
 def _setting(planner: str, name: str) -> str:
     """A numbered part of a planner name, as written ("" for none): the warm start's
-    acceptance "margin" or its "trust" region."""
+    acceptance "margin", its "trust" region, the candidates' "jitter"."""
     tokens = planner.split("-")[1:]
     return next((t.removeprefix(name) for t in tokens if t.startswith(name)), "")
 
@@ -216,7 +216,7 @@ def _planner_label(planner: str, main_planner: str) -> list[str]:
     parts += [f"mean - {risk} x spread"] if risk else []
     if reading and warm != main_warm:
         parts.append("warm start" if warm else "reference start")
-    for name, unit in (("margin", ""), ("trust", " m")):
+    for name, unit in (("margin", ""), ("trust", " m"), ("jitter", " m")):
         value, main_value = _setting(planner, name), _setting(main_planner, name)
         if reading and value != main_value:
             parts.append(f"{name} {value}{unit}" if value else f"no {name}")
@@ -246,7 +246,8 @@ def method_label(
         reading, _, warm, cloth = planner_parts(planner)
         parts = [PLANNER_NAMES.get(reading, reading)] + (["warm start"] if warm else [])
         parts += [f"margin {_setting(planner, 'margin')}"] if _setting(planner, "margin") else []
-        parts += [f"trust {_setting(planner, 'trust')} m"] if _setting(planner, "trust") else []
+        for name in ("trust", "jitter"):
+            parts += [f"{name} {_setting(planner, name)} m"] if _setting(planner, name) else []
         parts += ["grasps on cloth"] if cloth else []
         what = "Ceiling (simulator" if method == "ceiling" else f"Headroom ({variant}"
         return f"{what}, {', '.join(parts)})"

@@ -323,6 +323,16 @@ def start_point(problem: Problem, cloud, pose, target: str, cfg: PlanConfig) -> 
     return np.clip(unscale_action(action, (problem.low, problem.high)), -1.0, 1.0)
 
 
+def jitter_offsets(cfg: PlanConfig) -> np.ndarray:
+    """(J, 4) metric offsets each candidate is scored at: zero, then ``jitter_samples - 1``
+    Gaussian draws of ``cfg.jitter`` from the plan's seed (zero alone without jitter)."""
+    if cfg.jitter == 0 or cfg.jitter_samples == 1:
+        return np.zeros((1, 4))
+    rng = np.random.default_rng([cfg.seed, 4])
+    drawn = rng.normal(0.0, cfg.jitter, size=(cfg.jitter_samples - 1, 4))
+    return np.vstack([np.zeros((1, 4)), drawn])
+
+
 def trust_region(cfg: PlanConfig, cloud, pose, target: str) -> PlanConfig:
     """``cfg`` with its action space cut to the box of half-width ``cfg.trust`` (m) around the
     geometric rule's action, inside the plan's own space."""
@@ -410,12 +420,18 @@ def plan(
     best: list = [-np.inf, None]
     first: list = []  # the first candidate's prediction: the warm start's
 
+    offsets = jitter_offsets(cfg)  # (J, 4), the first the candidate itself
+
     def evaluate(actions: np.ndarray) -> np.ndarray:
-        disp = predict_population(model, problem, actions, batched)
-        total = _population_objective(problem, actions, disp, cfg.risk)
+        n = len(offsets)
+        tried = actions[:, None, :] + offsets[None]
+        tried = np.clip(tried, problem.low, problem.high).reshape(-1, 4)
+        disp = predict_population(model, problem, tried, batched)
+        total = _population_objective(problem, tried, disp, cfg.risk)
+        total = total.reshape(len(actions), n).mean(axis=1)
         k = int(np.argmax(total))
-        if total[k] > best[0]:
-            best[:] = [float(total[k]), disp[..., k, :, :]]
+        if total[k] > best[0]:  # the prediction kept is the candidate's own
+            best[:] = [float(total[k]), disp[..., k * n, :, :]]
         if not first:
             first.append(disp[..., 0, :, :])
         return total

@@ -55,8 +55,19 @@ class PlanConfig:
     #: the four coordinates) of the rule's action (0: the whole action space). The model is
     #: accurate on the rule's action and over-rates the far moves the search finds.
     trust: float = 0.0
+    #: Score each candidate as the mean objective of itself and ``jitter_samples - 1``
+    #: copies moved by Gaussian offsets of this standard deviation (m, each coordinate; the
+    #: same offsets for every candidate of a plan), so the search prefers actions that stay
+    #: good nearby over isolated peaks of the model's error (0: the candidate alone).
+    jitter: float = 0.0
+    jitter_samples: int = 4
 
     def __post_init__(self) -> None:
+        if self.jitter < 0 or self.jitter_samples < 1:
+            raise ValueError(
+                f"plan jitter must be >= 0 with jitter_samples >= 1, got {self.jitter!r} and "
+                f"{self.jitter_samples!r}"
+            )
         if self.trust < 0 or (self.trust > 0 and self.start != "geometric"):
             raise ValueError(f"plan trust needs start geometric and >= 0, got {self.trust!r}")
         if self.start not in STARTS:
@@ -80,15 +91,18 @@ def planner_name(
     grasp: str = "any",
     margin: float = 0.0,
     trust: float = 0.0,
+    jitter: float = 0.0,
 ) -> str:
     """A record's planner: the objective reading, with "-risk<k>" for an ensemble planner
     that scores the members' mean O minus k times their spread, "-warm" for CMA-ES started
     from the geometric action, "-margin<m>" for the warm start's acceptance margin,
-    "-trust<r>" for its trust region (m) and "-cloth" for grasps kept on the cloth."""
+    "-trust<r>" for its trust region (m), "-jitter<s>" for candidates scored over
+    jittered copies (m) and "-cloth" for grasps kept on the cloth."""
     name = reading if risk == 0 else f"{reading}-risk{risk:g}"
     name += f"-{WARM}" if start == "geometric" else ""
     name += f"-margin{margin:g}" if margin else ""
     name += f"-trust{trust:g}" if trust else ""
+    name += f"-jitter{jitter:g}" if jitter else ""
     return name + ("-cloth" if grasp == "cloth" else "")
 
 
@@ -107,6 +121,8 @@ def planner_settings(planner: str) -> dict:
             out["margin"] = float(token.removeprefix("margin"))
         elif token.startswith("trust"):
             out["trust"] = float(token.removeprefix("trust"))
+        elif token.startswith("jitter"):
+            out["jitter"] = float(token.removeprefix("jitter"))
         else:
             raise ValueError(f"planner {planner!r}: unknown part {token!r}")
     return out

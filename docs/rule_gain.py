@@ -105,9 +105,10 @@ def main() -> None:
         bias_rule = float((g["pred_rule"] - g["sim_rule"]).mean())
         bias_plan = float((g["predicted_f1"] - g["f1"]).mean())
         corr = float(np.corrcoef(g["pred_gain"], g["sim_gain"])[0, 1])
+        corr_rule = float(np.corrcoef(g["pred_rule"], g["sim_rule"])[0, 1])
         print(
             f"  rule: predicted {g['pred_rule'].mean():.3f}, simulated {g['sim_rule'].mean():.3f}, "
-            f"bias {bias_rule:+.3f}; plan: predicted {g['predicted_f1'].mean():.3f}, simulated "
+            f"bias {bias_rule:+.3f}, corr {corr_rule:.2f}; plan: predicted {g['predicted_f1'].mean():.3f}, simulated "
             f"{g['f1'].mean():.3f}, bias {bias_plan:+.3f}; gain predicted "
             f"{g['pred_gain'].mean():+.3f}, simulated {g['sim_gain'].mean():+.3f} (corr {corr:.2f})"
         )
@@ -125,6 +126,7 @@ def main() -> None:
             "predicted_gain": round(float(g["pred_gain"].mean()), 4),
             "simulated_gain": round(float(g["sim_gain"].mean()), 4),
             "gain_corr": round(corr, 3),
+            "rule_corr": round(corr_rule, 3),
         }
     print(json.dumps(out))
 

@@ -108,8 +108,9 @@ def main() -> None:
         corr_rule = float(np.corrcoef(g["pred_rule"], g["sim_rule"])[0, 1])
         print(
             f"  rule: predicted {g['pred_rule'].mean():.3f}, simulated {g['sim_rule'].mean():.3f}, "
-            f"bias {bias_rule:+.3f}, corr {corr_rule:.2f}; plan: predicted {g['predicted_f1'].mean():.3f}, simulated "
-            f"{g['f1'].mean():.3f}, bias {bias_plan:+.3f}; gain predicted "
+            f"bias {bias_rule:+.3f}, corr {corr_rule:.2f}; plan: predicted "
+            f"{g['predicted_f1'].mean():.3f}, simulated {g['f1'].mean():.3f}, bias "
+            f"{bias_plan:+.3f}; gain predicted "
             f"{g['pred_gain'].mean():+.3f}, simulated {g['sim_gain'].mean():+.3f} (corr {corr:.2f})"
         )
         for col, bins in (("pred_gain", GAIN_BINS), ("distance", DISTANCE_BINS)):

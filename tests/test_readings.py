@@ -192,15 +192,22 @@ def test_a_margin_keeps_the_rule_unless_the_model_predicts_a_bigger_gain():
     np.testing.assert_allclose(b.action, rule, atol=1e-9)
     assert b.objective == pytest.approx(a.search.values[0])  # the rule's predicted objective
     assert b.evaluations == a.evaluations  # the search ran; its result was not trusted
-    assert planner_settings("fscore-warm-margin5") == {
-        "reading": "fscore",
-        "start": "geometric",
-        "margin": 5.0,
-    }
-    assert planner_name("fscore", start="geometric", margin=5.0) == "fscore-warm-margin5"
-    assert method_label("robe", "g", "fscore-warm-margin5", "g", "fscore-warm") == (
-        "RoBE (margin 5)"
-    )
+
+
+@pytest.mark.parametrize(
+    ("name", "value", "label"),
+    [
+        ("margin", 5.0, "RoBE (margin 5)"),
+        ("trust", 0.1, "RoBE (trust 0.1 m)"),
+        ("jitter", 0.03, "RoBE (jitter 0.03 m)"),
+    ],
+)
+def test_a_numbered_planner_setting_round_trips_through_its_name(name, value, label):
+    planner = f"fscore-warm-{name}{value:g}"
+    assert planner_settings(planner) == {"reading": "fscore", "start": "geometric", name: value}
+    assert planner_name("fscore", start="geometric", **{name: value}) == planner
+    assert method_label("robe", "g", planner, "g", "fscore-warm") == label
+    assert method_label("robe", "g", "fscore-warm", "g", planner) == f"RoBE (no {name})"
 
 
 def test_a_trust_region_searches_only_near_the_rule():
@@ -219,18 +226,6 @@ def test_a_trust_region_searches_only_near_the_rule():
         PlanConfig(trust=0.05)  # a box around the rule needs the rule's start
     with pytest.raises(ValueError, match="trust"):
         PlanConfig(start="geometric", trust=-0.1)
-    assert planner_settings("fscore-warm-trust0.1") == {
-        "reading": "fscore",
-        "start": "geometric",
-        "trust": 0.1,
-    }
-    assert planner_name("fscore", start="geometric", trust=0.1) == "fscore-warm-trust0.1"
-    assert method_label("robe", "g", "fscore-warm-trust0.1", "g", "fscore-warm") == (
-        "RoBE (trust 0.1 m)"
-    )
-    assert method_label("robe", "g", "fscore-warm", "g", "fscore-warm-trust0.1") == (
-        "RoBE (no trust)"
-    )
 
 
 def test_jitter_scores_each_candidate_as_its_mean_over_the_same_offsets():
@@ -253,15 +248,6 @@ def test_jitter_scores_each_candidate_as_its_mean_over_the_same_offsets():
     # The plan reports the chosen action's own prediction, not the neighbourhood's mean.
     alone = problem.score(res.action[None], predict_population(model, problem, res.action[None]))
     assert res.objective == pytest.approx(float(alone[0][0]), rel=1e-5)
-    assert planner_settings("fscore-warm-jitter0.03") == {
-        "reading": "fscore",
-        "start": "geometric",
-        "jitter": 0.03,
-    }
-    assert planner_name("fscore", start="geometric", jitter=0.03) == "fscore-warm-jitter0.03"
-    assert method_label("robe", "g", "fscore-warm-jitter0.03", "g", "fscore-warm") == (
-        "RoBE (jitter 0.03 m)"
-    )
     with pytest.raises(ValueError, match="jitter"):
         PlanConfig(jitter=-0.01)
 

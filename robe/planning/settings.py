@@ -52,13 +52,15 @@ class PlanConfig:
     #: predicted gain smaller than that optimism is not evidence of a real one.
     margin: float = 0.0
     #: With the geometric start: search only actions within this distance (m, on each of
-    #: the four coordinates) of the rule's action (0: the whole action space). The model is
-    #: accurate on the rule's action and over-rates the far moves the search finds.
+    #: the four coordinates) of the rule's action (0: the whole action space). The model
+    #: scores the rule's action without bias and over-rates the moves the search adds; a
+    #: box lowers that bias but measured no gain in F1 (docs/planning.md).
     trust: float = 0.0
     #: Score each candidate as the mean objective of itself and ``jitter_samples - 1``
     #: copies moved by Gaussian offsets of this standard deviation (m, each coordinate; the
     #: same offsets for every candidate of a plan), so the search prefers actions that stay
     #: good nearby over isolated peaks of the model's error (0: the candidate alone).
+    #: Measured no better than the candidate alone, at 4 times the model calls.
     jitter: float = 0.0
     jitter_samples: int = 4
 

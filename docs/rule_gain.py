@@ -21,12 +21,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from robe.baselines.geometric import geometric_action
 from robe.evaluation.scenes import settled_cloth
 from robe.geometry.objective import f_score
 from robe.model.files import graph_settings
 from robe.model.loading import load_model
-from robe.planning.cmaes import Problem, predict_population
+from robe.planning.cmaes import Problem, predict_population, rule_action
 from robe.planning.settings import PlanConfig, planner_settings
 from robe.sim.distributions import make_scene
 
@@ -41,7 +40,7 @@ def rule_prediction(
     """(predicted F1, action) of the geometric rule's action, scored as the planner scores
     its warm start."""
     problem = Problem(cloud, pose, body, target, cfg, graph_settings(model))
-    rule = np.clip(geometric_action(pose, cloud, target).action, problem.low, problem.high)
+    rule = rule_action(cloud, pose, target, problem.low, problem.high)
     disp = predict_population(model, problem, rule[None])
     _, _, _, after = problem.score(rule[None], disp)
     return float(f_score(problem.target_mask, problem.before, after[0], problem.head_mask).f1), rule

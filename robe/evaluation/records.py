@@ -194,6 +194,10 @@ def planner_parts(planner: str) -> tuple[str, str, bool, bool]:
     return reading, risk, "warm" in tokens, "cloth" in tokens
 
 
+#: The numbered planner-name parts a label shows (besides risk), with their unit.
+_SETTINGS = (("margin", ""), ("trust", " m"), ("jitter", " m"))
+
+
 def _setting(planner: str, name: str) -> str:
     """A numbered part of a planner name, as written ("" for none): the warm start's
     acceptance "margin", its "trust" region, the candidates' "jitter"."""
@@ -216,7 +220,7 @@ def _planner_label(planner: str, main_planner: str) -> list[str]:
     parts += [f"mean - {risk} x spread"] if risk else []
     if reading and warm != main_warm:
         parts.append("warm start" if warm else "reference start")
-    for name, unit in (("margin", ""), ("trust", " m"), ("jitter", " m")):
+    for name, unit in _SETTINGS:
         value, main_value = _setting(planner, name), _setting(main_planner, name)
         if reading and value != main_value:
             parts.append(f"{name} {value}{unit}" if value else f"no {name}")
@@ -245,9 +249,9 @@ def method_label(
     if method in UPPER_BOUNDS:
         reading, _, warm, cloth = planner_parts(planner)
         parts = [PLANNER_NAMES.get(reading, reading)] + (["warm start"] if warm else [])
-        parts += [f"margin {_setting(planner, 'margin')}"] if _setting(planner, "margin") else []
-        for name in ("trust", "jitter"):
-            parts += [f"{name} {_setting(planner, name)} m"] if _setting(planner, name) else []
+        for name, unit in _SETTINGS:
+            value = _setting(planner, name)
+            parts += [f"{name} {value}{unit}"] if value else []
         parts += ["grasps on cloth"] if cloth else []
         what = "Ceiling (simulator" if method == "ceiling" else f"Headroom ({variant}"
         return f"{what}, {', '.join(parts)})"

@@ -316,11 +316,16 @@ def start_point(problem: Problem, cloud, pose, target: str, cfg: PlanConfig) -> 
     the geometric baseline's action (``cfg.start``)."""
     if cfg.start == "reference":
         return np.asarray(START_MEANS[target], dtype=float)
+    action = rule_action(cloud, pose, target, problem.low, problem.high)
+    return np.clip(unscale_action(action, (problem.low, problem.high)), -1.0, 1.0)
+
+
+def rule_action(cloud, pose, target: str, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """The geometric rule's action in the sim space, clipped into a plan's (which may be
+    smaller): where the warm start and the trust region sit."""
     from robe.baselines.geometric import geometric_action
 
-    # The rule's action in the sim space, clipped into this plan's (which may be smaller).
-    action = np.clip(geometric_action(pose, cloud, target).action, problem.low, problem.high)
-    return np.clip(unscale_action(action, (problem.low, problem.high)), -1.0, 1.0)
+    return np.clip(geometric_action(pose, cloud, target).action, low, high)
 
 
 def jitter_offsets(cfg: PlanConfig) -> np.ndarray:
@@ -336,10 +341,8 @@ def jitter_offsets(cfg: PlanConfig) -> np.ndarray:
 def trust_region(cfg: PlanConfig, cloud, pose, target: str) -> PlanConfig:
     """``cfg`` with its action space cut to the box of half-width ``cfg.trust`` (m) around the
     geometric rule's action, inside the plan's own space."""
-    from robe.baselines.geometric import geometric_action
-
     low, high = cfg.space()
-    rule = np.clip(geometric_action(pose, cloud, target).action, low, high)
+    rule = rule_action(cloud, pose, target, low, high)
     box = np.maximum(low, rule - cfg.trust), np.minimum(high, rule + cfg.trust)
     return replace(cfg, bounds=tuple(tuple(float(v) for v in b) for b in box))
 
@@ -424,8 +427,10 @@ def plan(
 
     def evaluate(actions: np.ndarray) -> np.ndarray:
         n = len(offsets)
-        tried = actions[:, None, :] + offsets[None]
-        tried = np.clip(tried, problem.low, problem.high).reshape(-1, 4)
+        tried = actions
+        if n > 1:  # each candidate and its jittered copies, in one batch
+            tried = np.clip(actions[:, None, :] + offsets[None], problem.low, problem.high)
+            tried = tried.reshape(-1, 4)
         disp = predict_population(model, problem, tried, batched)
         total = _population_objective(problem, tried, disp, cfg.risk)
         total = total.reshape(len(actions), n).mean(axis=1)

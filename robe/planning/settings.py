@@ -15,6 +15,8 @@ STARTS = ("reference", "geometric")
 GRASPS = ("any", "cloth")
 #: The planner-name token of the geometric start.
 WARM = "warm"
+#: The planner-name parts that carry a number ("-margin5"), each a PlanConfig field.
+NUMBERED = ("risk", "margin", "trust", "jitter")
 
 
 @dataclass(frozen=True)
@@ -117,14 +119,8 @@ def planner_settings(planner: str) -> dict:
             out["start"] = "geometric"
         elif token == "cloth":
             out["grasp"] = "cloth"
-        elif token.startswith("risk"):
-            out["risk"] = float(token.removeprefix("risk"))
-        elif token.startswith("margin"):
-            out["margin"] = float(token.removeprefix("margin"))
-        elif token.startswith("trust"):
-            out["trust"] = float(token.removeprefix("trust"))
-        elif token.startswith("jitter"):
-            out["jitter"] = float(token.removeprefix("jitter"))
+        elif name := next((n for n in NUMBERED if token.startswith(n)), None):
+            out[name] = float(token.removeprefix(name))
         else:
             raise ValueError(f"planner {planner!r}: unknown part {token!r}")
     return out

@@ -218,10 +218,15 @@ def workflow_cmd(work: Path, *args: str) -> list[str]:
     return [*cmd, "--configfile", str(CI_CONFIG), *args]
 
 
-def load_screenshots():
-    """docs/screenshots.py (a script, not a package module): its server, browser and report
-    helpers are what the page and server tests drive."""
-    spec = importlib.util.spec_from_file_location("screenshots", ROOT / "docs" / "screenshots.py")
+def load_docs_script(name: str):
+    """docs/<name>.py as a module (the docs scripts are scripts, not package modules)."""
+    spec = importlib.util.spec_from_file_location(name, ROOT / "docs" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def load_screenshots():
+    """docs/screenshots.py: its server, browser and report helpers are what the page and
+    server tests drive."""
+    return load_docs_script("screenshots")

@@ -9,6 +9,7 @@ from pathlib import Path
 from urllib.parse import unquote
 
 import pytest
+from helpers import load_docs_script
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
@@ -97,3 +98,28 @@ def test_readme_links_every_page() -> None:
     }
     missing = [str(p.relative_to(ROOT)) for p in PAGES if p.resolve() not in linked]
     assert not missing, f"pages not linked from README.md: {', '.join(missing)}"
+
+
+def test_readme_tables_check_and_write(tmp_path: Path, capsys) -> None:
+    rt = load_docs_script("readme_tables")
+    tables = tmp_path / "tables"
+    tables.mkdir()
+    (tables / "table1.md").write_text("Table I\n\n| a |\n| 1 |\n", encoding="utf-8")
+    readme = tmp_path / "README.md"
+    head, tail = "# Title\n\nbefore\n\n", "\nafter\n"
+    stale = "<!-- results/tables/table1.md -->\n| a |\n| 0 |\n<!-- /results/tables/table1.md -->"
+    readme.write_text(head + stale + tail, encoding="utf-8")
+    args = ["--tables", str(tables), "--readme", str(readme)]
+    assert rt.main(args) == 1
+    assert "table1.md differs" in capsys.readouterr().out
+    assert rt.main([*args, "--write"]) == 0
+    text = readme.read_text(encoding="utf-8")
+    assert text.startswith(head)
+    assert text.endswith(tail)
+    assert rt.quoted(text) == {"table1.md": "Table I\n\n| a |\n| 1 |\n"}
+    assert rt.main(args) == 0
+    # A table the run did not make fails the check and the rewrite, leaving the README as it was.
+    (tables / "table1.md").unlink()
+    assert rt.main(args) == 1
+    assert rt.main([*args, "--write"]) == 1
+    assert readme.read_text(encoding="utf-8") == text

@@ -1,7 +1,9 @@
 # Beyond one action, on top of the default configuration: an ensemble of five dynamics
 # models (gnn2d and four more seeds, one training job each) whose predicted F1 comes with a
 # calibrated interval, planned with the members' mean and with mean - 1 x spread; and RoBE in
-# a closed loop of up to three actions (robe_multi). Everything the default run made is kept:
+# a closed loop of up to three actions (robe_multi), both with the default's main planner, on
+# the distributions and scenes the default evaluates its other model variants on (training
+# and combo, 50 paired scenes each). Everything the default run made is kept:
 #   snakemake --cores 2 --configfile config/beyond.yaml
 # (lists replace the default's, so they are given whole).
 models:
@@ -9,5 +11,3 @@ models:
 evaluate:
   methods: [robe, robe_multi, geometric, ppo_sim, ppo_model]
   variants: [gnn2d, gnn3d, gnn2d_n100, gnn2d_ens]
-  # The ensemble and the closed loop are judged on every distribution.
-  variant_distributions: [training, body, pose, blanket, combo]

@@ -12,6 +12,7 @@ data:
 evaluate:
   methods: [robe, robe_multi]
   variants: [gnn2d, gnn2d_ens]
+  variant_distributions: [training, body, pose, blanket, combo]
   readings: [reference]
   shards: 2
   variant_shards: 2

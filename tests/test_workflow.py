@@ -223,9 +223,11 @@ def test_beyond_adds_the_ensemble_and_the_closed_loop_without_rerunning_the_rest
     )
     assert more["train_model"] == base["train_model"] + 4
     assert more["combine_ensemble"] == 1
-    # robe-gnn2d_ens and robe_multi-gnn2d on every distribution, and the two other variants
-    # on the three that the default leaves out for them
-    assert more["evaluate"] == base["evaluate"] + 2 * 5 + 2 * 3
+    # robe-gnn2d_ens and robe_multi-gnn2d where the default evaluates its other variants
+    variant_dists = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["evaluate"][
+        "variant_distributions"
+    ]
+    assert more["evaluate"] == base["evaluate"] + 2 * len(variant_dists)
 
 
 def test_beyond_small_plans_the_laptop_size_comparison(tmp_path):

@@ -1,4 +1,4 @@
-# Making the model learn where the planner goes (docs/model.md, "On-policy aggregation").
+# Making the model learn where the planner goes (docs/data.md, "On-policy data aggregation").
 # On top of the default configuration:
 #
 #   snakemake --cores 2 results/ablation/ablation.md results/tables/readings.md \

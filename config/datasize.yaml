@@ -1,4 +1,5 @@
-# What random data alone buys (docs/model.md, "Random data size"): on top of
+# What random data alone buys (docs/data.md, "What data size, training
+# length and pulls per scene measured"): on top of
 # config/aggregate.yaml, a model trained on 3,600 random samples (90 shards: the base's 30
 # and 60 more, 2,880 in its training split) beside the base's 960 and the 100 / 400 prefixes.
 #

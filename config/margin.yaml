@@ -1,4 +1,4 @@
-# The warm start's acceptance margin (docs/planning.md, "The acceptance margin").
+# The warm start's acceptance margin (docs/planning.md, "Margin, trust region and jitter").
 # On top of the default configuration; plans with the shipped model (no data, no training):
 #
 #   snakemake --cores 2 results/tables/table1.md --configfile config/margin.yaml

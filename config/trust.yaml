@@ -1,5 +1,5 @@
-# A trust region around the geometric rule's action (docs/planning.md, "Margin and trust
-# region").
+# A trust region around the geometric rule's action (docs/planning.md, "Margin, trust region
+# and jitter").
 # On top of the default configuration; plans with the shipped model (no data, no training):
 #
 #   snakemake --cores 2 results/tables/table1.md --configfile config/trust.yaml

@@ -6,7 +6,7 @@ rule ablation:
     input:
         metrics=expand("results/models/{variant}/metrics.json", variant=config["evaluate"]["variants"]),
         records=grid.robe_outputs(config)
-        + [f for f in grid.evaluation_outputs(config) if f.startswith("results/eval/geometric-")],
+        + [f for f in grid.evaluation_outputs(config) if f.startswith("results/eval/geometric/")],
     output:
         md=report("results/ablation/ablation.md", caption="../report/ablation.rst", category="Ablation"),
         csv="results/ablation/ablation.csv",

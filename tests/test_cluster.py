@@ -20,13 +20,16 @@ import time
 import pandas as pd
 import pytest
 import yaml
-from helpers import ROOT, workflow_cmd
+from helpers import CI_CONFIG, ROOT, workflow_cmd
 
 from robe.data.collect import CollectParams, collect_shard
 from robe.evaluation.records import DISTRIBUTION_NAMES
 from robe.files import sha256
+from robe.workflow import grid
+from robe.workflow.config import effective_config
 
 PROFILE = ROOT / "profiles" / "slurm"
+SCHEMA = ROOT / "config" / "schema.yaml"
 PARTITION = os.environ.get("ROBE_SLURM_PARTITION", "local")
 ACCOUNT = os.environ.get("ROBE_SLURM_ACCOUNT", "robe")
 #: Shards collected again in the test, outside Slurm, to compare bytes with the cluster's.
@@ -253,13 +256,16 @@ def test_ci_workflow_on_slurm_matches_a_local_run(node, tmp_path):
 
     # The shards: the sidecar's SHA-256 is the file's, and the same as a direct collection's.
     direct = tmp_path / "direct"
+    config = effective_config([ROOT / "config" / "config.yaml", CI_CONFIG], SCHEMA)
+    per_scene = config["data"]["actions_per_scene"]
     for distribution, shard in DIRECT_SHARDS:
         npz = work / f"results/data/{distribution}/shard-{shard}.npz"
         meta = json.loads(npz.with_suffix(".json").read_text())
         assert meta["samples"] == 3
         assert sha256(npz) == meta["sha256"]
         out = direct / f"{distribution}-{shard}.npz"
-        collect_shard(CollectParams(distribution, shard, 3), out, out.with_suffix(".json"))
+        params = CollectParams(distribution, shard, 3, actions_per_scene=per_scene)
+        collect_shard(params, out, out.with_suffix(".json"))
         assert sha256(out) == sha256(npz), (distribution, shard)
 
     # The tables: one row per distribution in Table I, Table II down to its overall row.
@@ -270,4 +276,5 @@ def test_ci_workflow_on_slurm_matches_a_local_run(node, tmp_path):
     long = pd.read_csv(tables / "table1.csv")
     assert set(long["distribution"]) == set(DISTRIBUTION_NAMES)
     assert "| Overall " in (tables / "table2.md").read_text()
-    assert len(list((work / "results/eval").glob("*/*/shard-*.parquet"))) == 30
+    records = sorted(str(p.relative_to(work)) for p in work.glob("results/eval/*/*/*.parquet"))
+    assert records == sorted(grid.evaluation_outputs(config))

@@ -292,3 +292,16 @@ def test_the_aggregation_experiment_plans_rounds_and_the_equal_budget_control(tm
     assert counts["evaluate"] == 7 * 3 * 2 + 3 * 2 + 3 * 2  # variants, geometric, headroom
     assert "results/data/rounds/gnn2d_r2/shard-3.npz" in out
     assert "results/data/training/shard-37.npz" in out
+
+
+def test_the_ablation_reads_the_geometric_records_where_the_grid_has_them(tmp_path):
+    """The ablation's columns against geometric need the geometric group's records as
+    inputs: asked for the ablation table alone, config/aggregate.yaml plans them."""
+    proc = snakemake(
+        tmp_path,
+        "-n",
+        "results/ablation/ablation.md",
+        "--configfile",
+        str(ROOT / "config" / "aggregate.yaml"),
+    )
+    assert re.search(r"results/eval/geometric/\w+/shard-\d+\.parquet", planned(proc))

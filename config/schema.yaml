@@ -162,7 +162,7 @@ properties:
       pool_size: {type: integer, minimum: 1, description: Settled training scenes (from the collected data) whose predicted outcomes the policy learns on.}
       model: {type: string, pattern: "^[A-Za-z0-9_]+$", default: gnn2d, description: The trained 2D model variant (a key of models) the environment predicts with.}
   plan:
-    description: CMA-ES planner settings (robe.planning.settings.PlanConfig; defaults from it).
+    description: "CMA-ES planner settings (robe.planning.settings.PlanConfig; defaults from it). reading, start, margin, trust, jitter, grasp and risk are set by each planner's name (evaluate.readings, aggregation.planner) and must stay at their defaults here."
     type: object
     additionalProperties: false
     default: {}

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -25,9 +27,9 @@ from robe.planning.cmaes import (
     predict_population,
     start_point,
 )
-from robe.planning.settings import PlanConfig, planner_name, planner_settings
+from robe.planning.settings import NAMED, PlanConfig, planner_name, planner_settings
 from robe.workflow import grid
-from robe.workflow.config import effective_config
+from robe.workflow.config import ConfigError, effective_config
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
 
@@ -78,7 +80,7 @@ def test_the_fscore_reading_is_100_f1_with_the_head_and_length_terms():
 def test_planner_names_round_trip_and_label_what_differs():
     for kwargs in ({}, {"start": "geometric"}, {"grasp": "cloth"}, {"risk": 1.0}):
         name = planner_name("fscore", **kwargs)
-        assert planner_settings(name) == {"reading": "fscore", **kwargs}
+        assert planner_settings(name) == {"reading": "fscore", **NAMED, **kwargs}
     assert planner_name("paper", 1.0, "geometric", "cloth") == "paper-risk1-warm-cloth"
     with pytest.raises(ValueError, match="unknown part"):
         planner_settings("fscore-hot")
@@ -204,7 +206,8 @@ def test_a_margin_keeps_the_rule_unless_the_model_predicts_a_bigger_gain():
 )
 def test_a_numbered_planner_setting_round_trips_through_its_name(name, value, label):
     planner = f"fscore-warm-{name}{value:g}"
-    assert planner_settings(planner) == {"reading": "fscore", "start": "geometric", name: value}
+    want = {"reading": "fscore", **NAMED, "start": "geometric", name: value}
+    assert planner_settings(planner) == want
     assert planner_name("fscore", start="geometric", **{name: value}) == planner
     assert method_label("robe", "g", planner, "g", "fscore-warm") == label
     assert method_label("robe", "g", "fscore-warm", "g", planner) == f"RoBE (no {name})"
@@ -250,6 +253,20 @@ def test_jitter_scores_each_candidate_as_its_mean_over_the_same_offsets():
     assert res.objective == pytest.approx(float(alone[0][0]), rel=1e-5)
     with pytest.raises(ValueError, match="jitter"):
         PlanConfig(jitter=-0.01)
+
+
+def test_a_planner_is_planned_as_named_whatever_the_base_settings(tmp_path):
+    # A row named "reference" must not be warm-started (or kept on the cloth) by a base
+    # PlanConfig that says otherwise: the name sets every field it can name.
+    base = PlanConfig(start="geometric", trust=0.1, grasp="cloth", margin=5.0)
+    cfg = replace(base, **planner_settings("reference"))
+    assert (cfg.start, cfg.trust, cfg.grasp, cfg.margin) == ("reference", 0.0, "any", 0.0)
+    assert cfg.iterations == base.iterations
+    # ... so the config's plan section may not set them: they would be overridden silently.
+    config = tmp_path / "warm.yaml"
+    config.write_text("plan: {start: geometric}\n")
+    with pytest.raises(ConfigError, match=r"plan\.start: set by the planner's name"):
+        effective_config([ROOT / "config" / "config.yaml", config], ROOT / "config" / "schema.yaml")
 
 
 def test_a_variant_can_be_planned_with_its_own_readings():

@@ -17,6 +17,9 @@ GRASPS = ("any", "cloth")
 WARM = "warm"
 #: The planner-name parts that carry a number ("-margin5"), each a PlanConfig field.
 NUMBERED = ("risk", "margin", "trust", "jitter")
+#: The PlanConfig fields a planner name sets, at the value a name without their part means:
+#: a named planner is planned exactly as named, whatever the base settings hold.
+NAMED = {"start": "reference", "grasp": "any", **dict.fromkeys(NUMBERED, 0.0)}
 
 
 @dataclass(frozen=True)
@@ -111,9 +114,10 @@ def planner_name(
 
 
 def planner_settings(planner: str) -> dict:
-    """PlanConfig overrides of a planner name (``planner_name``'s inverse)."""
+    """PlanConfig overrides of a planner name (``planner_name``'s inverse): the reading and
+    every field of ``NAMED``, at its value without a part where the name has none."""
     reading, *tokens = planner.split("-")
-    out: dict = {"reading": reading}
+    out: dict = {"reading": reading, **NAMED}
     for token in tokens:
         if token == WARM:
             out["start"] = "geometric"

@@ -29,7 +29,7 @@ from robe.geometry.body import TARGETS
 from robe.geometry.objective import READINGS
 from robe.model.settings import DEVICES, TrainConfig
 from robe.planning.methods import METHODS
-from robe.planning.settings import PlanConfig
+from robe.planning.settings import NAMED, PlanConfig
 from robe.sim.distributions import DISTRIBUTIONS
 from robe.workflow.grid import EVAL_METHODS, expand_ensembles, expand_rounds, extra_variants
 
@@ -159,6 +159,13 @@ def cross_key_problems(config: dict) -> list[str]:
             )
         if "file" in spec and "ensemble_of" in spec:
             problems.append(f"models.{name}: a variant is read from a file or an ensemble")
+    defaults = dataclass_defaults(PlanConfig)
+    for key in ("reading", *NAMED):
+        if config["plan"].get(key, defaults[key]) != defaults[key]:
+            problems.append(
+                f"plan.{key}: set by the planner's name (evaluate.readings, for example "
+                "'fscore-warm-cloth'; aggregation.planner), not in plan"
+            )
     if config["data"]["shards"].get("training", 0) < 1:
         problems.append("data.shards.training: the model needs at least one training shard")
     ppo_model = config["ppo_model"]["model"]

@@ -348,6 +348,34 @@ def test_the_fallbacks_reach_the_records_and_the_diagnostics(monkeypatch, tmp_pa
     assert row["Geometric fallbacks (edge / grasp snapped)"] == "1 / 1"
 
 
+def _grasp_survey(dist: str) -> tuple[int, int, list[float], list[float]]:
+    """Geometric grasps of 20 settled scenes x 10 targets of one distribution: how many hold
+    cloth, of how many, and per arm target the edge's and the release's distance from the
+    body's midline as the test below reads them."""
+    from robe.sim.distributions import make_scene
+
+    valid, total, arm_edges, arm_overshoot = 0, 0, [], []
+    for seed in range(20):
+        with make_scene(dist, 1000 + seed) as scene:
+            cloud, joints = scene.surface, scene.pose.reshape(14, 2)
+            for target in TARGETS:
+                plan = geometric_action(scene.pose, cloud, target)
+                total += 1
+                valid += scene.grasp_point(plan.grasp) is not None
+                if plan.strategy == "arm":
+                    sign = 1.0 if target.startswith("right") else -1.0
+                    top = (joints[J["right_shoulder"]] + joints[J["left_shoulder"]]) / 2
+                    bottom = (joints[J["right_hip"]] + joints[J["left_hip"]]) / 2
+                    axis = (bottom - top) / np.linalg.norm(bottom - top)
+                    side = np.array([axis[1], -axis[0]])  # the person's right
+                    edge = sign * float((plan.edge - top) @ side)
+                    mid = sign * float((plan.midpoint - top) @ side)
+                    past = -sign * float((plan.release - top) @ side)
+                    arm_edges.append(edge)
+                    arm_overshoot.append(past - (edge - 2 * mid))
+    return valid, total, arm_edges, arm_overshoot
+
+
 @pytest.mark.slow
 def test_geometric_grasps_hold_cloth_on_every_distribution() -> None:
     """20 settled scenes x 10 targets on each of the five distributions: the simulator finds
@@ -357,29 +385,19 @@ def test_geometric_grasps_hold_cloth_on_every_distribution() -> None:
     The release is the edge mirrored through the arm's midpoint (the reference's rule), so it
     passes the body's midline by (edge - 2 * arm midpoint) measured from it: 6-24 cm for arms
     lying beside the body (their midpoint 0.11-0.19 m out, the edge at 0.45), up to 41 cm for
-    arms raised beside the head. What the rule bounds, and what is asserted, is that distance."""
-    from robe.sim.distributions import DISTRIBUTIONS, make_scene
+    arms raised beside the head. What the rule bounds, and what is asserted, is that distance.
+    The distributions are surveyed two at a time (100 settles: about 6 minutes on one core)."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
 
-    valid, total, arm_edges, arm_overshoot = 0, 0, [], []
-    for dist in DISTRIBUTIONS:
-        for seed in range(20):
-            with make_scene(dist, 1000 + seed) as scene:
-                cloud, joints = scene.surface, scene.pose.reshape(14, 2)
-                for target in TARGETS:
-                    plan = geometric_action(scene.pose, cloud, target)
-                    total += 1
-                    valid += scene.grasp_point(plan.grasp) is not None
-                    if plan.strategy == "arm":
-                        sign = 1.0 if target.startswith("right") else -1.0
-                        top = (joints[J["right_shoulder"]] + joints[J["left_shoulder"]]) / 2
-                        bottom = (joints[J["right_hip"]] + joints[J["left_hip"]]) / 2
-                        axis = (bottom - top) / np.linalg.norm(bottom - top)
-                        side = np.array([axis[1], -axis[0]])  # the person's right
-                        edge = sign * float((plan.edge - top) @ side)
-                        mid = sign * float((plan.midpoint - top) @ side)
-                        past = -sign * float((plan.release - top) @ side)
-                        arm_edges.append(edge)
-                        arm_overshoot.append(past - (edge - 2 * mid))
+    from robe.sim.distributions import DISTRIBUTIONS
+
+    spawn = multiprocessing.get_context("spawn")  # no fork of a process holding torch threads
+    with ProcessPoolExecutor(max_workers=2, mp_context=spawn) as pool:
+        surveys = list(pool.map(_grasp_survey, DISTRIBUTIONS))
+    valid, total = sum(s[0] for s in surveys), sum(s[1] for s in surveys)
+    arm_edges = [e for s in surveys for e in s[2]]
+    arm_overshoot = [o for s in surveys for o in s[3]]
     assert valid / total >= 0.99, f"{valid}/{total} grasps on the cloth"
     assert max(arm_edges) < BED_X + 0.05, f"an arm's edge {max(arm_edges):.3f} m out: the flap"
     # Clipping into the action space only ever shortens the mirrored pull.

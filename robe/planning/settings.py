@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -17,9 +17,6 @@ GRASPS = ("any", "cloth")
 WARM = "warm"
 #: The planner-name parts that carry a number ("-margin5"), each a PlanConfig field.
 NUMBERED = ("risk", "margin", "trust", "jitter")
-#: The PlanConfig fields a planner name sets, at the value a name without their part means:
-#: a named planner is planned exactly as named, whatever the base settings hold.
-NAMED = {"start": "reference", "grasp": "any", **dict.fromkeys(NUMBERED, 0.0)}
 
 
 @dataclass(frozen=True)
@@ -89,6 +86,11 @@ class PlanConfig:
                 raise ValueError(f"bounds must be two 4-vectors with low < high: {self.bounds}")
             return low, high
         return action_space_bounds(self.action_space)
+
+
+#: The PlanConfig fields a planner name sets, at their defaults (what a name without their
+#: part means): a named planner is planned exactly as named, whatever the base settings hold.
+NAMED = {f.name: f.default for f in fields(PlanConfig) if f.name in ("start", "grasp", *NUMBERED)}
 
 
 def planner_name(

@@ -7,9 +7,15 @@ settle each, so the snapshots are paired scene for scene) and its outcome is sco
 target. Printed per target: the mean F1 of every snapshot, its paired difference to the last
 snapshot with a 95% bootstrap interval, and how far its actions lie from the last's. If a
 smaller budget's snapshot measures the same as the full budget's, the row does not need the
-full budget. The last line is one JSON object.
+full budget. ``--env model`` measures the PPO (model) row's budget the same way: the policy
+trains on the learned model (``--model``, default the shipped one) over ``--pool`` settled
+training scenes of shards apart from the evaluation's, and its snapshots act in the
+simulator; ``--budgets`` keeps only those snapshots (a model run has one per update). The
+last line is one JSON object.
 
     .venv/bin/python bench/ppo_budget.py [--targets upper_body] [--timesteps 200] [--scenes 20]
+    .venv/bin/python bench/ppo_budget.py --env model --timesteps 100000 --n-steps 1000 \
+        --batch-size 100 --budgets 10000 30000 100000
 """
 
 from __future__ import annotations
@@ -33,6 +39,13 @@ def main() -> None:
     parser.add_argument("--distribution", default="training")
     parser.add_argument("--shard", type=int, default=0, help="evaluation shard of the scenes")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--env", choices=("sim", "model"), default="sim")
+    parser.add_argument("--n-steps", type=int, default=None, help="PPO rollout per update")
+    parser.add_argument("--batch-size", type=int, default=None, help="PPO minibatch")
+    parser.add_argument("--budgets", type=int, nargs="*", default=None, help="snapshots kept")
+    parser.add_argument("--model", default=None, help="model file (default: the shipped one)")
+    parser.add_argument("--pool", type=int, default=64, help="model env: pooled scenes")
+    parser.add_argument("--pool-shard", type=int, default=90, help="model env: their shard")
     args = parser.parse_args()
 
     import numpy as np
@@ -58,13 +71,21 @@ def main() -> None:
             base_seed=args.seed,
         )
         stored = np.load(scenes)
+        make_env = _model_env(args, Path(tmp)) if args.env == "model" else None
+        over = {"n_steps": args.n_steps, "batch_size": args.batch_size}
+        over = {k: v for k, v in over.items() if v is not None}
+        if args.env == "model":
+            over["pool_size"] = args.pool
         for target in args.targets:
-            cfg = PPOConfig(timesteps=args.timesteps, seed=args.seed)
+            cfg = PPOConfig(timesteps=args.timesteps, seed=args.seed, **over)
             snaps = Path(tmp) / target
             t0 = time.perf_counter()
-            train_policy(target, cfg, snaps / "final.pt", snapshots=snaps)
+            env_of = make_env(target) if make_env else None
+            train_policy(target, cfg, snaps / "final.pt", snapshots=snaps, make_env=env_of)
             train_s = time.perf_counter() - t0
-            actors = {int(f.stem.split("-")[1]): load_policy(f) for f in snaps.glob("policy-*.pt")}
+            files = {int(f.stem.split("-")[1]): f for f in snaps.glob("policy-*.pt")}
+            keep = set(args.budgets or files) | {max(files)}
+            actors = {b: load_policy(f) for b, f in files.items() if b in keep}
             budgets = sorted(actors)
             rows, actions = [], {b: [] for b in budgets}
             for k, seed in enumerate(stored["scene_seed"]):
@@ -77,7 +98,7 @@ def main() -> None:
                         rows.append(
                             {
                                 "method": "ppo",
-                                "variant": "sim",
+                                "variant": args.env,
                                 "distribution": args.distribution,
                                 "scene_seed": int(seed),
                                 "target": target,
@@ -107,15 +128,41 @@ def main() -> None:
             out["targets"][target] = {
                 "budgets": per,
                 "train_s": round(train_s, 1),
-                "s_per_timestep": round(train_s / max(full, 1), 2),
+                "s_per_timestep": round(train_s / max(full, 1), 5),
             }
     out |= {
+        "env": args.env,
+        "settings": over,
         "timesteps": args.timesteps,
         "scenes": args.scenes,
         "distribution": args.distribution,
         "machine": f"{platform.machine()}, {os.cpu_count()} cores",
     }
     print(json.dumps(out))
+
+
+def _model_env(args, tmp: Path):
+    """A ``make_env`` factory per target: the model env over settled training scenes of a
+    shard apart from the evaluation's, observed as the model was trained to observe them."""
+    from robe.baselines.ppo.model_env import ModelBeddingEnv, State
+    from robe.evaluation.scenes import settle_shard
+    from robe.planning.methods import load_method
+    from robe.planning.shipped import default_model
+    from robe.sim.distributions import make_scene
+
+    model = load_method("robe", args.model or default_model())
+    pool = tmp / "pool.npz"
+    settle_shard(
+        "training", args.pool_shard, args.pool, pool, pool.with_suffix(".json"), base_seed=args.seed
+    )
+    import numpy as np
+
+    stored, states = np.load(pool), []
+    for k, seed in enumerate(stored["scene_seed"]):
+        with make_scene("training", int(seed), None, stored["cloth"][k]) as scene:
+            states.append(State(scene.samples.points(stored["cloth"][k]), scene.pose, scene.body))
+    print(f"model env: {len(states)} pooled scenes", flush=True)
+    return lambda target: lambda stream: ModelBeddingEnv(target, model, states)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 # The model ablation (docs/model.md, "the ablation"): which observation and node features hold
-# up off the training distribution. Run on top of the default configuration:
-#   snakemake results/ablation/ablation.md --cores 2 --configfile config/ablation.yaml
+# up off the training distribution. Run on top of the default configuration at config/full.yaml's sizes:
+#   snakemake results/ablation/ablation.md --cores 2 --configfile config/full.yaml config/ablation.yaml
 # Each variant is trained on the same training data and planned with on the same 50 scenes
 # per distribution (the first 5 evaluation shards). gnn2d_vertices, the reference's
 # observation (mesh vertices) with the paper's features, is the baseline row; gnn2d_relative

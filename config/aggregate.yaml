@@ -1,8 +1,8 @@
 # Making the model learn where the planner goes (docs/data.md, "On-policy data aggregation").
-# On top of the default configuration:
+# On top of the default configuration at config/full.yaml's sizes:
 #
 #   snakemake --cores 2 results/ablation/ablation.md results/tables/readings.md \
-#       --configfile config/aggregate.yaml
+#       --configfile config/full.yaml config/aggregate.yaml
 #
 # Data: every settled scene serves 4 random pulls (forked, exact), 40 samples per shard.
 # The base gnn2d trains on 30 shards (1,200 samples, 960 in its training split, as the

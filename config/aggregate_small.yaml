@@ -2,7 +2,7 @@
 # on top of config/aggregate.yaml (the same data, rounds and control):
 #
 #   snakemake --cores 2 results/ablation/ablation.md \
-#       --configfile config/aggregate.yaml config/aggregate_small.yaml
+#       --configfile config/full.yaml config/aggregate.yaml config/aggregate_small.yaml
 #
 # Two rounds (160 planned samples from 40 fresh scenes each) against their equal-budget
 # control (320 more random samples), planned with the main planner on 20 training and 20

@@ -1,10 +1,10 @@
-# Beyond one action, on top of the default configuration: an ensemble of five dynamics
+# Beyond one action, on top of the default configuration at config/full.yaml's sizes: an ensemble of five dynamics
 # models (gnn2d and four more seeds, one training job each) whose predicted F1 comes with a
 # calibrated interval, planned with the members' mean and with mean - 1 x spread; and RoBE in
 # a closed loop of up to three actions (robe_multi), both with the default's main planner, on
 # the distributions and scenes the default evaluates its other model variants on (training
 # and combo, 50 paired scenes each). Everything the default run made is kept:
-#   snakemake --cores 2 --configfile config/beyond.yaml
+#   snakemake --cores 2 --configfile config/full.yaml config/beyond.yaml
 # (lists replace the default's, so they are given whole).
 models:
   gnn2d_ens: {ensemble_of: gnn2d, members: 5}

@@ -1,7 +1,7 @@
 # The beyond-one-action comparison at laptop size, layered on config/beyond.yaml (about
 # 3.4 core-hours, 1.7 h on 2 cores; docs/beyond.md quotes its figures):
 #   snakemake results/tables/table1.md results/models/gnn2d_ens/model.pt --cores 2 \
-#     --configfile config/beyond.yaml config/beyond_small.yaml
+#     --configfile config/full.yaml config/beyond.yaml config/beyond_small.yaml
 # It keeps the default configuration's models, planner and scenes, with less of them:
 # 400 training samples (8 shards; the held-out distributions keep one shard each), the
 # RoBE rows only (single-step gnn2d; the five-member ensemble planned with the members'

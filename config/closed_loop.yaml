@@ -1,8 +1,8 @@
 # The closed loop (up to three actions, docs/beyond.md) with the shipped model and the main
 # planner, beside single-step RoBE and the geometric rule, on training and combo.
-# On top of the default configuration (no data, no training):
+# On top of the default configuration at config/full.yaml's sizes (no data, no training):
 #
-#   snakemake --cores 2 results/tables/table1.md --configfile config/closed_loop.yaml
+#   snakemake --cores 2 results/tables/table1.md --configfile config/full.yaml config/closed_loop.yaml
 #
 # 50 paired scenes per distribution (5 shards x 10, each target five times; the scenes of
 # config/shipped.yaml on these two distributions).

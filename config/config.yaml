@@ -1,7 +1,12 @@
-# Default configuration: sized for a workstation without a GPU.
-# Every key is documented in config/schema.yaml; config/paper.yaml holds paper scale.
+# Default configuration: the whole paper's evaluation, sized to finish in one sitting on a
+# 2-core machine without a GPU (each part sized by what it must decide; docs/scale.md).
+# Every key is documented in config/schema.yaml; config/full.yaml holds the larger grid this
+# default was cut from, config/paper.yaml paper scale.
 # The planner, PPO and training settings default to the code's (robe.planning.settings,
 # robe.baselines.ppo.config, robe.model.settings); `robe config` prints every value in effect.
+
+# What a run costs, as measured (docs/scale.md has the stage table).
+cost: "measured in docs/scale.md (What the default run cost)"
 
 # Base seed: every random draw of the workflow derives from it.
 seed: 0
@@ -16,13 +21,15 @@ demo:
   action: [0.0, 0.95, 0.0, 0.05]
 
 # Random-interaction data (paper Sec. III-A): per distribution, shards x samples_per_shard
-# samples. Training uses the "training" distribution; the small held-out sets of the others
-# measure how the model generalises. Four pulls per settled scene (each on a fork of it) pay
-# a quarter of the settles; measured against one pull at the same size and training, the
-# model agrees and plans the same (docs/data.md).
+# samples. Training uses the "training" distribution: 500 samples, 400 of them in the training
+# split, where the measured data-size curve stops rising (planned F1 flat from 400 training
+# samples on, docs/data.md). The small held-out sets of the others measure how the model
+# generalises. Four pulls per settled scene (each on a fork of it) pay a quarter of the
+# settles; measured against one pull at the same size and training, the model agrees and
+# plans the same (docs/data.md).
 data:
   shards:
-    training: 24
+    training: 10
     body: 1
     pose: 1
     blanket: 1
@@ -47,9 +54,11 @@ mlflow:
   experiment: robe
 
 # Dynamics-model training, shared by every variant (a variant may override any key);
-# threads = CPU threads of a training job (and its Snakemake threads).
+# threads = CPU threads of a training job (and its Snakemake threads). One thread: on two
+# cores a two-thread training waits for both to be free while one-core jobs keep coming,
+# and one thread per job keeps both cores busy (docs/scale.md).
 train:
-  threads: 2
+  threads: 1
 
 # Model variants trained side by side (results/models/{variant}/). Keys per variant:
 # mode (2d/3d), observation (surface/vertices), features (absolute/relative), train_samples
@@ -65,14 +74,18 @@ models:
 # One timestep is one simulated pick-and-place, so the default budget (100 timesteps: one
 # PPO update) is sized to finish on a laptop, not to converge. Measured with
 # bench/ppo_budget.py, a policy scores the same after 100 timesteps as after 200 (F1 within
-# 0.001 on 20 paired scenes, two targets), so the second update is not paid for.
+# 0.001 on 20 paired scenes, two targets), so the second update is not paid for; an update
+# of 50 scores less (upper body -0.04 on the same scenes), so the update keeps 100.
 ppo: {}
 
 # PPO on the learned dynamics model (an extra row): one model prediction per timestep, so
 # the policies can train to a plateau; the pool is settled training scenes from the data.
+# Measured with bench/ppo_budget.py --env model (two targets, 20 paired scenes), every
+# snapshot from 5,000 timesteps on scores what 100,000 do, and from 30,000 on the actions
+# stay within 2-7 cm of the 100,000's (docs/baselines.md).
 ppo_model:
   model: gnn2d
-  timesteps: 100000
+  timesteps: 30000
   n_steps: 1000
   batch_size: 100
   pool_size: 256
@@ -80,10 +93,13 @@ ppo_model:
 # CMA-ES planner (paper Sec. III-D): 38 iterations x population 8, stop at O >= 95.
 plan: {}
 
-# The evaluation grid (paper Sec. IV): methods x distributions, shards x rollouts_per_shard
-# rollouts per cell (100 for the main rows; 50 for the other model variants, on the training
-# and combo distributions only) on scenes and targets shared by every method; targets cycle
-# through the ten.
+# The evaluation grid (paper Sec. IV): methods x distributions on scenes and targets shared
+# by every method; targets cycle through the ten. One job per group and distribution
+# (shards x rollouts_per_shard rollouts), so each pays its process start once. RoBE's main
+# row against geometric needs the most paired scenes: 50 on training and combo, 30
+# elsewhere. The rows whose gaps are wide decide on the first scenes of the same shards
+# (row_rollouts): the reference objective and the other model variants on 20, the PPO rows
+# (about 0.4 below the others) on 10; the other variants on training and combo only.
 evaluate:
   methods: [robe, geometric, ppo_sim, ppo_model]
   variants: [gnn2d, gnn3d, gnn2d_n100]
@@ -93,8 +109,9 @@ evaluate:
   # code's objective stays as a labelled row.
   readings: [fscore-warm, reference]
   distributions: [training, body, pose, blanket, combo]
-  shards: 10
-  variant_shards: 5
+  shards: 1
+  variant_shards: 1
   variant_distributions: [training, combo]
-  rollouts_per_shard: 10
+  rollouts_per_shard: {training: 50, body: 30, pose: 30, blanket: 30, combo: 50}
+  row_rollouts: {readings: 20, variants: 20, ppo_sim: 10, ppo_model: 10}
   action_space: sim

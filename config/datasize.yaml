@@ -3,7 +3,7 @@
 # config/aggregate.yaml, a model trained on 3,600 random samples (90 shards: the base's 30
 # and 60 more, 2,880 in its training split) beside the base's 960 and the 100 / 400 prefixes.
 #
-#   snakemake --cores 2 results/ablation/ablation.md --configfile config/aggregate.yaml \
+#   snakemake --cores 2 results/ablation/ablation.md --configfile config/full.yaml config/aggregate.yaml \
 #       config/datasize.yaml
 models:
   gnn2d_n2880: {mode: 2d, features: relative, extra_shards: 60}

@@ -2,7 +2,7 @@
 # size of config/aggregate_small.yaml (on top of config/aggregate.yaml and it: the same data,
 # rounds and evaluation scenes):
 #
-#   snakemake --cores 2 results/ablation/ablation.md --configfile config/aggregate.yaml \
+#   snakemake --cores 2 results/ablation/ablation.md --configfile config/full.yaml config/aggregate.yaml \
 #       config/aggregate_small.yaml config/datasize_small.yaml
 #
 # Every model here trains 60 epochs: on 100, 400 and 960 random samples (prefixes of the

@@ -1,8 +1,8 @@
 # Candidates scored over jittered copies (docs/planning.md, "Margin, trust region and
 # jitter").
-# On top of the default configuration; plans with the shipped model (no data, no training):
+# On top of the default configuration at config/full.yaml's sizes; plans with the shipped model (no data, no training):
 #
-#   snakemake --cores 2 results/tables/table1.md --configfile config/jitter.yaml
+#   snakemake --cores 2 results/tables/table1.md --configfile config/full.yaml config/jitter.yaml
 #
 # The main planner (F-score from the geometric action) against the same with every
 # candidate scored as the mean predicted objective of itself and 3 copies moved by Gaussian

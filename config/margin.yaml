@@ -1,7 +1,7 @@
 # The warm start's acceptance margin (docs/planning.md, "Margin, trust region and jitter").
-# On top of the default configuration; plans with the shipped model (no data, no training):
+# On top of the default configuration at config/full.yaml's sizes; plans with the shipped model (no data, no training):
 #
-#   snakemake --cores 2 results/tables/table1.md --configfile config/margin.yaml
+#   snakemake --cores 2 results/tables/table1.md --configfile config/full.yaml config/margin.yaml
 #
 # The main planner (F-score from the geometric action) keeps the rule's action unless its
 # best candidate is predicted better by m objective points (100 x F1): m = 0 (the default),

@@ -1,8 +1,8 @@
 # The planner's objective readings judged by their ceiling (docs/planning.md, "Choosing the
 # objective").
-# On top of the default configuration; plans with the shipped model (no data, no training):
+# On top of the default configuration at config/full.yaml's sizes; plans with the shipped model (no data, no training):
 #
-#   snakemake --cores 2 results/tables/readings.md --configfile config/objective.yaml
+#   snakemake --cores 2 results/tables/readings.md --configfile config/full.yaml config/objective.yaml
 #
 # 20 paired scenes per distribution (2 shards x 10, each target twice) on training and combo
 # for the model-planned rows; the ceilings (CMA-ES over the simulator itself, 6 iterations x 8

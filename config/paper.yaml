@@ -20,8 +20,11 @@ ppo:
   batch_size: 64
   pool_size: 64
 
-# 500 rollouts per method x distribution cell: 10 shards x 50.
+# 500 rollouts per method x distribution cell: 10 shards x 50 (250 for the other variants),
+# every row on every scene.
 evaluate:
   shards: 10
+  variant_shards: 5
+  row_rollouts: {readings: null, variants: null, ppo_sim: null, ppo_model: null}
   rollouts_per_shard: 50
   variant_distributions: [training, body, pose, blanket, combo]

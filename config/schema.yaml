@@ -8,6 +8,9 @@ properties:
     type: integer
     minimum: 0
     default: 0
+  cost:
+    description: "What a run of this configuration costs, as measured (wall time, machine, core-hours); informational, `robe config` prints it with every setting."
+    type: string
   sim:
     description: >-
       Overrides of robe.sim.SimSettings fields (timestep, cloth_nx, ...); an empty
@@ -266,5 +269,22 @@ properties:
         type: array
         items: {type: string, x-robe-names: distributions}
         x-robe-default: distributions
-      rollouts_per_shard: {type: integer, minimum: 1, default: 10, description: "Rollouts per shard; rollout k has target k mod 10, so 10 gives every target once per shard (paper: 500 per cell, random targets)."}
+      rollouts_per_shard:
+        description: "Rollouts per shard, one number or one per distribution of the grid (a job's size: each job pays its process start once); rollout k has target k mod 10, so a multiple of 10 gives every target equally often (paper: 500 per cell, random targets)."
+        oneOf:
+          - {type: integer, minimum: 1}
+          - type: object
+            propertyNames: {x-robe-names: distributions}
+            additionalProperties: {type: integer, minimum: 1}
+        default: 10
+      row_rollouts:
+        description: "Rows that decide with fewer paired scenes than the main rows: each evaluates only the first N rollouts of every shard it runs on (null or absent: all). readings: the main variant's readings after the first; variants: the other RoBE rows (other variants, the closed loop); ppo_sim, ppo_model: the PPO rows."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          readings: {type: [integer, "null"], minimum: 1}
+          variants: {type: [integer, "null"], minimum: 1}
+          ppo_sim: {type: [integer, "null"], minimum: 1}
+          ppo_model: {type: [integer, "null"], minimum: 1}
       action_space: {type: string, enum: [sim, robot], default: sim, description: Action space of every method.}

@@ -1,8 +1,8 @@
 # The main planner with the shipped model against the geometric rule on all five
 # distributions (docs/planning.md, "Margin, trust region and jitter").
-# On top of the default configuration (no data, no training):
+# On top of the default configuration at config/full.yaml's sizes (no data, no training):
 #
-#   snakemake --cores 2 results/tables/table1.md --configfile config/shipped.yaml
+#   snakemake --cores 2 results/tables/table1.md --configfile config/full.yaml config/shipped.yaml
 #
 # 50 paired scenes per distribution (5 shards x 10, each target five times; on training and
 # combo the scenes of config/margin.yaml), planned with the default's main planner.

@@ -1,8 +1,8 @@
 # A trust region around the geometric rule's action (docs/planning.md, "Margin, trust region
 # and jitter").
-# On top of the default configuration; plans with the shipped model (no data, no training):
+# On top of the default configuration at config/full.yaml's sizes; plans with the shipped model (no data, no training):
 #
-#   snakemake --cores 2 results/tables/table1.md --configfile config/trust.yaml
+#   snakemake --cores 2 results/tables/table1.md --configfile config/full.yaml config/trust.yaml
 #
 # The main planner (F-score from the geometric action) searching the whole action space,
 # and the same searching only within r = 0.05, 0.1 and 0.2 m of the rule's action on each

@@ -11,7 +11,7 @@ rule settle_scenes:
     benchmark:
         "benchmarks/settle_scenes/{distribution}-{shard}.tsv"
     params:
-        rollouts=config["evaluate"]["rollouts_per_shard"],
+        rollouts=lambda wildcards: grid.shard_rollouts(config, wildcards.distribution),
         seed=config["seed"],
         sim=config["sim"],
         code=script_hash("settle_scenes"),
@@ -33,7 +33,7 @@ rule evaluate:
         "benchmarks/evaluate/{group}-{distribution}-{shard}.tsv"
     params:
         methods=group_methods,
-        rollouts=config["evaluate"]["rollouts_per_shard"],
+        rollouts=lambda wildcards: grid.group_rollouts(config, wildcards.group, wildcards.distribution),
         seed=config["seed"],
         action_space=config["evaluate"]["action_space"],
         plan=config["plan"],

@@ -58,6 +58,8 @@ class MethodSpec:
     method: str
     variant: str = ""
     planner: str = ""
+    #: Only the shard's first N rollouts (a row that decides with fewer paired scenes).
+    rollouts: int | None = None
 
 
 @dataclass(frozen=True)
@@ -150,7 +152,8 @@ def evaluate_shard(
             scene = make_scene(params.distribution, seed, params.sim, cloth=settled[1][k])
         with scene:
             scorer = Scorer(scene.surface, scene.pose, scene.body, target, reading="reference")
-            for spec in params.methods:
+            specs = [s for s in params.methods if s.rollouts is None or k < s.rollouts]
+            for spec in specs:
                 rec = _rollout(
                     params, spec, artifacts(spec, target), scene, scorer, target, seed, base_plan
                 )
@@ -163,7 +166,7 @@ def evaluate_shard(
             len(todo),
             target,
             seed,
-            ", ".join(f"{_name(r)} F1 {r['f1']:.2f}" for r in records[-len(params.methods) :]),
+            ", ".join(f"{_name(r)} F1 {r['f1']:.2f}" for r in records[-len(specs) :]),
             elapsed,
             elapsed / done * (len(todo) - done),
         )

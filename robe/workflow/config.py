@@ -166,6 +166,10 @@ def cross_key_problems(config: dict) -> list[str]:
                 f"plan.{key}: set by the planner's name (evaluate.readings, for example "
                 "'fscore-warm-cloth'; aggregation.planner), not in plan"
             )
+    per = ev["rollouts_per_shard"]
+    missing = [d for d in ev["distributions"] if isinstance(per, dict) and d not in per]
+    if missing:
+        problems.append(f"evaluate.rollouts_per_shard: no number for the grid's {missing}")
     if config["data"]["shards"].get("training", 0) < 1:
         problems.append("data.shards.training: the model needs at least one training shard")
     ppo_model = config["ppo_model"]["model"]

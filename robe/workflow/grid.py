@@ -150,6 +150,9 @@ def group_methods(config: dict, group: str) -> list[dict]:
         readings = ev["readings"] if main else ev["readings"][:1]
         readings = ev["variant_readings"].get(variant, readings)
         out = [{"method": "robe", "variant": variant, "planner": r} for r in readings]
+        cap = ev["row_rollouts"].get("readings")
+        for spec in out[1:] if main and cap else []:
+            spec["rollouts"] = int(cap)  # the main reading's scenes, first N of each shard
         if "ensemble_of" in config["models"].get(variant, {}):
             out += [
                 {"method": "robe", "variant": variant, "planner": planner_name(readings[0], k)}
@@ -184,6 +187,30 @@ def group_shards(config: dict, group: str) -> int:
     if kind in UPPER_BOUNDS:
         return min(ev[kind]["shards"], ev["shards"])  # on the main rows' scenes
     return min(ev["variant_shards"], ev["shards"]) if _other_robe(config, group) else ev["shards"]
+
+
+def shard_rollouts(config: dict, distribution: str) -> int:
+    """Rollouts per shard of a distribution's cells (``evaluate.rollouts_per_shard``: one
+    number, or one per distribution)."""
+    n = config["evaluate"]["rollouts_per_shard"]
+    return int(n[distribution]) if isinstance(n, dict) else int(n)
+
+
+def _row_cap(config: dict, group: str) -> int | None:
+    """The ``evaluate.row_rollouts`` cap of a whole group (None: every rollout)."""
+    caps = config["evaluate"]["row_rollouts"]
+    kind, _, variant = group.partition("-")
+    if kind == "ppo":
+        return caps.get(f"ppo_{variant}")
+    return caps.get("variants") if _other_robe(config, group) else None
+
+
+def group_rollouts(config: dict, group: str, distribution: str) -> int:
+    """Rollouts of one job of a group: its shard's, or the first ``evaluate.row_rollouts``
+    of them for a row that decides with fewer paired scenes (their scenes are a prefix of
+    the shard's: ``robe.evaluation.scenes.rollout_plan``)."""
+    n, cap = shard_rollouts(config, distribution), _row_cap(config, group)
+    return min(n, cap) if cap else n
 
 
 def group_distributions(config: dict, group: str) -> list[str]:

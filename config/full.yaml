@@ -1,0 +1,22 @@
+# The larger grid the default was cut from: 100 paired scenes per main cell (10 shards x 10),
+# 50 for the other model variants, 1,200 training samples, and the PPO budgets measured flat
+# before the default was sized to one sitting. Only what differs from config/config.yaml is
+# listed. On a workstation or a cluster:
+#
+#   snakemake --cores 16 --configfile config/full.yaml
+#
+cost: "measured in docs/scale.md (What the default run cost)"
+data:
+  shards: {training: 24}
+train:
+  threads: 2
+ppo:
+  timesteps: 100
+  n_steps: 100
+ppo_model:
+  timesteps: 100000
+evaluate:
+  shards: 10
+  variant_shards: 5
+  rollouts_per_shard: 10
+  row_rollouts: {readings: null, variants: null, ppo_sim: null, ppo_model: null}

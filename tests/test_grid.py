@@ -1,0 +1,100 @@
+"""The evaluation grid's sizes: rollouts per shard per distribution, and the rows that decide
+on the first scenes of each shard."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from robe.evaluation.rollouts import EvalParams, MethodSpec, evaluate_shard
+from robe.workflow import grid
+from robe.workflow.config import ConfigError, effective_config
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = ROOT / "config" / "schema.yaml"
+DEFAULT = ROOT / "config" / "config.yaml"
+
+
+def config(*more: Path | str, extra: dict | None = None, tmp_path: Path | None = None) -> dict:
+    files = [DEFAULT, *(ROOT / "config" / m for m in more)]
+    if extra is not None:
+        path = tmp_path / "extra.yaml"
+        path.write_text(yaml.safe_dump(extra))
+        files.append(path)
+    return effective_config(files, SCHEMA)
+
+
+def rollouts_of(cfg: dict, group: str, distribution: str) -> dict[str, int]:
+    """Planner (or method) -> rollouts one job of the group evaluates."""
+    n = grid.group_rollouts(cfg, group, distribution)
+    return {
+        m["planner"] or m["method"]: min(n, m.get("rollouts") or n)
+        for m in grid.group_methods(cfg, group)
+    }
+
+
+def test_the_default_sizes_each_row_by_what_it_decides():
+    cfg = config()
+    # the main rows: 50 paired scenes on training and combo, 30 elsewhere, one job a cell
+    for dist, n in {"training": 50, "body": 30, "pose": 30, "blanket": 30, "combo": 50}.items():
+        assert grid.group_shards(cfg, "geometric") == 1
+        assert rollouts_of(cfg, "geometric", dist) == {"geometric": n}
+        assert rollouts_of(cfg, "robe-gnn2d", dist) == {"fscore-warm": n, "reference": 20}
+        assert rollouts_of(cfg, "ppo-sim", dist) == rollouts_of(cfg, "ppo-model", dist)
+        assert rollouts_of(cfg, "ppo-sim", dist) == {"ppo": 10}
+    assert rollouts_of(cfg, "robe-gnn3d", "combo") == {"fscore-warm": 20}
+    assert grid.group_distributions(cfg, "robe-gnn3d") == ["training", "combo"]
+    # every job's scenes come from the distribution's one settled shard
+    assert grid.scene_files(cfg, "body") == ["results/scenes/body/shard-0.npz"]
+
+
+def test_the_full_grid_evaluates_every_row_on_every_scene():
+    cfg = config("full.yaml")
+    assert cfg["data"]["shards"]["training"] == 24
+    for group in ("geometric", "robe-gnn2d", "ppo-sim", "ppo-model"):
+        assert grid.group_shards(cfg, group) == 10
+        assert set(rollouts_of(cfg, group, "pose").values()) == {10}
+    assert grid.group_shards(cfg, "robe-gnn3d") == 5
+    assert set(rollouts_of(cfg, "robe-gnn3d", "training").values()) == {10}
+
+
+def test_a_row_cap_above_the_shard_evaluates_the_whole_shard(tmp_path):
+    cfg = config(extra={"evaluate": {"row_rollouts": {"ppo_sim": 80}}}, tmp_path=tmp_path)
+    assert grid.group_rollouts(cfg, "ppo-sim", "training") == 50
+    assert grid.group_rollouts(cfg, "ppo-sim", "body") == 30
+
+
+def test_rollouts_per_shard_must_name_every_distribution_of_the_grid(tmp_path):
+    # on the full grid's one number, a mapping replaces it (and merges nothing in)
+    extra = {"evaluate": {"rollouts_per_shard": {"training": 10, "combo": 10}}}
+    with pytest.raises(ConfigError, match=r"rollouts_per_shard: no number for .*'body'"):
+        config("full.yaml", extra=extra, tmp_path=tmp_path)
+    # a grid of those two distributions only is fine
+    extra["evaluate"]["distributions"] = ["training", "combo"]
+    extra["evaluate"]["variant_distributions"] = ["training"]
+    cfg = config("full.yaml", extra=extra, tmp_path=tmp_path)
+    assert grid.shard_rollouts(cfg, "combo") == 10
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [{"row_rollouts": {"ppo": 10}}, {"row_rollouts": {"readings": 0}}, {"rollouts_per_shard": 0}],
+)
+def test_bad_row_sizes_are_rejected(tmp_path, bad):
+    with pytest.raises(ConfigError, match=r"evaluate\.r"):
+        config(extra={"evaluate": bad}, tmp_path=tmp_path)
+
+
+@pytest.mark.slow
+def test_a_method_with_fewer_rollouts_runs_on_the_first_scenes_only():
+    """Two rollouts for the job; the capped method is recorded on the first alone, and its
+    record is the one it has when it runs on its own."""
+    both = evaluate_shard(
+        EvalParams("geometric", (MethodSpec("geometric", rollouts=1),), "training", 0, 2)
+    )
+    alone = evaluate_shard(EvalParams("geometric", (MethodSpec("geometric"),), "training", 0, 1))
+    assert [r["rollout"] for r in both] == [0]
+    keep = ("scene_seed", "target", "f1", "action_gx", "action_gy", "action_rx", "action_ry")
+    assert [[r[k] for k in keep] for r in both] == [[r[k] for k in keep] for r in alone]

@@ -12,8 +12,16 @@ one before; within a stage, jobs spread over the cores). Resumed runs add up: ea
 file is its last execution. ``--exclude`` leaves out jobs of another configuration that
 share the directory (say the ablation's variants: ``--exclude '*gnn2d_relative*'``).
 
+``--project FILE ...`` projects another configuration (files overlaid on the default, as
+``--configfile`` would) from this run's jobs (the run's configuration: ``--run-config``):
+each job's time scales with its work (collection per sample, settling per scene, an
+evaluation group per method-rollout, training per training sample x epoch, PPO per
+timestep; the other jobs as they took), then sums and spreads over ``--cores`` as above.
+It is a projection, not a measurement: a job kind the run did not have is listed as missing.
+
     .venv/bin/python bench/workflow.py [--dir benchmarks] [--threads train_model=2]
         [--records results/eval] [--cores 2 16] [--exclude GLOB ...]
+        [--project config/full.yaml [--run-config my.yaml ...]]
 
 The last line is one JSON object.
 """
@@ -133,6 +141,114 @@ def rollout_costs(records: Path, core_s: float, exclude: Sequence[str] = ()) -> 
     }
 
 
+def _job_times(root: Path, threads: dict[str, int], exclude: Sequence[str]) -> dict:
+    """RULE -> {JOB: core-seconds} of a run's benchmark files."""
+    out: dict[str, dict[str, float]] = {}
+    for rule_dir in sorted(p for p in root.iterdir() if p.is_dir()):
+        for f in sorted(rule_dir.glob("*.tsv")):
+            if not excluded(f, exclude):
+                n = threads.get(rule_dir.name, 1)
+                out.setdefault(rule_dir.name, {})[f.stem] = n * read_times(f)[0]
+    return out
+
+
+def work(config: dict) -> dict[str, dict[str, float]]:
+    """RULE -> {JOB: units of work} of a configuration's jobs (the units ``--project``
+    scales by; a job whose time does not scale with the configuration counts 1)."""
+    from robe.geometry.body import TARGETS
+    from robe.workflow import grid
+
+    data, ev = config["data"], config["evaluate"]
+    per = data["samples_per_shard"]
+    out: dict[str, dict[str, float]] = {"demo_rollout": {"demo": 1}}
+    out["collect_shard"] = {
+        f"{d}-{k}": per
+        for d in grid.collected_distributions(config)
+        for k in range(data["shards"][d])
+    }
+    split = data["split"]
+    n_train = data["shards"]["training"] * per
+    n_train -= round(n_train * split["val_fraction"]) + round(n_train * split["test_fraction"])
+    out["train_model"] = {}
+    for v, spec in config["models"].items():
+        if "file" in spec or "ensemble_of" in spec:
+            continue
+        samples = min(spec.get("train_samples") or n_train, n_train)
+        out["train_model"][v] = samples * spec.get("epochs", config["train"]["epochs"])
+    methods = ev["methods"]
+    for env in grid.PPO_ENVS:
+        if f"ppo_{env}" in methods:
+            steps = config["ppo" if env == "sim" else "ppo_model"]["timesteps"]
+            out[f"train_ppo_{env}"] = dict.fromkeys(TARGETS, steps)
+    out["settle_scenes"] = {
+        f"{d}-{k}": grid.shard_rollouts(config, d)
+        for d in ev["distributions"]
+        for k in range(ev["shards"])
+    }
+    out["evaluate"] = {}
+    for g in grid.eval_groups(config):
+        for d in grid.group_distributions(config, g):
+            n = grid.group_rollouts(config, g, d)
+            units = sum(min(n, m.get("rollouts") or n) for m in grid.group_methods(config, g))
+            for k in range(grid.group_shards(config, g)):
+                out["evaluate"][f"{g}-{d}-{k}"] = units
+    return out
+
+
+def _kind(rule: str, job: str) -> str:
+    """What a job's cost per unit is shared with: its evaluation group, its model variant,
+    or the whole rule."""
+    if rule == "evaluate":
+        return job.rsplit("-", 2)[0]
+    return job if rule == "train_model" else rule
+
+
+#: Rules whose jobs pay a process start beside their work (``--job-overhead`` each).
+OVERHEAD_RULES = ("settle_scenes", "evaluate")
+
+
+def project(
+    times: dict[str, dict[str, float]], ran: dict, target: dict, overhead: float = 0.0
+) -> tuple[dict[str, list[float]], list[str]]:
+    """Projected core-seconds per job (RULE -> list) of ``target`` from a run of ``ran``,
+    and the job kinds the run has no time for. ``overhead``: seconds an evaluation or
+    settling job pays whatever its size (its process start), kept apart from the per-unit
+    rate so that smaller jobs pay it more often."""
+    done, want = work(ran), work(target)
+    rate: dict[tuple[str, str], float] = {}
+    for rule, jobs in times.items():
+        units: dict[str, list[float]] = {}
+        fixed = overhead if rule in OVERHEAD_RULES else 0.0
+        for job, core_s in jobs.items():
+            u = done.get(rule, {}).get(job)
+            if u:
+                units.setdefault(_kind(rule, job), []).append(max(core_s - fixed, 0.0) / u)
+        for kind, rates in units.items():
+            rate[(rule, kind)] = sum(rates) / len(rates)
+    out: dict[str, list[float]] = {}
+    missing = []
+    for rule, jobs in want.items():
+        for job, u in jobs.items():
+            r = rate.get((rule, _kind(rule, job)))
+            if r is None:
+                missing.append(f"{rule}/{_kind(rule, job)}")
+                continue
+            out.setdefault(rule, []).append(r * u + (overhead if rule in OVERHEAD_RULES else 0))
+    for rule, jobs in times.items():  # the rest (merges, tables, figures) as they took
+        if rule not in want:
+            out[rule] = list(jobs.values())
+    return out, sorted(set(missing))
+
+
+def _effective(files: Sequence[Path]) -> dict:
+    from robe.workflow.config import effective_config
+
+    root = Path(__file__).resolve().parents[1]
+    return effective_config(
+        [root / "config" / "config.yaml", *files], root / "config" / "schema.yaml"
+    )
+
+
 def machine() -> str:
     """CPU model and core count of this machine (the one reading the files)."""
     cpu = platform.processor() or platform.machine()
@@ -170,6 +286,26 @@ def main() -> None:
         default=[],
         help="GLOB: leave out jobs whose RULE/JOB name (or JOB name) matches",
     )
+    parser.add_argument(
+        "--project",
+        type=Path,
+        nargs="*",
+        help="FILE: project this configuration (overlaid on the default) from the run's jobs",
+    )
+    parser.add_argument(
+        "--job-overhead",
+        type=float,
+        default=7.1,
+        help="seconds of process start per evaluation or settling job, for --project "
+        "(bench/evaluate.py's per_job_overhead_s)",
+    )
+    parser.add_argument(
+        "--run-config",
+        type=Path,
+        nargs="*",
+        default=[],
+        help="FILE: the run's configuration files (overlaid on the default)",
+    )
     args = parser.parse_args()
     if not args.dir.is_dir():
         sys.exit(f"error: {args.dir} does not exist (run the workflow first)")
@@ -196,6 +332,20 @@ def main() -> None:
             summary["evaluation"] = rollout_costs(args.records, core_s, args.exclude)
         except ValueError as err:
             sys.exit(f"error: {err}")
+    if args.project:
+        try:
+            ran, target = _effective(args.run_config), _effective(args.project)
+        except (OSError, ValueError) as err:
+            sys.exit(f"error: {err}")
+        times = _job_times(args.dir, threads, args.exclude)
+        jobs, missing = project(times, ran, target, args.job_overhead)
+        summary["projection"] = {
+            "config": [str(p) for p in args.project],
+            "core_hours": round(sum(map(sum, jobs.values())) / 3600, 2),
+            "rules_core_hours": {r: round(sum(t) / 3600, 2) for r, t in jobs.items()},
+            "wall_h_estimate": {str(n): estimate_wall_h(jobs, threads, n) for n in args.cores},
+            "missing": missing,
+        }
     for rule, r in summary["rules"].items():
         print(
             f"{rule:16s} {r['jobs']:4d} jobs  {r['wall_s'] / 60:8.1f} min wall "
@@ -213,6 +363,13 @@ def main() -> None:
         print(
             f"evaluation: {e['core_s_per_rollout']} core-s per rollout ({e['rollouts']}), "
             f"{e['core_s_per_scene']} per scene ({e['scenes']})"
+        )
+    if "projection" in summary:
+        pr = summary["projection"]
+        print(
+            f"projected {' '.join(pr['config'])}: {pr['core_hours']:.2f} core-hours, "
+            + ", ".join(f"{h:.2f} h on {n} cores" for n, h in pr["wall_h_estimate"].items())
+            + (f" (no time for {', '.join(pr['missing'])})" if pr["missing"] else "")
         )
     print(json.dumps(summary))
 

@@ -5,10 +5,11 @@
 
 The hash (12 hex digits of SHA-256) covers what made the model: the seed and the data, graph,
 train and models.<variant> sections of the configuration in effect (``robe config``), and the
-model file's own checksum goes into the metrics file beside it. Earlier shipped models of the
-variant are removed. ``--trained-as NAME`` ships the file a run trained under another variant
-name (for example the ablation's ``gnn2d_surface``) when that variant's settings, defaults
-filled in, are exactly the shipped variant's; anything else is refused.
+model file's own checksum goes into the metrics file beside it, with what made the model: the
+commit of the run's checkout (``--workdir``) and the configuration files. Earlier shipped
+models of the variant are removed. ``--trained-as NAME`` ships the file a run trained under
+another variant name (for example the ablation's ``gnn2d_surface``) when that variant's
+settings, defaults filled in, are exactly the shipped variant's; anything else is refused.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -30,6 +32,14 @@ def config_hash(config: dict, variant: str) -> str:
     made_by["model"] = config["models"][variant]
     text = json.dumps(made_by, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+def commit_of(workdir: Path) -> str:
+    """The commit checked out in the run's folder; "unknown" outside a git checkout."""
+    proc = subprocess.run(
+        ["git", "-C", str(workdir), "rev-parse", "HEAD"], capture_output=True, text=True
+    )
+    return proc.stdout.strip() if proc.returncode == 0 else "unknown"
 
 
 def main() -> None:
@@ -62,6 +72,11 @@ def main() -> None:
     write_bytes(out / f"{stem}.pt", model.read_bytes())
     info = json.loads(metrics.read_text())
     info["model_sha256"] = sha256(model)
+    info["made_by"] = {
+        "commit": commit_of(args.workdir),
+        "config": ["config/config.yaml", *map(str, args.configfile)],
+        "variant": source,
+    }
     write_json(out / f"{stem}.metrics.json", info)
     print(out / f"{stem}.pt")
 

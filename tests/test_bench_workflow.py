@@ -72,3 +72,54 @@ def test_bad_input_is_one_line(tmp_path):
     bad = run("--dir", str(tmp_path))
     assert "not a Snakemake benchmark file" in bad.stderr
     assert "Traceback" not in bad.stderr
+
+
+def _load_bench():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("bench_workflow", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_projection_scales_each_job_by_its_work(tmp_path):
+    """A fake run of the CI sizes, each job 10 s per unit of work (plus 5 s of process start
+    for the evaluation and settling jobs): projecting the same sizes gives the run back, and
+    twice the samples per shard twice the collection."""
+    bench = _load_bench()
+    ci = Path(__file__).resolve().parent / "config" / "ci.yaml"
+    ran = bench._effective([ci])
+    for rule, jobs in bench.work(ran).items():
+        (tmp_path / rule).mkdir()
+        for job, units in jobs.items():
+            s = 10.0 * units + (5.0 if rule in bench.OVERHEAD_RULES else 0.0)
+            (tmp_path / rule / f"{job}.tsv").write_text(
+                HEADER + f"{s}\t0\t1\t1\t1\t1\t0\t0\t90\t{s}\n"
+            )
+    more = tmp_path / "more.yaml"
+    more.write_text("data: {samples_per_shard: 6}\nevaluate: {rollouts_per_shard: 2}\n")
+    proc = run(
+        "--dir",
+        str(tmp_path),
+        "--threads",
+        "train_model=1",
+        "--project",
+        str(ci),
+        str(more),
+        "--run-config",
+        str(ci),
+        "--job-overhead",
+        "5",
+    )
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads(proc.stdout.splitlines()[-1])
+    rules = {r: v["core_s"] / 3600 for r, v in summary["rules"].items()}
+    projected = summary["projection"]["rules_core_hours"]
+    assert projected["collect_shard"] == round(2 * rules["collect_shard"], 2)
+    assert projected["train_ppo_sim"] == round(rules["train_ppo_sim"], 2)
+    # twice the rollouts per job: twice the work, the process start paid as often
+    evaluate = bench.work(ran)["evaluate"]
+    want = sum(10.0 * 2 * u + 5.0 for u in evaluate.values()) / 3600
+    assert projected["evaluate"] == round(want, 2)
+    assert summary["projection"]["missing"] == []

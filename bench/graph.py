@@ -13,8 +13,8 @@ import time
 import numpy as np
 import torch
 
-from robe.data.cloud import BED_X, BED_Y, BED_Z
 from robe.data.graph import graph_from_sample
+from robe.geometry.cloud import BED_X, BED_Y, BED_Z
 
 TARGET_MS = 20.0
 

@@ -24,7 +24,8 @@ import torch
 
 from robe.model.loading import load_model
 from robe.model.network import ClothDynamics, ModelConfig
-from robe.planning.cmaes import Problem, plan, predict_population
+from robe.planning.cmaes import plan
+from robe.planning.problem import Problem, predict_population
 from robe.planning.settings import PlanConfig
 
 

@@ -35,7 +35,7 @@ from robe.geometry.objective import f_score
 from robe.geometry.outcome import Scorer
 from robe.model.files import graph_settings
 from robe.model.loading import load_model
-from robe.planning.cmaes import Problem, predict_population
+from robe.planning.problem import Problem, predict_population
 from robe.planning.settings import PlanConfig
 from robe.sim.distributions import make_scene
 

@@ -25,7 +25,8 @@ from robe.evaluation.scenes import settled_cloth
 from robe.geometry.objective import f_score
 from robe.model.files import graph_settings
 from robe.model.loading import load_model
-from robe.planning.cmaes import Problem, predict_population, rule_action
+from robe.planning.cmaes import rule_action
+from robe.planning.problem import Problem, predict_population
 from robe.planning.settings import PlanConfig, planner_settings
 from robe.sim.distributions import make_scene
 

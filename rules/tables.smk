@@ -10,6 +10,8 @@ rule tables:
         differences=report("results/tables/differences.md", caption="../report/differences.rst", category="Tables"),
         paper_f1=report("results/tables/table1_paper_f1.md", caption="../report/table1_paper_f1.rst", category="Tables"),
         diagnostics=report("results/tables/diagnostics.md", caption="../report/diagnostics.rst", category="Tables"),
+        shift=report("results/tables/shift.md", caption="../report/shift.rst", category="Tables"),
+        csv_shift="results/tables/shift.csv",
         csv1="results/tables/table1.csv",
         csv2="results/tables/table2.csv",
         csv_diff="results/tables/differences.csv",

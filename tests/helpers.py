@@ -15,11 +15,11 @@ import numpy as np
 import torch
 
 from robe.baselines.ppo.standin import PaperFoldScene
-from robe.data.cloud import process_cloud
 from robe.data.dataset import normalisation_stats
 from robe.data.graph import build_graph
 from robe.evaluation.records import RECORD_DEFAULTS
 from robe.geometry.bed import BED_X, BED_Z
+from robe.geometry.cloud import process_cloud
 from robe.geometry.objective import COVER_RADIUS
 from robe.geometry.outcome import TargetPoints
 from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE, JOINTS

@@ -14,6 +14,7 @@ from robe.data.collect import SHARD_KEYS, CollectParams, collect_shard, load_sha
 from robe.data.dataset import SplitSettings, load_split, merge
 from robe.evaluation.scenes import rollout_plan
 from robe.workflow import grid
+from robe.workflow.aggregate import round_planner
 from robe.workflow.config import cross_key_problems, effective_config
 
 TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
@@ -76,7 +77,9 @@ def test_a_variant_can_train_on_a_rounds_dataset_with_its_own_settings():
 def test_a_round_shard_holds_the_plan_and_its_next_best_candidates(tmp_path):
     params = RoundParams(round=1, shard=0, scenes=1, actions_per_scene=3, plan={"iterations": 2})
     out = tmp_path / "rounds" / "shard-0.npz"
-    meta = collect_round_shard(params, TRAINED, out, out.with_suffix(".json"))
+    meta = collect_round_shard(
+        params, round_planner(params, TRAINED), out, out.with_suffix(".json")
+    )
     data = load_shard(out)
     assert set(data) == set(SHARD_KEYS)
     assert len(data["action"]) == meta["samples"] == 3

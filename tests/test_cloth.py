@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robe.data.cloud import (
+from robe.geometry.cloud import (
     BED_X,
     BED_Y,
     BED_Z,

@@ -36,8 +36,8 @@ def test_ensemble_file_round_trip(tmp_path):
     assert len(back) == 3
     assert back.scale == pytest.approx(1.7)
     graph = World().scene.surface
-    from robe.data.cloud import process_cloud
     from robe.data.graph import build_graph
+    from robe.geometry.cloud import process_cloud
 
     g = build_graph(process_cloud(graph).initial, [0.1, 0.2, 0.0, -0.3])
     torch.testing.assert_close(back.predict(g), ens.predict(g))
@@ -143,7 +143,7 @@ def test_risk_moves_the_plan_to_where_the_members_agree():
 
 def test_an_ensemble_plan_reports_the_members_means_and_names_the_risk_adjusted_score():
     from robe.geometry.objective import f_score
-    from robe.planning.cmaes import Problem
+    from robe.planning.problem import Problem
 
     scene, target = World().scene, "right_leg"
     ens = disagreeing(target)

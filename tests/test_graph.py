@@ -7,8 +7,8 @@ import pytest
 import torch
 from torch_geometric.data import Data
 
-from robe.data.cloud import BED_Z, process_cloud
 from robe.data.graph import build_graph, graph_from_sample, radius_edges
+from robe.geometry.cloud import BED_Z, process_cloud
 
 ACTION = np.array([0.1, 0.2, -0.3, -0.4])
 

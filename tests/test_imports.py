@@ -1,5 +1,7 @@
-"""No module of the ``robe`` package takes part in an import cycle: every arrow of the house
-points down (two modules that need a shared piece import it from a floor below both).
+"""The ``robe`` package's house: no module takes part in an import cycle, and every arrow
+points down the floors (``FLOORS``: geometry, sim, data, model, baselines, planning,
+evaluation, workflow, then the CLI), so two modules that need a shared piece import it from
+a floor below both. No module is over 450 lines.
 
 The graph is read from the import statements (``ast``, never by importing), by the same
 parser that the workflow's code hashes use (``robe.workflow.codehash``), so it counts every
@@ -99,3 +101,59 @@ def test_the_package_uses_absolute_imports_only():
 
 def test_no_module_of_the_package_takes_part_in_an_import_cycle():
     assert cycles(import_graph()) == []
+
+
+#: The house, bottom floor first: a module may import from its own floor and those below.
+FLOORS = (
+    ("robe", "robe.files"),
+    ("robe.geometry",),
+    ("robe.sim",),
+    ("robe.data",),
+    ("robe.model",),
+    ("robe.baselines",),
+    ("robe.planning",),
+    ("robe.evaluation",),
+    ("robe.workflow",),
+    ("robe.cli", "robe.__main__"),
+)
+
+
+def floor_of(module: str) -> int:
+    """The floor of a module: that of the longest listed name it is or lies under."""
+    best, level = "", None
+    for k, names in enumerate(FLOORS):
+        for name in names:
+            inside = module == name or module.startswith(name + ".")
+            if inside and len(name) > len(best):
+                best, level = name, k
+    if level is None:
+        raise AssertionError(f"{module} is on no floor: add its package to FLOORS")
+    return level
+
+
+def upward(graph: dict[str, set[str]]) -> list[str]:
+    """Every import from a higher floor, as 'importer -> imported'."""
+    return sorted(f"{a} -> {b}" for a, bs in graph.items() for b in bs if floor_of(b) > floor_of(a))
+
+
+def test_floors_are_read_by_the_longest_name():
+    assert floor_of("robe") == floor_of("robe.files") == 0
+    assert floor_of("robe.geometry.outcome") == 1
+    assert floor_of("robe.cli") == len(FLOORS) - 1
+    assert upward({"robe.geometry.outcome": {"robe.data.cloud"}}) == [
+        "robe.geometry.outcome -> robe.data.cloud"
+    ]
+    assert upward({"robe.workflow.grid": {"robe.planning.settings", "robe"}}) == []
+
+
+def test_every_import_points_down_the_floors():
+    assert upward(import_graph()) == []
+
+
+def test_no_module_of_the_package_is_over_450_lines():
+    long = {
+        name: n
+        for name, path in modules().items()
+        if (n := len(path.read_text().splitlines())) > 450
+    }
+    assert long == {}

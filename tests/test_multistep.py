@@ -12,8 +12,9 @@ from helpers import FoldScene, StandInModel, World, hand_off_the_bed, still, tin
 
 from robe.geometry.objective import f_score
 from robe.model.files import graph_settings
-from robe.planning.cmaes import Problem, plan
+from robe.planning.cmaes import plan
 from robe.planning.multistep import MAX_STEPS, check_steps, uncover
+from robe.planning.problem import Problem
 from robe.planning.settings import PlanConfig
 
 CFG = PlanConfig(iterations=3, population=4)

@@ -15,8 +15,9 @@ from robe.geometry.bed import ACTION_SPACES
 from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE, JOINTS
 from robe.model.files import save_model
 from robe.model.network import ClothDynamics, ModelConfig
-from robe.planning.cmaes import Problem, plan
+from robe.planning.cmaes import plan
 from robe.planning.inputs import InputError, load_cloud, load_person
+from robe.planning.problem import Problem
 from robe.planning.settings import PlanConfig
 
 
@@ -386,7 +387,7 @@ def test_grasps_at_the_neck_are_forbidden_but_not_on_the_chest_below_it():
     """The head-chest segment is forbidden only on its head half (the neck); a pose with a
     long neck puts that half outside the head disc's clearance, so the neck rule itself is
     what refuses it."""
-    from robe.planning.cmaes import FORBIDDEN
+    from robe.planning.problem import FORBIDDEN
 
     joints = DEFAULT_POSE.reshape(14, 2).copy()
     chest = joints[JOINTS.index("upper_chest")].copy()

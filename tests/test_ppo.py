@@ -16,10 +16,10 @@ from robe.baselines.ppo.policy import POLICY_FORMAT, PolicyActor, load_policy, p
 from robe.baselines.ppo.spaces import pose_observation
 from robe.baselines.ppo.standin import PaperFoldScene
 from robe.baselines.ppo.training import train_policy
-from robe.data.cloud import process_cloud
 from robe.data.graph import build_graph
 from robe.geometry.bed import ACTION_SPACES, scale_action, unscale_action
 from robe.geometry.body import body_points, head_mask, target_mask
+from robe.geometry.cloud import process_cloud
 from robe.geometry.objective import covered, f_score, objective
 from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
 from robe.sim.scene import Outcome

@@ -19,14 +19,8 @@ from robe.geometry.objective import f1_batch, f_score, objective_terms_batch
 from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
 from robe.model.files import graph_settings
 from robe.model.network import ClothDynamics, ModelConfig
-from robe.planning.cmaes import (
-    Problem,
-    Search,
-    jitter_offsets,
-    plan,
-    predict_population,
-    start_point,
-)
+from robe.planning.cmaes import Search, jitter_offsets, plan, start_point
+from robe.planning.problem import Problem, predict_population
 from robe.planning.settings import NAMED, PlanConfig, planner_name, planner_settings
 from robe.workflow import grid
 from robe.workflow.config import ConfigError, effective_config

@@ -463,3 +463,34 @@ def test_figure_f1_by_method(tmp_path, records):
     assert path.stat().st_mode & 0o044 == 0o044  # readable by others, not mkstemp's 0600
     again = figure_f1_by_method(records, MAIN, tmp_path / "f1b.png")
     assert again.read_bytes() == path.read_bytes()
+
+
+def test_distribution_shift_is_the_unpaired_difference_to_training(records):
+    from robe.evaluation.bootstrap import distribution_shift
+
+    df = records.copy()
+    # combo 0.2 lower for every row: a drop off the training distribution
+    df.loc[df["distribution"] == "combo", "f1"] = (
+        df.loc[df["distribution"] == "combo", "f1"] - 0.2
+    ).clip(lower=0.0)
+    shift = distribution_shift(df, MAIN, n_boot=400)
+    labelled = with_labels(df, MAIN)
+    assert len(shift) == labelled["label"].nunique()  # one other distribution per row
+    for row in shift.itertuples(index=False):
+        cells = labelled[labelled["label"] == row.label]
+        want = cells.loc[cells["distribution"] == "combo", "f1"].mean()
+        want -= cells.loc[cells["distribution"] == "training", "f1"].mean()
+        assert (row.a, row.b, row.n) == ("combo", "training", N_SEEDS)
+        assert row.mean_diff == pytest.approx(want, abs=1e-12)
+        assert row.ci_low < row.mean_diff < row.ci_high
+    assert (shift["p_holm"] >= shift["p_value"]).all()
+    assert (shift["mean_diff"] < -0.1).all()
+    again = distribution_shift(df, MAIN, n_boot=400)
+    pd.testing.assert_frame_equal(shift, again)
+
+
+def test_write_tables_writes_the_shift_table(tmp_path, records):
+    out = write_tables(records, MAIN, tmp_path, n_boot=50)
+    text = out["shift.md"].read_text()
+    assert "minus on the training distribution" in text
+    assert "Combo. Dist." in text

@@ -10,22 +10,22 @@ cloud) to the data and retrain on everything so far.
 One shard of a round (``collect_round_shard``): ``scenes`` fresh scenes (seeds from
 ``SeedSequence([base seed, 200 + round, shard])``, a stream of their own: the data's are
 ``[seed, 0..4, shard]`` and the evaluation's ``[seed, 100 + distribution, shard]``), targets
-cycling through the ten. Per scene the plan itself, then, for exploration, the search's next
-best distinct candidates by predicted objective (``Search.top``): the actions the planner
-would take if the model ranked them a little differently, which is where the model's errors
-decide the outcome. Only candidates whose grasp holds cloth are kept (the simulator's rule).
-Each action runs on a fork of the settled scene (exact). The shard has the random data's
-format (``robe.data.collect.SHARD_KEYS``), so merging and training read it unchanged; the
-sidecar adds the plans' predicted and simulated F1 (the round-(r-1) model's planned-action
-bias on fresh scenes).
+cycling through the ten. Per scene the actions come from the planner the caller passes in
+(``robe.workflow.aggregate.round_planner``: the plan itself, then the search's next best
+distinct candidates, for exploration); this module only simulates them, each on a fork of
+the settled scene (exact), so data collection never imports the planner. The shard has the
+random data's format (``robe.data.collect.SHARD_KEYS``), so merging and training read it
+unchanged; the sidecar adds the plans' predicted and simulated F1 (the round-(r-1) model's
+planned-action bias on fresh scenes).
 """
 
 from __future__ import annotations
 
 import logging
 import time
-from dataclasses import asdict, dataclass, field, replace
-from pathlib import Path
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -69,19 +69,14 @@ def round_seeds(base_seed: int, round_: int, shard: int, n: int) -> list[int]:
     return [int(rng.integers(0, 2**31 - 1)) for _ in range(n)]
 
 
-def collect_round_shard(params: RoundParams, model_path: str | Path, out, sidecar) -> dict:
-    """Plan with the model at ``model_path`` on the round's scenes, execute the plan and the
-    exploration candidates; write the shard and its sidecar."""
-    from robe.model.loading import load_model
-    from robe.planning.cmaes import plan
-    from robe.planning.settings import PlanConfig, planner_settings
+#: What a round asks of its planner per settled scene (the scene, its target and seed): the
+#: actions to execute, the plan first, and the plan's predicted F1.
+Chooser = Callable[[Any, str, int], tuple[list[np.ndarray], float]]
 
-    model = load_model(model_path)
-    cfg = replace(
-        PlanConfig(**params.plan),
-        **planner_settings(params.planner),
-        action_space=params.action_space,
-    )
+
+def collect_round_shard(params: RoundParams, choose: Chooser, out, sidecar) -> dict:
+    """Execute, on each of the round's scenes, the actions ``choose`` gives for it (the plan
+    and the exploration candidates); write the shard and its sidecar."""
     settings = DEFAULT.with_overrides(params.sim)
     rows: dict[str, list] = {k: [] for k in SHARD_KEYS}
     planned, exploded = [], 0
@@ -97,16 +92,7 @@ def collect_round_shard(params: RoundParams, model_path: str | Path, out, sideca
             log.warning("scene %d exploded while settling, replaced: %s", seed, err)
             continue
         with scene:
-            res = plan(
-                model,
-                scene.surface,
-                scene.pose,
-                scene.body,
-                target,
-                replace(cfg, seed=seed % 2**31),
-                keep_search=True,
-            )
-            actions = _exploration(scene, res, params.actions_per_scene)
+            actions, predicted = choose(scene, target, seed)
             scorer = Scorer(scene.surface, scene.pose, scene.body, target)
             initial = scene.cloth.astype(np.float32)
             for j, action in enumerate(actions):
@@ -122,7 +108,7 @@ def collect_round_shard(params: RoundParams, model_path: str | Path, out, sideca
                         {
                             "scene_seed": seed,
                             "target": target,
-                            "predicted_f1": float(res.predicted_f1),
+                            "predicted_f1": float(predicted),
                             "f1": float(f1),
                         }
                     )
@@ -147,7 +133,7 @@ def collect_round_shard(params: RoundParams, model_path: str | Path, out, sideca
             seed,
             len(actions),
             planned[-1]["f1"] if planned else float("nan"),
-            res.predicted_f1,
+            predicted,
             elapsed,
             elapsed / k * (params.scenes - k),
         )
@@ -180,17 +166,3 @@ def collect_round_shard(params: RoundParams, model_path: str | Path, out, sideca
     }
     write_json(sidecar, meta)
     return meta
-
-
-def _exploration(scene, res, n: int) -> list[np.ndarray]:
-    """The plan, then the search's best distinct candidates (by predicted objective) whose
-    grasp holds cloth, up to ``n`` actions."""
-    actions = [np.asarray(res.action, dtype=float)]
-    for i in res.search.top(4 * n):
-        if len(actions) == n:
-            break
-        a = res.search.actions[i]
-        if any(np.allclose(a, b) for b in actions) or scene.grasp_point(a[:2]) is None:
-            continue
-        actions.append(np.asarray(a, dtype=float))
-    return actions

@@ -23,17 +23,17 @@ import torch
 from torch_geometric.data import Data
 from torch_geometric.data import Dataset as PygDataset
 
-from robe.data.cloud import MODES
 from robe.data.collect import ShardError, load_shard
 from robe.data.graph import graph_from_sample
 from robe.files import sha256, write_json
 from robe.geometry.blanket import SurfaceSamples, grid_surface
+from robe.geometry.cloud import MODES
 
 SPLITS = ("train", "val", "test")
 
 
 OBSERVATIONS = ("surface", "vertices")
-#: How a voxel of each observation becomes a node (``robe.data.cloud.NODES``): the mean of a
+#: How a voxel of each observation becomes a node (``robe.geometry.cloud.NODES``): the mean of a
 #: dense surface's points in it, or the mesh vertex nearest its centroid (the reference's).
 NODES_OF = {"surface": "centroid", "vertices": "nearest"}
 

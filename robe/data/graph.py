@@ -15,7 +15,7 @@ import torch
 from scipy.spatial import cKDTree
 from torch_geometric.data import Data
 
-from robe.data.cloud import Mode, process_cloud
+from robe.geometry.cloud import Mode, process_cloud
 
 ACTION_DIM = 4  # (grasp x, grasp y, release x, release y), bed frame, metres
 

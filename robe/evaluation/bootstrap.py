@@ -226,3 +226,55 @@ def all_paired_differences(
         return pd.DataFrame(columns=columns)
     out = pd.concat(parts, ignore_index=True)
     return out.assign(p_holm=holm(out["p_value"]))
+
+
+def distribution_shift(
+    df: pd.DataFrame,
+    main_variant: str,
+    n_boot: int = 2000,
+    seed: int = 0,
+    main_planner: str = "reference",
+    reference: str = "training",
+) -> pd.DataFrame:
+    """Per row of Table I and distribution, its mean F1 there minus on ``reference`` (the
+    paper's claim that scores drop off the training distribution). The two cells hold
+    different scenes, so nothing is paired: each side is resampled within its targets on
+    its own (``stratified_means``), and the interval and p-value are those of the
+    difference of the resampled means. Columns as ``COLUMNS`` (``a`` the distribution,
+    ``b`` the reference, ``n`` the rollouts on the distribution), with ``label`` and
+    ``p_holm`` adjusted over every row returned."""
+    df = with_labels(df, main_variant, main_planner)
+    rows = []
+    for label in label_order(df["label"].unique()):
+        # in scene order, so the resamples do not depend on the records' order
+        cells = df[df["label"] == label].dropna(subset=["f1"]).sort_values(_KEY)
+        base = cells[cells["distribution"] == reference]
+        if base.empty:
+            continue
+        for dist in distribution_order(cells["distribution"].unique()):
+            part = cells[cells["distribution"] == dist]
+            if dist == reference or part.empty:
+                continue
+            rng = _bootstrap_rng(seed, f"{label}/{dist}")
+            boot_a = stratified_means(part["f1"], part["target"], n_boot, rng)
+            boot_b = stratified_means(base["f1"], base["target"], n_boot, rng)
+            mean_a, mean_b = float(part["f1"].mean()), float(base["f1"].mean())
+            boot = boot_a - boot_b
+            lo, hi = np.percentile(boot, [2.5, 97.5])
+            rows.append(
+                {
+                    "label": label,
+                    "a": dist,
+                    "b": reference,
+                    "distribution": dist,
+                    "n": len(part),
+                    "mean_a": mean_a,
+                    "mean_b": mean_b,
+                    "mean_diff": mean_a - mean_b,
+                    "ci_low": float(lo),
+                    "ci_high": float(hi),
+                    "p_value": bootstrap_p_value(mean_a - mean_b, boot),
+                }
+            )
+    out = pd.DataFrame(rows, columns=["label", *COLUMNS])
+    return out.assign(p_holm=holm(out["p_value"])) if len(out) else out.assign(p_holm=[])

@@ -12,7 +12,7 @@
   a baseline, the limit is the objective or the search, not the model's ranking.
 
 The objective of a simulated outcome is computed on the same voxel nodes as the planner's
-prediction (``robe.planning.cmaes.Problem``), so it is the value a perfect model would have
+prediction (``robe.planning.problem.Problem``), so it is the value a perfect model would have
 predicted; F1 is scored by the evaluation's scorer, as every other row.
 """
 
@@ -24,7 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from robe.geometry.outcome import Scorer
-from robe.planning.cmaes import FORBIDDEN, Problem, Search, plan, search, start_point
+from robe.planning.cmaes import Search, plan, search, start_point
+from robe.planning.problem import FORBIDDEN, Problem
 from robe.planning.settings import PlanConfig
 from robe.sim.scene import ClothExplodedError
 

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from robe.evaluation.bootstrap import all_paired_differences
+from robe.evaluation.bootstrap import all_paired_differences, distribution_shift
 from robe.evaluation.formats import tex_cell, tex_escape, to_csv, to_latex, to_markdown
 from robe.evaluation.records import (
     DISTRIBUTION_NAMES,
@@ -371,8 +371,9 @@ def write_tables(
     main_planner: str = "reference",
 ) -> dict[str, Path]:
     """Write into ``out_dir``: table1 and table2 (.csv tidy numbers with every diagnostic,
-    .md, .tex), table1_paper_f1.md (the paper-text F-score), diagnostics.md and differences
-    (.csv, .md, .tex); return {file name: path}. Same input -> byte-identical files."""
+    .md, .tex), table1_paper_f1.md (the paper-text F-score), diagnostics.md, differences
+    (.csv, .md, .tex) and shift (.csv, .md: off the training distribution); return {file
+    name: path}. Same input -> byte-identical files."""
     out_dir = Path(out_dir)
     t1 = table1_long(df, main_variant, main_planner)
     t2 = table2_long(df, main_variant, main_planner=main_planner)
@@ -425,4 +426,14 @@ def write_tables(
     note = _differences_note(diffs, n_boot, seed)
     put("differences.md", f"{note}\n\n" + to_markdown(header, md_rows, left=2))
     put("differences.tex", to_latex([tex_escape(h) for h in header], tex_rows, note + "."))
+    shift = distribution_shift(df, main_variant, n_boot, seed, main_planner)
+    header, md_rows, _ = _differences_display(shift.assign(a=shift["label"], b="Training Dist."))
+    put("shift.csv", to_csv(shift))
+    put(
+        "shift.md",
+        "Each row's F1 on a distribution (Mean a) minus on the training distribution (Mean b): "
+        "different scenes, so unpaired; each side resampled within its targets, "
+        f"{n_boot} resamples, seed {seed}; p (Holm) over the {len(shift)} rows\n\n"
+        + to_markdown(header, md_rows, left=2),
+    )
     return written

@@ -2,7 +2,7 @@
 
 One scorer for every consumer (the evaluation, the PPO environments, the example figure), so
 a simulated outcome is scored the same way wherever it is scored. Coverage is read on the
-voxelised 2D cloud (``robe.data.cloud.process_cloud``; by default the blanket's surface points,
+voxelised 2D cloud (``robe.geometry.cloud.process_cloud``; by default the blanket's surface points,
 a node the mean of a voxel's points): the voxels are chosen on the
 initial cloud and the same points are read off the final cloud.
 """
@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robe.data.cloud import process_cloud
 from robe.geometry.body import body_points, head_mask, target_mask
+from robe.geometry.cloud import process_cloud
 from robe.geometry.objective import (
     COVER_RADIUS,
     DEFAULT_READING,

@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from robe.data.cloud import process_observation
 from robe.geometry.body import body_points, head_mask, target_mask
+from robe.geometry.cloud import process_observation
 from robe.geometry.objective import covered
 
 METHODS = ("robe", "geometric", "ppo")

@@ -28,7 +28,8 @@ import numpy as np
 from robe.geometry.objective import f_score
 from robe.geometry.outcome import TargetPoints
 from robe.model.files import graph_settings
-from robe.planning.cmaes import PlanResult, observed_coverage, plan
+from robe.planning.cmaes import PlanResult, plan
+from robe.planning.problem import observed_coverage
 from robe.planning.settings import PlanConfig
 
 #: The most actions one episode may take.

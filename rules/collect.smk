@@ -17,6 +17,9 @@ rule collect_shard:
         sim=config["sim"],
         code=script_hash("collect_shard"),
     threads: 1
+    # The data gates every model, and the models every RoBE and PPO (model) job: a rule's
+    # priority is not passed on to the jobs it waits for, so the data carries the trainings'.
+    priority: 10
     script:
         "scripts/collect_shard.py"
 
@@ -33,5 +36,6 @@ rule merge_data:
         split=config["data"]["split"],
         code=script_hash("merge_data"),
     threads: 1
+    priority: 10
     script:
         "scripts/merge_data.py"

@@ -39,8 +39,9 @@ rule train_model:
     threads: config["train"]["threads"]
     resources:
         gpu=1,
-    # The models gate every RoBE and PPO (model) job: start them as soon as their data is
-    # there, before the independent one-core jobs (PPO in the simulator, geometric).
+    # The models gate every RoBE and PPO (model) job: start them (and their data, which
+    # carries the same priority) before the independent one-core jobs (PPO in the
+    # simulator, geometric).
     priority: 10
     script:
         "scripts/train_model.py"

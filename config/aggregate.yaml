@@ -22,7 +22,7 @@ data:
 models:
   gnn2d_n100: {mode: 2d, features: relative, train_samples: 100}
   gnn2d_n400: {mode: 2d, features: relative, train_samples: 400}
-  shipped: {file: robe/shipped/gnn2d-3075fdcc8361.pt, heldout: true}
+  shipped: {file: examples/models/gnn2d-3075fdcc8361.pt, heldout: true}
 aggregation:
   rounds: 2
   base: gnn2d

@@ -11,7 +11,7 @@
 # simulated) on the first 10 of each; shipped (one pull per scene) beside gnn2d (four).
 # 20 epochs instead of the default's 60 for the four trained models (base, rounds, control),
 # so that the rounds fit in an afternoon on 2 cores (16 s per epoch on 960 graphs here,
-# idle); the shipped model (60 epochs) is therefore no like-for-like baseline of gnn2d.
+# idle); the earlier shipped model (60 epochs) is therefore no like-for-like baseline of gnn2d.
 train:
   epochs: 20
 evaluate:

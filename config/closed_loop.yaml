@@ -1,4 +1,4 @@
-# The closed loop (up to three actions, docs/beyond.md) with the shipped model and the main
+# The closed loop (up to three actions, docs/beyond.md) with the earlier shipped model (examples/models) and the main
 # planner, beside single-step RoBE and the geometric rule, on training and combo.
 # On top of the default configuration at config/full.yaml's sizes (no data, no training):
 #
@@ -7,7 +7,7 @@
 # 50 paired scenes per distribution (5 shards x 10, each target five times; the scenes of
 # config/shipped.yaml on these two distributions).
 models:
-  shipped: {file: robe/shipped/gnn2d-3075fdcc8361.pt}
+  shipped: {file: examples/models/gnn2d-3075fdcc8361.pt}
 evaluate:
   methods: [robe, robe_multi, geometric]
   variants: [shipped]

@@ -5,8 +5,9 @@
 # The planner, PPO and training settings default to the code's (robe.planning.settings,
 # robe.baselines.ppo.config, robe.model.settings); `robe config` prints every value in effect.
 
-# What a run costs, as measured (docs/scale.md has the stage table).
-cost: "measured in docs/scale.md (What the default run cost)"
+# What a run costs, as measured (docs/scale.md has the stage table): `time make run` from a
+# fresh clone took 106.8 min on the 2-core development machine (AMD EPYC), venv included.
+cost: "106.8 min wall for `make run` from a fresh clone on 2 cores (AMD EPYC, venv included); 3.45 core-hours of jobs; about 0.45 h on 16 cores (bench/workflow.py)"
 
 # Base seed: every random draw of the workflow derives from it.
 seed: 0

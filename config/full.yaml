@@ -5,7 +5,9 @@
 #
 #   snakemake --cores 16 --configfile config/full.yaml
 #
-cost: "measured in docs/scale.md (What the default run cost)"
+# Projected from the default run's jobs (bench/workflow.py --project config/full.yaml), not
+# measured: 8.4 core-hours, about 4.2 h on 2 cores and 0.9 h on 16.
+cost: "projected 8.4 core-hours: about 4.2 h on 2 cores, 0.9 h on 16 (bench/workflow.py --project, from the default run's jobs)"
 data:
   shards: {training: 24}
 train:

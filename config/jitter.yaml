@@ -1,6 +1,6 @@
 # Candidates scored over jittered copies (docs/planning.md, "Margin, trust region and
 # jitter").
-# On top of the default configuration at config/full.yaml's sizes; plans with the shipped model (no data, no training):
+# On top of the default configuration at config/full.yaml's sizes; plans with the earlier shipped model (examples/models) (no data, no training):
 #
 #   snakemake --cores 2 results/tables/table1.md --configfile config/full.yaml config/jitter.yaml
 #
@@ -10,7 +10,7 @@
 # search then prefers actions whose neighbourhood the model also rates, not isolated peaks
 # of its error. The same 50 paired scenes per distribution as config/margin.yaml.
 models:
-  shipped: {file: robe/shipped/gnn2d-3075fdcc8361.pt}
+  shipped: {file: examples/models/gnn2d-3075fdcc8361.pt}
 evaluate:
   methods: [robe, geometric]
   variants: [shipped]

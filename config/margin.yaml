@@ -1,5 +1,5 @@
 # The warm start's acceptance margin (docs/planning.md, "Margin, trust region and jitter").
-# On top of the default configuration at config/full.yaml's sizes; plans with the shipped model (no data, no training):
+# On top of the default configuration at config/full.yaml's sizes; plans with the earlier shipped model (examples/models) (no data, no training):
 #
 #   snakemake --cores 2 results/tables/table1.md --configfile config/full.yaml config/margin.yaml
 #
@@ -9,7 +9,7 @@
 # 50 paired scenes per distribution (5 shards x 10, each target five times) on training and
 # combo, the distributions where the plans were most over-rated.
 models:
-  shipped: {file: robe/shipped/gnn2d-3075fdcc8361.pt}
+  shipped: {file: examples/models/gnn2d-3075fdcc8361.pt}
 evaluate:
   methods: [robe, geometric]
   variants: [shipped]

@@ -1,4 +1,4 @@
-# The main planner with the shipped model against the geometric rule on all five
+# The main planner with the earlier shipped model (examples/models) against the geometric rule on all five
 # distributions (docs/planning.md, "Margin, trust region and jitter").
 # On top of the default configuration at config/full.yaml's sizes (no data, no training):
 #
@@ -7,7 +7,7 @@
 # 50 paired scenes per distribution (5 shards x 10, each target five times; on training and
 # combo the scenes of config/margin.yaml), planned with the default's main planner.
 models:
-  shipped: {file: robe/shipped/gnn2d-3075fdcc8361.pt}
+  shipped: {file: examples/models/gnn2d-3075fdcc8361.pt}
 evaluate:
   methods: [robe, geometric]
   variants: [shipped]

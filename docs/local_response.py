@@ -1,7 +1,7 @@
 """How the simulated and the predicted F1 change when the geometric rule's action is moved a little.
 
 .venv/bin/python docs/local_response.py [--records results/eval] [--scenes results/scenes]
-    [--model robe/shipped/gnn2d-3075fdcc8361.pt] [--distributions training combo]
+    [--model examples/models/gnn2d-3075fdcc8361.pt] [--distributions training combo]
     [--scenes-per 10] [--radii 0.02 0.05 0.10] [--directions 3] [--seed 0] [--csv FILE]
 
 The planner's gains over the rule are moves of a few centimetres to a few decimetres away from
@@ -84,7 +84,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--records", type=Path, default=Path("results/eval"))
     parser.add_argument("--scenes", type=Path, default=Path("results/scenes"))
-    parser.add_argument("--model", default="robe/shipped/gnn2d-3075fdcc8361.pt")
+    parser.add_argument("--model", default="examples/models/gnn2d-3075fdcc8361.pt")
     parser.add_argument("--distributions", nargs="+", default=["training", "combo"])
     parser.add_argument("--scenes-per", type=int, default=10)
     parser.add_argument("--radii", type=float, nargs="+", default=[0.02, 0.05, 0.10])

@@ -1,7 +1,7 @@
 """Predicted against simulated gain of RoBE's plans over the geometric rule, from a run's records.
 
 .venv/bin/python docs/rule_gain.py [--records results/eval] [--scenes results/scenes]
-    [--variant shipped] [--planner fscore-warm] [--model robe/shipped/gnn2d-3075fdcc8361.pt]
+    [--variant shipped] [--planner fscore-warm] [--model examples/models/gnn2d-3075fdcc8361.pt]
 
 For every scene that both the RoBE group (its ``--planner`` rows) and geometric ran, the model's
 predicted F1 of the rule's own action is computed on the restored settled scene (no action
@@ -71,7 +71,7 @@ def main() -> None:
     parser.add_argument("--scenes", type=Path, default=Path("results/scenes"))
     parser.add_argument("--variant", default="shipped")
     parser.add_argument("--planner", default="fscore-warm")
-    parser.add_argument("--model", default="robe/shipped/gnn2d-3075fdcc8361.pt")
+    parser.add_argument("--model", default="examples/models/gnn2d-3075fdcc8361.pt")
     args = parser.parse_args()
     import torch
 

@@ -76,7 +76,7 @@ def summarise(root: Path, threads: dict[str, int], exclude: Sequence[str] = ()) 
             continue
         n = threads.get(rule_dir.name, 1)
         wall = [t[0] for t in times]
-        core_jobs[rule_dir.name] = [n * w for w in wall]
+        core_jobs[rule_dir.name] = {f.stem: n * w for f, w in zip(files, wall, strict=True)}
         rules[rule_dir.name] = {
             "jobs": len(times),
             "wall_s": round(sum(wall), 1),
@@ -141,20 +141,10 @@ def rollout_costs(records: Path, core_s: float, exclude: Sequence[str] = ()) -> 
     }
 
 
-def _job_times(root: Path, threads: dict[str, int], exclude: Sequence[str]) -> dict:
-    """RULE -> {JOB: core-seconds} of a run's benchmark files."""
-    out: dict[str, dict[str, float]] = {}
-    for rule_dir in sorted(p for p in root.iterdir() if p.is_dir()):
-        for f in sorted(rule_dir.glob("*.tsv")):
-            if not excluded(f, exclude):
-                n = threads.get(rule_dir.name, 1)
-                out.setdefault(rule_dir.name, {})[f.stem] = n * read_times(f)[0]
-    return out
-
-
 def work(config: dict) -> dict[str, dict[str, float]]:
     """RULE -> {JOB: units of work} of a configuration's jobs (the units ``--project``
     scales by; a job whose time does not scale with the configuration counts 1)."""
+    from robe.data.dataset import SplitSettings, split_indices
     from robe.geometry.body import TARGETS
     from robe.workflow import grid
 
@@ -167,8 +157,7 @@ def work(config: dict) -> dict[str, dict[str, float]]:
         for k in range(data["shards"][d])
     }
     split = data["split"]
-    n_train = data["shards"]["training"] * per
-    n_train -= round(n_train * split["val_fraction"]) + round(n_train * split["test_fraction"])
+    n_train = len(split_indices(data["shards"]["training"] * per, SplitSettings(**split))["train"])
     out["train_model"] = {}
     for v, spec in config["models"].items():
         if "file" in spec or "ensemble_of" in spec:
@@ -317,7 +306,8 @@ def main() -> None:
         summary = summarise(args.dir, threads, args.exclude)
     except ValueError as err:
         sys.exit(f"error: {err}")
-    core_jobs = summary.pop("_core_jobs")
+    times = summary.pop("_core_jobs")
+    core_jobs = {rule: list(jobs.values()) for rule, jobs in times.items()}
     summary["wall_h_estimate"] = {
         str(n): estimate_wall_h(core_jobs, threads, n) for n in args.cores
     }
@@ -337,7 +327,6 @@ def main() -> None:
             ran, target = _effective(args.run_config), _effective(args.project)
         except (OSError, ValueError) as err:
             sys.exit(f"error: {err}")
-        times = _job_times(args.dir, threads, args.exclude)
         jobs, missing = project(times, ran, target, args.job_overhead)
         summary["projection"] = {
             "config": [str(p) for p in args.project],

@@ -13,6 +13,8 @@
 #   results/eval/{group}/{distribution}/shard-{shard}.parquet per-rollout records
 #   results/tables/table1|table2|differences.{csv,md,tex}     the paper's tables, ours beside
 #   results/tables/readings.{csv,md}                          objective readings vs their ceiling
+#   results/ranking/scenes|fixed|models/...                 the ranking measurement
+#   results/tables/ranking.{csv,md}                           its table, one row per model
 #   results/figures/*.png                                     figures for the report
 #   logs/{rule}/{wildcards}.log                           every rule's log
 #   benchmarks/{rule}/{wildcards}.tsv                     heavy rules' benchmarks
@@ -36,6 +38,7 @@ include: "rules/ppo.smk"
 include: "rules/evaluate.smk"
 include: "rules/tables.smk"
 include: "rules/ablation.smk"
+include: "rules/ranking.smk"
 
 
 rule all:
@@ -49,3 +52,4 @@ rule all:
         grid.readings_outputs(config),
         "results/figures/examples.png",
         "results/figures/ppo_learning_curves.png",
+        ["results/tables/ranking.md"] if config["ranking"]["variants"] else [],

@@ -130,6 +130,11 @@ properties:
         features: {type: string, enum: [absolute, relative], default: absolute, description: "Node inputs: positions in the bed frame (the paper's) or seen from the grasp (robe.model.features)."}
         train_samples: {type: [integer, "null"], minimum: 1, default: null, description: Training graphs used (a prefix of the training split; null = all).}
         extra_shards: {type: integer, minimum: 1, description: "Train on the random training shards and this many more (numbered after them; a dataset of its own, results/data/rounds/<variant>/), e.g. a larger random dataset beside the default's."}
+        shards_of:
+          type: object
+          propertyNames: {enum: [training, body, pose, blanket, combo]}
+          additionalProperties: {type: integer, minimum: 0}
+          description: "Train on random data of these distributions instead of the training data, this many shards each (numbered after data.shards', so fresh scenes outside every held-out set; a dataset of its own, results/data/rounds/<variant>/): blanket placements, bodies and poses varied in the data. The paper trains on the training distribution only."
         data_of: {type: string, description: "Train on the dataset of this aggregation round's variant or of a variant with extra_shards (for example a round's data at another number of epochs)."}
         hidden: {type: integer, minimum: 4, description: Latent width (default the model's).}
         steps: {type: integer, minimum: 1, description: Message-passing steps (default 4).}
@@ -195,6 +200,19 @@ properties:
       scenes_per_shard: {type: integer, minimum: 1, default: 10, description: Fresh scenes per job.}
       actions_per_scene: {type: integer, minimum: 1, default: 4, description: "Actions executed per scene: the plan, then the search's next-best distinct candidates (exploration)."}
       control_shards: {type: integer, minimum: 0, default: 0, description: "More random training shards for the equal-budget control <base>_random (trained on the random data and these; 0: no control). Size them to the rounds' samples."}
+  ranking:
+    description: "The ranking measurement (robe.evaluation.ranking; rules/ranking.smk): on settled scenes of their own, whether each model orders actions as the simulator does (results/tables/ranking.md, and metrics ranking.<distribution>.* of each model's training run). Planned with the main planner (evaluate.readings[0])."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      variants: {type: array, items: {type: string}, default: [], description: "Model variants to rank (keys of models); none by default, when the measurement is not run."}
+      distributions: {type: array, items: {type: string, enum: [training, body, pose, blanket, combo]}, default: [training, combo], description: Distributions measured.}
+      scenes: {type: integer, minimum: 1, default: 20, description: "Settled scenes per distribution (targets cycle through the ten)."}
+      radii: {type: array, items: {type: number, exclusiveMinimum: 0}, default: [0.05, 0.10, 0.20], description: "Moves of the rule's action in the fixed set (m, in the 4-D action space)."}
+      directions: {type: integer, minimum: 0, default: 2, description: Uniform directions per move length.}
+      random: {type: integer, minimum: 0, default: 4, description: Uniform random actions with cloth under the grasp per scene.}
+      candidates: {type: integer, minimum: 1, default: 3, description: "Each model's own actions per scene: its plan and the search's next-best distinct candidates."}
   multistep:
     description: RoBE in a closed loop (method robe_multi; robe.planning.multistep.uncover).
     type: object

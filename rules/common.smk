@@ -46,7 +46,7 @@ def variant_config(wildcards):
     """A params function: the config of one model variant (the keys that say where its data
     comes from are the workflow's, not the training's)."""
     spec = config["models"][wildcards.variant]
-    return {k: v for k, v in spec.items() if k not in ("extra_shards", "data_of")}
+    return {k: v for k, v in spec.items() if k not in ("extra_shards", "shards_of", "data_of")}
 
 
 def ppo_settings(section):
@@ -105,3 +105,18 @@ def group_methods(wildcards):
 def evaluation_inputs(wildcards):
     """An input function: what the job's group needs (a model and its run, or policies)."""
     return grid.evaluation_inputs(wildcards.group)
+
+
+def ranking_params(wildcards):
+    """A params function: the ranking measurement's settings of one distribution
+    (``robe.evaluation.ranking.RankingParams``), planned as the main rows plan."""
+    rk = config["ranking"]
+    keys = ("scenes", "radii", "directions", "random", "candidates")
+    return {
+        "distribution": wildcards.distribution,
+        **{k: rk[k] for k in keys},
+        "planner": config["evaluate"]["readings"][0],
+        "base_seed": config["seed"],
+        "plan": config["plan"],
+        "sim": config["sim"],
+    }

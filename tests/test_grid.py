@@ -98,3 +98,40 @@ def test_a_method_with_fewer_rollouts_runs_on_the_first_scenes_only():
     assert [r["rollout"] for r in both] == [0]
     keep = ("scene_seed", "target", "f1", "action_gx", "action_gy", "action_rx", "action_ry")
     assert [[r[k] for k in keep] for r in both] == [[r[k] for k in keep] for r in alone]
+
+
+def test_a_variant_trains_on_fresh_shards_of_other_distributions(tmp_path):
+    cfg = config("varied_data.yaml")
+    shards = grid.round_shards(cfg, "gnn2d_combo", "npz")
+    # Numbered after combo's held-out shard: ten fresh shards, none held out or evaluated.
+    assert shards == [f"results/data/combo/shard-{k}.npz" for k in range(1, 11)]
+    assert grid.training_manifest(cfg, "gnn2d_combo") == (
+        "results/data/rounds/gnn2d_combo/manifest.json"
+    )
+    assert grid.training_manifest(cfg, "gnn2d") == "results/data/training/manifest.json"
+    mixed = {"models": {"mix": {"mode": "2d", "shards_of": {"training": 2, "blanket": 1}}}}
+    cfg = config(extra=mixed, tmp_path=tmp_path)
+    assert grid.round_shards(cfg, "mix", "json") == [
+        "results/data/training/shard-10.json",
+        "results/data/training/shard-11.json",
+        "results/data/blanket/shard-1.json",
+    ]
+    assert grid.ranking_outputs(config("varied_data.yaml")) == [
+        f"results/ranking/models/{v}/{d}.parquet"
+        for v in ("gnn2d", "gnn2d_combo")
+        for d in ("training", "combo")
+    ]
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        ({"models": {"x": {"shards_of": {"combo": 0}}}}, "no shards"),
+        ({"models": {"x": {"shards_of": {"combo": 1}, "extra_shards": 2}}}, "one dataset"),
+        ({"models": {"x": {"shards_of": {"nowhere": 1}}}}, "nowhere"),
+        ({"ranking": {"variants": ["missing"]}}, "ranking.variants"),
+    ],
+)
+def test_a_bad_dataset_or_ranking_key_is_named(tmp_path, extra, message):
+    with pytest.raises(ConfigError, match=message):
+        config(extra=extra, tmp_path=tmp_path)

@@ -53,8 +53,13 @@ def test_load_settled_checks_the_file_against_the_rollouts_asked_for(tmp_path):
     assert cloth.shape == (2, DEFAULT.vertices, 3)
     with pytest.raises(ScenesError, match="not 4 of"):
         load_settled(path, "combo", 0, 0, 4)  # fewer scenes than rollouts
-    with pytest.raises(ScenesError, match=r"\('combo', 0, 0\), not 1 of \('pose', 0, 0\)"):
+    with pytest.raises(
+        ScenesError,
+        match=r"\('combo', 0, 0, 'evaluation'\), not 1 of \('pose', 0, 0, 'evaluation'\)",
+    ):
         load_settled(path, "pose", 0, 0, 1)
+    with pytest.raises(ScenesError, match="'ranking'"):  # another stream's scenes
+        load_settled(path, "combo", 0, 0, 1, stream="ranking")
     with pytest.raises(ScenesError, match="other simulator settings"):
         load_settled(path, "combo", 0, 0, 1, {"cloth_mass": 0.3})
     with pytest.raises(ScenesError, match="is scene"):

@@ -24,7 +24,7 @@ default-resources:
 # One entry per rule that is submitted (mlflow_setup is a localrule: it runs where
 # Snakemake runs). runtime in minutes at paper scale (config/paper.yaml); the rules without
 # a measured cost (demo_rollout, combine_ensemble, tables, examples, learning_curves,
-# ablation) have generous estimates.
+# ablation, ranking_*) have generous estimates.
 set-resources:
   demo_rollout:
     runtime: 30            # one simulated pick-and-place and its picture
@@ -80,5 +80,17 @@ set-resources:
   ablation:
     runtime: 60
     mem_mb: 8000
+  ranking_scenes:
+    runtime: 30            # 20 scenes x ~3 s settle each, with margin
+    mem_mb: 2000
+  ranking_fixed:
+    runtime: 120           # 20 scenes x 11 pick-and-places x ~5 s, with margin
+    mem_mb: 2000
+  ranking_variant:
+    runtime: 60            # 20 scenes x (a plan + 3 pick-and-places)
+    mem_mb: 4000
+  ranking_table:
+    runtime: 10
+    mem_mb: 2000
 set-threads:
   train_model: 8           # data loading and CPU-side work next to the GPU

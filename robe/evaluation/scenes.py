@@ -39,27 +39,45 @@ class ScenesError(ValueError):
     """A settled-scenes file that is missing, damaged or made for other rollouts."""
 
 
-def rollout_plan(base_seed: int, distribution: str, shard: int, n: int) -> list[tuple[int, str]]:
+#: Streams of settled scenes, each its own seeds: the evaluation's, and the ranking
+#: measurement's (``robe.evaluation.ranking``), so the scenes a model is chosen on are never
+#: the scenes it is evaluated on. Data collection's seeds are a third stream.
+STREAMS = {"evaluation": 100, "ranking": 200}
+
+
+def rollout_plan(
+    base_seed: int, distribution: str, shard: int, n: int, stream: str = "evaluation"
+) -> list[tuple[int, str]]:
     """(scene seed, target) of each rollout of a shard: the same for every method. Rollout k
     has target ``TARGETS[k % 10]`` in every shard and distribution; scene seeds are drawn
     rollout by rollout, so more rollouts per shard extend the list unchanged."""
-    rng = np.random.default_rng(_seed_sequence(base_seed, distribution, shard))
+    rng = np.random.default_rng(_seed_sequence(base_seed, distribution, shard, stream=stream))
     return [(int(rng.integers(0, 2**31 - 1)), TARGETS[k % len(TARGETS)]) for k in range(n)]
 
 
-def _seed_sequence(base_seed: int, distribution: str, shard: int, *more: int):
-    # 100 + index keeps evaluation seeds apart from data collection's SeedSequences.
+def _seed_sequence(
+    base_seed: int, distribution: str, shard: int, *more: int, stream: str = "evaluation"
+):
+    # An offset + index keeps each stream's seeds apart from data collection's SeedSequences.
     return np.random.SeedSequence(
-        [base_seed, 100 + DISTRIBUTIONS.index(distribution), shard, *more]
+        [base_seed, STREAMS[stream] + DISTRIBUTIONS.index(distribution), shard, *more]
     )
 
 
 def settled_scene(
-    distribution: str, seed: int, base_seed: int, shard: int, rollout: int, sim: dict | None = None
+    distribution: str,
+    seed: int,
+    base_seed: int,
+    shard: int,
+    rollout: int,
+    sim: dict | None = None,
+    stream: str = "evaluation",
 ):
     """(scene, seed used): scene ``seed``, or when its cloth explodes while settling, the
     first of the rollout's replacement seeds that settles (the same for every method)."""
-    replacements = np.random.default_rng(_seed_sequence(base_seed, distribution, shard, rollout))
+    replacements = np.random.default_rng(
+        _seed_sequence(base_seed, distribution, shard, rollout, stream=stream)
+    )
     for _ in range(MAX_SCENE_ATTEMPTS):
         try:
             return make_scene(distribution, seed, sim), seed
@@ -77,13 +95,15 @@ def settle_shard(
     sidecar: str | Path,
     base_seed: int = 0,
     sim: dict | None = None,
+    stream: str = "evaluation",
 ) -> dict:
-    """Settle every scene of a shard once; write their vertices and the sidecar."""
+    """Settle every scene of a shard of ``stream`` once; write their vertices and the
+    sidecar."""
     t0 = time.perf_counter()
     seeds, cloths, replaced = [], [], 0
-    plan = rollout_plan(base_seed, distribution, shard, rollouts)
+    plan = rollout_plan(base_seed, distribution, shard, rollouts, stream)
     for k, (seed, target) in enumerate(plan):
-        scene, used = settled_scene(distribution, seed, base_seed, shard, k, sim)
+        scene, used = settled_scene(distribution, seed, base_seed, shard, k, sim, stream)
         with scene:
             seeds.append(used)
             cloths.append(scene.cloth)
@@ -104,6 +124,7 @@ def settle_shard(
         "shard": shard,
         "rollouts": rollouts,
         "base_seed": base_seed,
+        "stream": stream,
         "settings": DEFAULT.with_overrides(sim or {}).as_dict(),
         "scene_seeds": seeds,
         "replaced": replaced,
@@ -122,10 +143,11 @@ def load_settled(
     base_seed: int,
     rollouts: int,
     sim: dict | None = None,
+    stream: str = "evaluation",
 ):
     """(scene seeds (R,), vertices (R, N, 3)) of a ``settle_shard`` file, checked against its
     sidecar's checksum and against the rollouts asked for (at least ``rollouts`` scenes of
-    this distribution, shard and base seed, settled with these simulator settings);
+    this distribution, shard, base seed and stream, settled with these simulator settings);
     ``ScenesError`` naming the file otherwise."""
     import json
 
@@ -141,11 +163,12 @@ def load_settled(
         raise
     except Exception as err:  # missing, truncated or foreign files alike
         raise ScenesError(f"{path} is not a readable settled-scenes file: {err}") from err
-    want = (distribution, shard, base_seed)
-    have = (meta.get("distribution"), meta.get("shard"), meta.get("base_seed"))
+    want = (distribution, shard, base_seed, stream)
+    have = tuple(meta.get(k) for k in ("distribution", "shard", "base_seed"))
+    have += (meta.get("stream", "evaluation"),)  # files from before streams: evaluation's
     if have != want or len(seeds) < rollouts or cloth.shape[:1] != seeds.shape:
         raise ScenesError(
-            f"{path} holds {len(seeds)} scenes of (distribution, shard, seed) {have}, "
+            f"{path} holds {len(seeds)} scenes of (distribution, shard, seed, stream) {have}, "
             f"not {rollouts} of {want}"
         )
     if meta.get("settings") != DEFAULT.with_overrides(sim or {}).as_dict():
@@ -160,7 +183,12 @@ def settled_cloth(path: str | Path, rollout: int, scene_seed: int) -> np.ndarray
 
     meta = json.loads(Path(path).with_suffix(".json").read_text())
     seeds, cloth = load_settled(
-        path, meta["distribution"], meta["shard"], meta["base_seed"], rollout + 1
+        path,
+        meta["distribution"],
+        meta["shard"],
+        meta["base_seed"],
+        rollout + 1,
+        stream=meta.get("stream", "evaluation"),
     )[:2]
     if int(seeds[rollout]) != int(scene_seed):
         raise ScenesError(f"{path}: rollout {rollout} is scene {seeds[rollout]}, not {scene_seed}")

@@ -152,13 +152,22 @@ def cross_key_problems(config: dict) -> list[str]:
             problems.append(f"models: {clash} are names of aggregation rounds' variants")
     datasets = rounds + extra_variants(config)
     for name, spec in models.items():
-        if "data_of" in spec and (spec["data_of"] not in datasets or "extra_shards" in spec):
+        own = [k for k in ("extra_shards", "shards_of") if k in spec]
+        if "data_of" in spec and (spec["data_of"] not in datasets or own):
             problems.append(
                 f"models.{name}.data_of: {spec['data_of']!r} is not an aggregation round's "
-                "variant nor a variant with extra_shards (and a variant has one dataset)"
+                "variant nor a variant with extra_shards or shards_of (and a variant has one "
+                "dataset)"
             )
+        if len(own) > 1:
+            problems.append(f"models.{name}: extra_shards or shards_of (a variant has one dataset)")
+        if "shards_of" in spec and not any(spec["shards_of"].values()):
+            problems.append(f"models.{name}.shards_of: no shards (at least one distribution > 0)")
         if "file" in spec and "ensemble_of" in spec:
             problems.append(f"models.{name}: a variant is read from a file or an ensemble")
+    unknown = [v for v in config["ranking"]["variants"] if v not in models]
+    if unknown:
+        problems.append(f"ranking.variants: {unknown} are not model variants (keys of models)")
     defaults = dataclass_defaults(PlanConfig)
     for key in ("reading", *NAMED):
         if config["plan"].get(key, defaults[key]) != defaults[key]:

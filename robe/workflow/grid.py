@@ -85,9 +85,14 @@ def expand_rounds(config: dict) -> None:
 
 
 def extra_variants(config: dict) -> list[str]:
-    """Variants trained on the random data and ``extra_shards`` more random training shards
-    (the aggregation's control, a larger random dataset)."""
-    return [v for v, spec in config["models"].items() if spec.get("extra_shards")]
+    """Variants with a random dataset of their own: the random data and ``extra_shards`` more
+    random training shards (the aggregation's control, a larger random dataset), or
+    ``shards_of`` other distributions (placements, bodies and poses varied in the data)."""
+    return [
+        v
+        for v, spec in config["models"].items()
+        if spec.get("extra_shards") or spec.get("shards_of")
+    ]
 
 
 def round_of(config: dict, variant: str) -> int:
@@ -108,13 +113,29 @@ def round_shards(config: dict, variant: str, ext: str) -> list[str]:
     many more (numbered after them, so their scenes and pulls are fresh draws of the same
     random process)."""
     agg, base = config["aggregation"], shard_files(config, "training", ext)
-    extra = config["models"].get(variant, {}).get("extra_shards")
+    spec = config["models"].get(variant, {})
+    if spec.get("shards_of"):
+        return own_shards(config, spec["shards_of"], ext)
+    extra = spec.get("extra_shards")
     if extra:
         n = config["data"]["shards"]["training"]
         return base + [f"results/data/training/shard-{k}.{ext}" for k in range(n, n + extra)]
     rounds = round_variants(config)[: round_of(config, variant)]
     return base + [
         f"results/data/rounds/{v}/shard-{k}.{ext}" for v in rounds for k in range(agg["shards"])
+    ]
+
+
+def own_shards(config: dict, shards_of: dict, ext: str) -> list[str]:
+    """A ``shards_of`` dataset's shards: per distribution, that many random shards numbered
+    after the ones ``data.shards`` configures. So they are fresh scenes, never in a
+    distribution's held-out set (its configured shards), nor in the default's training data,
+    nor in the evaluation (whose scene seeds are another stream)."""
+    configured = config["data"]["shards"]
+    return [
+        f"results/data/{d}/shard-{k}.{ext}"
+        for d in DISTRIBUTIONS
+        for k in range(configured.get(d, 0), configured.get(d, 0) + int(shards_of.get(d, 0)))
     ]
 
 
@@ -301,6 +322,17 @@ def ppo_outputs(config: dict) -> list[str]:
     """The policy files of every PPO environment the evaluation uses."""
     methods = config["evaluate"]["methods"]
     return [p for env in PPO_ENVS if f"ppo_{env}" in methods for p in ppo_policies(env)]
+
+
+def ranking_outputs(config: dict) -> list[str]:
+    """The ranking measurement's files: every ranked variant on every ranking distribution."""
+    rk = config["ranking"]
+    return [
+        f"results/ranking/models/{v}/{d}.parquet"
+        for v in rk["variants"]
+        for d in DISTRIBUTIONS
+        if d in rk["distributions"]
+    ]
 
 
 def example_distribution(config: dict) -> str:

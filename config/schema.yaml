@@ -128,6 +128,7 @@ properties:
         ensemble_of: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "An ensemble variant: the base variant whose settings its members share (the base, then the base with seeds train.seed + 1, ...); no other keys."}
         members: {type: integer, minimum: 1, maximum: 20, description: "An ensemble's number of members K (one training job each)."}
         features: {type: string, enum: [absolute, relative], default: absolute, description: "Node inputs: positions in the bed frame (the paper's) or seen from the grasp (robe.model.features)."}
+        body: {type: boolean, default: false, description: "Whether every node also sees the person under the blanket: the vector to the nearest body point and its length, clipped at 0.3 m (robe.geometry.body.body_features). The paper's model sees the cloth alone."}
         train_samples: {type: [integer, "null"], minimum: 1, default: null, description: Training graphs used (a prefix of the training split; null = all).}
         extra_shards: {type: integer, minimum: 1, description: "Train on the random training shards and this many more (numbered after them; a dataset of its own, results/data/rounds/<variant>/), e.g. a larger random dataset beside the default's."}
         shards_of:

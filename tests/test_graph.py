@@ -163,3 +163,21 @@ def test_surface_graphs_do_not_depend_on_the_mesh_orientation(yaw_deg):
         _, v_degree0 = graph_of(flat, "nearest")
         _, v_degree = graph_of(rotated(flat, 45), "nearest")
         assert abs(v_degree - v_degree0) / v_degree0 > 0.1
+
+
+def test_body_features_point_to_the_nearest_body_point_within_reach():
+    from robe.geometry.body import BODY_REACH, body_features, body_points
+    from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
+
+    points = body_points(DEFAULT_POSE, DEFAULT_BODY).points
+    nodes = np.array([points[0], points[0] + [0.03, 0.0], [5.0, 5.0]])
+    f = body_features(nodes, DEFAULT_POSE, DEFAULT_BODY)
+    assert f.shape == (3, 3)
+    np.testing.assert_allclose(f[0], 0.0, atol=1e-12)  # on the body
+    assert 0 < f[1, 2] <= 0.03 + 1e-12
+    np.testing.assert_allclose(np.linalg.norm(f[:, :2], axis=1), f[:, 2])
+    assert f[2, 2] == BODY_REACH  # far away: as far as the reach
+    g = build_graph(nodes, np.zeros(4), extra=f)
+    assert g.x.shape == (3, 2 + 4 + 3)
+    with pytest.raises(ValueError, match="extra"):
+        build_graph(nodes, np.zeros(4), extra=f[:2])

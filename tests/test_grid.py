@@ -101,12 +101,15 @@ def test_a_method_with_fewer_rollouts_runs_on_the_first_scenes_only():
 
 
 def test_a_variant_trains_on_fresh_shards_of_other_distributions(tmp_path):
-    cfg = config("varied_data.yaml")
+    cfg = config("ranking.yaml")
     shards = grid.round_shards(cfg, "gnn2d_combo", "npz")
     # Numbered after combo's held-out shard: ten fresh shards, none held out or evaluated.
     assert shards == [f"results/data/combo/shard-{k}.npz" for k in range(1, 11)]
     assert grid.training_manifest(cfg, "gnn2d_combo") == (
         "results/data/rounds/gnn2d_combo/manifest.json"
+    )
+    assert grid.training_manifest(cfg, "gnn2d_combo_body") == grid.training_manifest(
+        cfg, "gnn2d_combo"
     )
     assert grid.training_manifest(cfg, "gnn2d") == "results/data/training/manifest.json"
     mixed = {"models": {"mix": {"mode": "2d", "shards_of": {"training": 2, "blanket": 1}}}}
@@ -116,9 +119,9 @@ def test_a_variant_trains_on_fresh_shards_of_other_distributions(tmp_path):
         "results/data/training/shard-11.json",
         "results/data/blanket/shard-1.json",
     ]
-    assert grid.ranking_outputs(config("varied_data.yaml")) == [
+    assert grid.ranking_outputs(config("ranking.yaml")) == [
         f"results/ranking/models/{v}/{d}.parquet"
-        for v in ("gnn2d", "gnn2d_combo")
+        for v in ("gnn2d", "gnn2d_combo", "gnn2d_body", "gnn2d_combo_body")
         for d in ("training", "combo")
     ]
 

@@ -269,3 +269,26 @@ def test_relative_features_do_not_see_where_on_the_bed(dim):
     absolute = make_model(dim=dim)
     assert not torch.allclose(absolute.predict(moved), absolute.predict(graph), atol=1e-3)
     assert relative.config.node_in == dim + 2
+
+
+@pytest.mark.parametrize("features", ["absolute", "relative"])
+def test_a_body_aware_model_sees_the_body_and_batches_its_candidates(features):
+    """The body's columns join the per-graph term of the batched first layer: the same
+    predictions as one graph per action, and other predictions when the body moves."""
+    from robe.geometry.body import BODY_FEATURES, body_features
+    from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
+
+    model = make_model(features=features, body=True)
+    assert model.config.node_in == (6 if features == "absolute" else 4) + BODY_FEATURES
+    base = sheet()
+    pos = base.pos.numpy()
+    pose, body = DEFAULT_POSE, DEFAULT_BODY
+    extra = body_features(pos, pose, body)
+    graph = build_graph(pos, np.zeros(4), radius=0.06, extra=extra)
+    actions = torch.tensor(np.random.default_rng(1).uniform(-0.4, 0.4, size=(3, 4)))
+    batched = model.predict_actions(graph, actions)
+    for k, a in enumerate(actions.numpy()):
+        single = model.predict(build_graph(pos, a, radius=0.06, extra=extra))
+        torch.testing.assert_close(batched[k], single, atol=1e-5, rtol=1e-5)
+    moved = build_graph(pos, np.zeros(4), radius=0.06, extra=body_features(pos + 0.2, pose, body))
+    assert not torch.allclose(model.predict_actions(moved, actions), batched)

@@ -305,3 +305,73 @@ def test_the_ablation_reads_the_geometric_records_where_the_grid_has_them(tmp_pa
         str(ROOT / "config" / "aggregate.yaml"),
     )
     assert re.search(r"results/eval/geometric/\w+/shard-\d+\.parquet", planned(proc))
+
+
+def test_the_ranking_experiment_collects_fresh_combo_shards_and_ranks_every_model(tmp_path):
+    """config/ranking.yaml on the default: ten combo shards after the held-out one, one
+    dataset of them for both models that train on it, four trainings; the ranking's scenes
+    and fixed actions once per distribution, each model ranked on each."""
+    proc = snakemake(
+        tmp_path,
+        "-n",
+        "results/tables/ranking.md",
+        "--configfile",
+        str(ROOT / "config" / "config.yaml"),
+        str(ROOT / "config" / "ranking.yaml"),
+    )
+    out = planned(proc)
+    counts = job_counts(out)
+    assert counts["collect_shard"] == 10 + 4 + 10
+    assert counts["merge_round"] == 1  # gnn2d_combo_body trains on gnn2d_combo's data
+    assert counts["train_model"] == 4
+    assert counts["ranking_scenes"] == counts["ranking_fixed"] == 2
+    assert counts["ranking_variant"] == 4 * 2
+    assert "results/data/combo/shard-10.npz" in out
+    assert "results/data/combo/shard-11.npz" not in out
+
+
+@pytest.mark.slow
+def test_a_body_aware_model_on_varied_data_is_ranked_end_to_end(tmp_path, isolated_mlflow):
+    """A tiny ranking run: a body-aware model trained on a fresh combo shard, ranked on one
+    scene; its figures land in the table and in its training run."""
+    import mlflow
+
+    extra = tmp_path / "rank.yaml"
+    extra.write_text(
+        yaml.safe_dump(
+            {
+                "models": {
+                    "gnn2d_body": {
+                        "mode": "2d",
+                        "features": "relative",
+                        "body": True,
+                        "shards_of": {"combo": 2},
+                    }
+                },
+                "plan": {"iterations": 2},
+                "ranking": {
+                    "variants": ["gnn2d_body"],
+                    "distributions": ["combo"],
+                    "scenes": 1,
+                    "radii": [0.1],
+                    "directions": 1,
+                    "random": 1,
+                    "candidates": 2,
+                },
+            }
+        )
+    )
+    snakemake(tmp_path, "results/tables/ranking.md", "--configfile", str(CI_CONFIG), str(extra))
+    table = pd.read_csv(tmp_path / "results/tables/ranking.csv")
+    assert table[["variant", "distribution", "scenes", "actions"]].values.tolist() == [
+        ["gnn2d_body", "combo", 1, 5.0]
+    ]
+    manifest = json.loads((tmp_path / "results/data/rounds/gnn2d_body/manifest.json").read_text())
+    assert [s["file"] for s in manifest["shards"]] == [
+        "../../combo/shard-1.npz",
+        "../../combo/shard-2.npz",
+    ]
+    run_id = json.loads((tmp_path / "results/models/gnn2d_body/run.json").read_text())["run_id"]
+    mlflow.set_tracking_uri(f"sqlite:///{tmp_path}/results/mlflow/mlflow.db")
+    metrics = mlflow.get_run(run_id).data.metrics
+    assert "ranking.combo.regret" in metrics

@@ -47,6 +47,8 @@ class GraphSettings:
     radius: float = 0.06
     mode: str = "2d"
     observation: str = "surface"
+    #: Whether each node also sees the person under the blanket (``build_graph``'s extra).
+    body: bool = False
 
     @property
     def nodes(self) -> str:
@@ -133,6 +135,7 @@ def _graphs(arrays: dict, settings: GraphSettings, rows=None, mesh: Mesh | None 
                 radius=settings.radius,
                 mode=settings.mode,
                 nodes=settings.nodes,
+                person=(arrays["pose"][i], arrays["body"][i]) if settings.body else None,
             )
         )
     return out

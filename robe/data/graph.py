@@ -15,9 +15,11 @@ import torch
 from scipy.spatial import cKDTree
 from torch_geometric.data import Data
 
+from robe.geometry.body import BODY_FEATURES, body_features
 from robe.geometry.cloud import Mode, process_cloud
 
 ACTION_DIM = 4  # (grasp x, grasp y, release x, release y), bed frame, metres
+__all__ = ["ACTION_DIM", "BODY_FEATURES", "build_graph", "graph_from_sample", "radius_edges"]
 
 
 def _as_pos(pos: np.ndarray, name: str = "pos") -> np.ndarray:
@@ -65,13 +67,16 @@ def build_graph(
     action: np.ndarray,
     radius: float = 0.06,
     target: np.ndarray | None = None,
+    extra: np.ndarray | None = None,
 ) -> Data:
     """Build the dynamics model's input graph for one cloth state and one candidate action.
 
     Fields of the returned `Data` (M nodes, E directed edges, D = 2 or 3 spatial dims):
         pos: (M, D) float32 node positions.
         x: (M, D + 4) float32 node features, [position (D), action (4)]: the paper's node
-            features, position plus the global action (grasp xy, release xy) on every node.
+            features, position plus the global action (grasp xy, release xy) on every node;
+            (M, D + 4 + X) with ``extra`` (M, X) per-node features appended (the body seen
+            from each node, ``robe.geometry.body.body_features``).
         action: (1, 4) float32 the action once per graph (batches stack it to (B, 4)).
         edge_index: (2, E) int64, row 0 = source j (sender), row 1 = destination i
             (receiver), from `radius_edges`.
@@ -91,6 +96,11 @@ def build_graph(
     rel = p[edge_index[1]] - p[edge_index[0]]
     edge_attr = np.concatenate([rel, np.linalg.norm(rel, axis=1, keepdims=True)], axis=1)
     x = np.concatenate([p, np.broadcast_to(a, (p.shape[0], ACTION_DIM))], axis=1)
+    if extra is not None:
+        extra = np.asarray(extra, dtype=np.float64)
+        if extra.ndim != 2 or extra.shape[0] != p.shape[0] or not np.isfinite(extra).all():
+            raise ValueError(f"extra must be finite with one row per node, got {extra.shape}")
+        x = np.concatenate([x, extra], axis=1)
 
     fields = {
         "pos": torch.from_numpy(p.astype(np.float32)),
@@ -118,11 +128,14 @@ def graph_from_sample(
     radius: float = 0.06,
     mode: Mode = "2d",
     nodes: str = "nearest",
+    person: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Data:
     """Training graph from one raw (N, 3) initial/final cloud pair and its action.
 
     `process_cloud` chooses the nodes on the initial cloud; `y` is the displacement of the
-    same vertices to the final cloud. See `build_graph` for the fields.
+    same vertices to the final cloud. With ``person`` (pose 28, body 9) every node also sees
+    the body (``robe.geometry.body.body_features``). See `build_graph` for the fields.
     """
     pc = process_cloud(cloth_initial, cloth_final, voxel=voxel, mode=mode, nodes=nodes)
-    return build_graph(pc.initial, action, radius=radius, target=pc.displacement)
+    extra = None if person is None else body_features(pc.initial[:, :2], *person)
+    return build_graph(pc.initial, action, radius=radius, target=pc.displacement, extra=extra)

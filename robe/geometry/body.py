@@ -305,3 +305,23 @@ def target_mask(name: str, segments: np.ndarray) -> np.ndarray:
 def head_mask(segments: np.ndarray) -> np.ndarray:
     """Bool mask of the head points."""
     return _segment_codes(("head",), segments)
+
+
+#: How far a node sees the body (m): beyond it the nearest body point is as far as this.
+BODY_REACH = 0.3
+#: Columns of ``body_features``.
+BODY_FEATURES = 3
+
+
+def body_features(nodes_xy: np.ndarray, pose: np.ndarray, body: np.ndarray) -> np.ndarray:
+    """(M, 3) the person as each node sees them: the vector from the node to the nearest body
+    point in the bed plane and its length, clipped at ``BODY_REACH`` (so the body's far side
+    says nothing). Node features of a body-aware dynamics model (``robe.data.graph``)."""
+    from scipy.spatial import cKDTree
+
+    xy = np.asarray(nodes_xy, dtype=float)[:, :2]
+    points = body_points(pose, body).points
+    dist, k = cKDTree(points).query(xy)
+    vec = points[k] - xy
+    scale = np.minimum(1.0, BODY_REACH / np.maximum(dist, 1e-12))
+    return np.concatenate([vec * scale[:, None], np.minimum(dist, BODY_REACH)[:, None]], axis=1)

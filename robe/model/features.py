@@ -10,7 +10,9 @@ A graph carries x = [position (D), action (4) = grasp xy, release xy] on every n
     invariant (bed edges, the body underneath), which the ablation in docs/model.md measures.
 
 Both are linear in (position, action), so the planner's batched prediction can still split
-the first layer into a per-graph position term and a per-candidate action term.
+the first layer into a per-graph position term and a per-candidate action term. A
+body-aware model's ``extra`` per-node columns (after the action) pass through unchanged and
+join the per-graph term.
 """
 
 from __future__ import annotations
@@ -20,11 +22,18 @@ import numpy as np
 FEATURES = ("absolute", "relative")
 
 
-def feature_map(kind: str, dim: int) -> np.ndarray:
-    """(F, D + 4) matrix taking [position (D), grasp (2), release (2)] to the node input."""
+def feature_map(kind: str, dim: int, extra: int = 0) -> np.ndarray:
+    """(F, D + 4 + extra) matrix taking [position (D), grasp (2), release (2), extra] to the
+    node input."""
     if kind not in FEATURES:
         raise ValueError(f"features must be one of {FEATURES}, got {kind!r}")
     n = dim + 4
+    if extra:
+        base = feature_map(kind, dim)
+        out = np.zeros((base.shape[0] + extra, n + extra))
+        out[: base.shape[0], :n] = base
+        out[base.shape[0] :, n:] = np.eye(extra)
+        return out
     if kind == "absolute":
         return np.eye(n)
     rows = []
@@ -41,6 +50,6 @@ def feature_map(kind: str, dim: int) -> np.ndarray:
     return np.stack(rows)
 
 
-def feature_size(kind: str, dim: int) -> int:
+def feature_size(kind: str, dim: int, extra: int = 0) -> int:
     """F, the node input width."""
-    return dim + (4 if kind == "absolute" else 2)
+    return dim + (4 if kind == "absolute" else 2) + extra

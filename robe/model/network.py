@@ -53,7 +53,7 @@ import torch.nn.functional as F
 from torch import Tensor, nn
 from torch_geometric.data import Data
 
-from robe.data.graph import ACTION_DIM
+from robe.data.graph import ACTION_DIM, BODY_FEATURES
 from robe.model.features import FEATURES, feature_map, feature_size
 
 
@@ -71,6 +71,8 @@ class ModelConfig:
         concatenated [e_ij, h_j, h_i] per edge (False, the reference way). Same parameters,
         same function; only the cost differs.
     features: the node input, "absolute" or "relative" (``robe.model.features``).
+    body: whether every node also sees the person under the blanket (``BODY_FEATURES``
+        columns after the action: ``robe.geometry.body.body_features``).
 
     The default (hidden 64, edge_hidden 16, 2-layer MLPs, 4 steps, factorised) trains about
     15x faster per graph than `reference()` on one core and reached the same validation
@@ -84,6 +86,7 @@ class ModelConfig:
     steps: int = 4
     factorised: bool = True
     features: str = "absolute"
+    body: bool = False
 
     def __post_init__(self) -> None:
         if self.dim not in (2, 3):
@@ -101,7 +104,12 @@ class ModelConfig:
     @property
     def node_in(self) -> int:
         """Node input size F (D + 4 absolute, D + 2 relative)."""
-        return feature_size(self.features, self.dim)
+        return feature_size(self.features, self.dim, self.extra)
+
+    @property
+    def extra(self) -> int:
+        """Per-node columns of x after the action (the body's, or none)."""
+        return BODY_FEATURES if self.body else 0
 
     @property
     def edge_in(self) -> int:
@@ -307,7 +315,7 @@ class ClothDynamics(nn.Module):
             self.register_buffer(f"{name}_mean", torch.zeros(size))
             self.register_buffer(f"{name}_std", torch.ones(size))
         # Derived from the config, so not saved: (F, D + 4) raw [pos, action] -> node input.
-        fmap = torch.as_tensor(feature_map(c.features, c.dim), dtype=torch.float32)
+        fmap = torch.as_tensor(feature_map(c.features, c.dim, c.extra), dtype=torch.float32)
         self.register_buffer("feature_map", fmap, persistent=False)
 
     # --- normalisation -------------------------------------------------------------------
@@ -417,10 +425,12 @@ class ClothDynamics(nn.Module):
             lin = self.node_encoder.first
             w = lin.weight / self.x_std  # (H, F)
             fmap = self.feature_map
-            pos = graph.x[:, :d].to(dev)
+            # Per graph: the position and any per-node columns after the action.
+            static = torch.cat([graph.x[:, :d], graph.x[:, d + ACTION_DIM :]], dim=1).to(dev)
+            fixed = torch.cat([fmap[:, :d], fmap[:, d + ACTION_DIM :]], dim=1)
             bias = lin.bias - w @ self.x_mean
-            z_pos = F.linear(pos, w @ fmap[:, :d], bias)  # (M, H)
-            z_act = F.linear(actions, w @ fmap[:, d:])  # (B, H)
+            z_pos = F.linear(static, w @ fixed, bias)  # (M, H)
+            z_act = F.linear(actions, w @ fmap[:, d : d + ACTION_DIM])  # (B, H)
             e_n = (graph.edge_attr.to(dev) - self.e_mean) / self.e_std
             e = self.edge_encoder(e_n)  # (E, H_e)
             edge_index = graph.edge_index.to(dev)

@@ -15,6 +15,7 @@ from scipy.spatial import cKDTree
 from robe.data.dataset import NODES_OF
 from robe.data.graph import build_graph
 from robe.geometry.bed import GRASP_RADIUS, scale_action
+from robe.geometry.body import body_features
 from robe.geometry.cloud import ProcessedCloud, process_observation
 from robe.geometry.objective import covered, covered_batch, objective_terms_batch
 from robe.geometry.outcome import TargetPoints
@@ -77,7 +78,9 @@ class Problem:
         self.nodes = proc.initial  # (M, D)
         self.nodes_2d = self.nodes[:, :2]
         self.radius = float(graph["radius"])
-        self.graph = build_graph(self.nodes, np.zeros(4), self.radius)
+        # A body-aware model's nodes also see the person (robe.geometry.body.body_features).
+        extra = body_features(self.nodes_2d, pose, body) if graph.get("body") else None
+        self.graph = build_graph(self.nodes, np.zeros(4), self.radius, extra=extra)
         self._cloth_index = cKDTree(cloud[:, :2])  # built once for every population
         # Grasps kept on the cloth (cfg.grasp == "cloth"): the observed points a grasp may
         # move to, those inside the grasp's bounds.
@@ -163,7 +166,8 @@ def predict_population(model, problem: Problem, actions: np.ndarray, batched: bo
         else:
             out = []
             for a in actions:  # the reference's way: one graph per candidate
-                g = build_graph(problem.nodes, a, problem.radius)
+                g = problem.graph.clone()
+                g.x[:, problem.nodes.shape[1] : problem.nodes.shape[1] + 4] = torch.as_tensor(a)
                 out.append(model.predict(g).numpy())
             disp = np.stack(out, axis=-3)
     if not np.isfinite(disp).all():

@@ -37,7 +37,11 @@ def combine_ensemble(
     members = [load_model(p) for p in member_paths]
     settings = graph_settings(members[0])
     graph = GraphSettings(
-        settings["voxel"], settings["radius"], settings["mode"], settings["observation"]
+        settings["voxel"],
+        settings["radius"],
+        settings["mode"],
+        settings["observation"],
+        bool(settings.get("body", False)),
     )
     val = ClothGraphDataset(manifest, "val", graph)
     scale = fit_scale(*member_f1(members, val))

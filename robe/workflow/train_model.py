@@ -39,6 +39,7 @@ class VariantParams:
     train_samples: int | None = None
     hidden: int | None = None
     steps: int | None = None
+    body: bool = False
     train: TrainConfig = field(default_factory=TrainConfig)
     graph: GraphSettings = field(default_factory=GraphSettings)
 
@@ -49,6 +50,7 @@ class VariantParams:
         "train_samples",
         "hidden",
         "steps",
+        "body",
     }
 
     @classmethod
@@ -61,11 +63,12 @@ class VariantParams:
             **(graph or {}),
             mode=own.get("mode", "2d"),
             observation=own.get("observation", "surface"),
+            body=bool(own.get("body", False)),
         )
         return cls(name=name, train=TrainConfig(**train_cfg), graph=settings, **own)
 
     def model_config(self) -> ModelConfig:
-        cfg = ModelConfig(dim=3 if self.mode == "3d" else 2, features=self.features)
+        cfg = ModelConfig(dim=3 if self.mode == "3d" else 2, features=self.features, body=self.body)
         over = {k: v for k, v in (("hidden", self.hidden), ("steps", self.steps)) if v}
         return ModelConfig.from_dict({**cfg.to_dict(), **over})
 

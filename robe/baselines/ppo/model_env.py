@@ -27,6 +27,7 @@ from robe.baselines.ppo.spaces import pose_observation, spaces
 from robe.data.dataset import NODES_OF
 from robe.data.graph import build_graph
 from robe.geometry.bed import GRASP_RADIUS, scale_action
+from robe.geometry.body import body_features
 from robe.geometry.objective import COVER_RADIUS, DEFAULT_READING
 from robe.geometry.outcome import Scorer
 from robe.model.files import graph_settings
@@ -114,7 +115,11 @@ class ModelBeddingEnv(gym.Env):
                 reading=self.reading,
                 nodes=NODES_OF[self._graph["observation"]],
             )
-            graph = build_graph(scorer.nodes_before, np.zeros(4), self._graph["radius"])
+            nodes = scorer.nodes_before
+            extra = (
+                body_features(nodes[:, :2], st.pose, st.body) if self._graph.get("body") else None
+            )
+            graph = build_graph(nodes, np.zeros(4), self._graph["radius"], extra=extra)
             slot = _Slot(
                 pose_observation(st.pose), scorer, graph, cKDTree(np.asarray(st.cloud)[:, :2])
             )

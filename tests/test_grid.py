@@ -108,9 +108,6 @@ def test_a_variant_trains_on_fresh_shards_of_other_distributions(tmp_path):
     assert grid.training_manifest(cfg, "gnn2d_combo") == (
         "results/data/rounds/gnn2d_combo/manifest.json"
     )
-    assert grid.training_manifest(cfg, "gnn2d_combo_body") == grid.training_manifest(
-        cfg, "gnn2d_combo"
-    )
     assert grid.training_manifest(cfg, "gnn2d") == "results/data/training/manifest.json"
     mixed = {"models": {"mix": {"mode": "2d", "shards_of": {"training": 2, "blanket": 1}}}}
     cfg = config(extra=mixed, tmp_path=tmp_path)
@@ -121,7 +118,7 @@ def test_a_variant_trains_on_fresh_shards_of_other_distributions(tmp_path):
     ]
     assert grid.ranking_outputs(config("ranking.yaml")) == [
         f"results/ranking/models/{v}/{d}.parquet"
-        for v in ("gnn2d", "gnn2d_combo", "gnn2d_body", "gnn2d_combo_body")
+        for v in ("gnn2d", "gnn2d_combo", "gnn2d_body", "gnn2d_cover")
         for d in ("training", "combo")
     ]
 

@@ -308,8 +308,8 @@ def test_the_ablation_reads_the_geometric_records_where_the_grid_has_them(tmp_pa
 
 
 def test_the_ranking_experiment_collects_fresh_combo_shards_and_ranks_every_model(tmp_path):
-    """config/ranking.yaml on the default: ten combo shards after the held-out one, one
-    dataset of them for both models that train on it, four trainings; the ranking's scenes
+    """config/ranking.yaml on the default: ten combo shards after the held-out one, their own
+    dataset, four trainings; the ranking's scenes
     and fixed actions once per distribution, each model ranked on each."""
     proc = snakemake(
         tmp_path,
@@ -322,7 +322,7 @@ def test_the_ranking_experiment_collects_fresh_combo_shards_and_ranks_every_mode
     out = planned(proc)
     counts = job_counts(out)
     assert counts["collect_shard"] == 10 + 4 + 10
-    assert counts["merge_round"] == 1  # gnn2d_combo_body trains on gnn2d_combo's data
+    assert counts["merge_round"] == 1
     assert counts["train_model"] == 4
     assert counts["ranking_scenes"] == counts["ranking_fixed"] == 2
     assert counts["ranking_variant"] == 4 * 2

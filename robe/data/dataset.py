@@ -27,6 +27,7 @@ from robe.data.collect import ShardError, load_shard
 from robe.data.graph import graph_from_sample
 from robe.files import sha256, write_json
 from robe.geometry.blanket import SurfaceSamples, grid_surface
+from robe.geometry.body import body_points
 from robe.geometry.cloud import MODES
 
 SPLITS = ("train", "val", "test")
@@ -118,7 +119,11 @@ def observed(cloth: np.ndarray, settings: GraphSettings, mesh: Mesh | None) -> n
     return mesh.samples().points(cloth)
 
 
-def _graphs(arrays: dict, settings: GraphSettings, rows=None, mesh: Mesh | None = None):
+def _graphs(
+    arrays: dict, settings: GraphSettings, rows=None, mesh: Mesh | None = None, points=False
+):
+    """Graphs of the samples ``rows`` (all by default); with ``points`` each also holds its
+    person's body points (``points`` (P, 2), for the coverage loss: robe.model.coverage)."""
     rows = range(len(arrays["action"])) if rows is None else rows
     samples = mesh.samples() if settings.observation == "surface" else None
     out = []
@@ -126,18 +131,20 @@ def _graphs(arrays: dict, settings: GraphSettings, rows=None, mesh: Mesh | None 
         initial, final = arrays["cloth_initial"][i], arrays["cloth_final"][i]
         if samples is not None:
             initial, final = samples.points(initial), samples.points(final)
-        out.append(
-            graph_from_sample(
-                initial,
-                final,
-                arrays["action"][i],
-                voxel=settings.voxel,
-                radius=settings.radius,
-                mode=settings.mode,
-                nodes=settings.nodes,
-                person=(arrays["pose"][i], arrays["body"][i]) if settings.body else None,
-            )
+        graph = graph_from_sample(
+            initial,
+            final,
+            arrays["action"][i],
+            voxel=settings.voxel,
+            radius=settings.radius,
+            mode=settings.mode,
+            nodes=settings.nodes,
+            person=(arrays["pose"][i], arrays["body"][i]) if settings.body else None,
         )
+        if points:
+            bp = body_points(arrays["pose"][i], arrays["body"][i]).points
+            graph.points = torch.from_numpy(bp.astype(np.float32))
+        out.append(graph)
     return out
 
 
@@ -252,12 +259,13 @@ class ClothGraphDataset(PygDataset):
         split: str = "train",
         graph: GraphSettings | None = None,
         limit: int | None = None,
+        points: bool = False,
     ) -> None:
         super().__init__(root=None)
         graph = graph or GraphSettings()
         self.raw, self.rows, self.mesh = load_split(manifest, split, limit)
         self.settings = graph
-        self._graphs = _graphs(self.raw, graph, None, self.mesh)
+        self._graphs = _graphs(self.raw, graph, None, self.mesh, points)
 
     def len(self) -> int:
         return len(self._graphs)

@@ -20,7 +20,9 @@ class TrainConfig:
     schedule ("constant", or "cosine" from lr down to lr * lr_final_factor over the epochs),
     grad_clip (max global gradient norm; 0 = off), eval_batch_size (graphs per validation
     batch; speed only), workers (DataLoader worker processes collating batches; 0 = in the
-    main process; the order is the seed's either way).
+    main process; the order is the seed's either way), coverage_weight (weight of the loss
+    on the body points' coverage beside the displacement loss, ``robe.model.coverage``;
+    0 = the paper's loss alone).
     """
 
     epochs: int = 60
@@ -34,6 +36,7 @@ class TrainConfig:
     grad_clip: float = 0.0
     eval_batch_size: int = 100
     workers: int = 0
+    coverage_weight: float = 0.0
 
     def __post_init__(self) -> None:
         if self.epochs < 1 or self.batch_size < 1 or self.eval_batch_size < 1:
@@ -44,8 +47,8 @@ class TrainConfig:
             raise ValueError(f"device must be one of {DEVICES}, got {self.device!r}")
         if self.schedule not in SCHEDULES:
             raise ValueError(f"schedule must be one of {SCHEDULES}, got {self.schedule!r}")
-        if min(self.threads, self.grad_clip, self.workers) < 0:
-            raise ValueError("threads, grad_clip and workers must be >= 0")
+        if min(self.threads, self.grad_clip, self.workers, self.coverage_weight) < 0:
+            raise ValueError("threads, grad_clip, workers and coverage_weight must be >= 0")
         if not 0 < self.lr_final_factor <= 1:
             raise ValueError(f"lr_final_factor must lie in (0, 1], got {self.lr_final_factor}")
 

@@ -1,7 +1,8 @@
 """Training and evaluation of the cloth dynamics model (paper Sec. III-B).
 
 Adam on the MSE between normalised prediction and normalised target (paper: batch 100,
-lr 1e-4, 250 epochs), graphs shuffled by a seeded generator so that a seed fixes the order;
+lr 1e-4, 250 epochs; with ``coverage_weight`` also a term on the body points' coverage,
+``robe.model.coverage``), graphs shuffled by a seeded generator so that a seed fixes the order;
 the kept weights are those of the epoch with the lowest validation loss.
 """
 
@@ -20,6 +21,7 @@ from torch.utils.data import RandomSampler
 from torch_geometric.data import Data
 from torch_geometric.loader import DataLoader
 
+from robe.model.coverage import training_loss
 from robe.model.network import ClothDynamics
 from robe.model.settings import DEVICES, TrainConfig
 
@@ -115,7 +117,7 @@ def train(
         for batch in loader:
             batch = batch.to(device)
             optimiser.zero_grad(set_to_none=True)
-            loss = model.loss(batch)
+            loss = training_loss(model, batch, cfg.coverage_weight)
             loss.backward()
             if cfg.grad_clip:
                 torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)

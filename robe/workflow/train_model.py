@@ -94,7 +94,10 @@ def train_variant(
     """Train one variant, log it to MLflow, write the three outputs."""
     t0 = time.perf_counter()
     graph = params.graph
-    train_set = ClothGraphDataset(manifest, "train", graph, limit=params.train_samples)
+    points = params.train.coverage_weight > 0  # the coverage loss needs the body points
+    train_set = ClothGraphDataset(
+        manifest, "train", graph, limit=params.train_samples, points=points
+    )
     val_set = ClothGraphDataset(manifest, "val", graph)
     test_set = ClothGraphDataset(manifest, "test", graph)
     log.info(

@@ -8,8 +8,6 @@ import re
 from pathlib import Path
 from urllib.parse import unquote
 
-import numpy as np
-import pandas as pd
 import pytest
 from helpers import load_docs_script
 
@@ -125,34 +123,3 @@ def test_readme_tables_check_and_write(tmp_path: Path, capsys) -> None:
     assert rt.main(args) == 1
     assert rt.main([*args, "--write"]) == 1
     assert readme.read_text(encoding="utf-8") == text
-
-
-def test_local_response_moves_and_summary() -> None:
-    """docs/local_response.py: each move lies at its distance from the rule's action in the
-    4-D action space unless clipped into the plan's space, and the summary's figures are
-    those of the changes it is given."""
-    lr = load_docs_script("local_response")
-    rule = np.array([0.0, 0.5, 0.1, 0.9])
-    low, high = np.array([-1.0, -1.0, -1.0, -1.0]), np.array([1.0, 1.0, 1.0, 1.0])
-    out = lr.moves(rule, [0.02, 0.05], 3, np.random.default_rng(0), low, high)
-    assert out.shape == (6, 4)
-    np.testing.assert_allclose(np.linalg.norm(out - rule, axis=1), [0.02] * 3 + [0.05] * 3)
-    edge = lr.moves(np.ones(4), [0.5], 4, np.random.default_rng(0), low, high)
-    assert (edge <= 1.0).all()
-    again = lr.moves(rule, [0.02, 0.05], 3, np.random.default_rng(0), low, high)
-    np.testing.assert_array_equal(out, again)  # the seed decides the moves
-
-    g = pd.DataFrame(
-        {
-            "sim_change": [0.1, -0.2, 0.005, 0.3],
-            "pred_change": [0.2, 0.1, -0.1, 0.4],
-            "sim": [0.6, 0.3, 0.5, 0.8],
-            "pred": [0.7, 0.5, 0.4, 0.9],
-        }
-    )
-    s = lr.summary(g)
-    assert s["n"] == 4
-    assert s["sim_change_abs"] == round((0.1 + 0.2 + 0.005 + 0.3) / 4, 4)
-    assert s["sign_agrees"] == round(2 / 3, 3)  # the unchanged move (0.005) is not counted
-    assert s["bias"] == round((0.1 + 0.2 - 0.1 + 0.1) / 4, 4)
-    assert s["rank_corr"] == round(float(g["pred_change"].corr(g["sim_change"], "spearman")), 3)

@@ -272,6 +272,7 @@ def test_all_paired_differences(records):
         ("RoBE", "PPO (sim)"),
         ("RoBE", "Geometric"),
         ("RoBE", "RoBE (gnn3d)"),
+        ("RoBE (gnn3d)", "Geometric"),  # another variant is judged against the rule too
         ("Geometric", "PPO (sim)"),
     ]
     assert (diffs["n"] == N_SEEDS).all()
@@ -301,6 +302,7 @@ def test_other_readings_of_the_main_model_meet_the_baselines_too(records):
         ("RoBE", "RoBE (paper objective)"),
         ("RoBE (paper objective)", "PPO (sim)"),
         ("RoBE (paper objective)", "Geometric"),
+        ("RoBE (gnn3d)", "Geometric"),
         ("Geometric", "PPO (sim)"),
     ]
     same = diffs[(diffs["a"] == "RoBE (paper objective)") & (diffs["b"] == "Geometric")]
@@ -412,7 +414,8 @@ def test_write_tables_deterministic(tmp_path, records):
     back = pd.read_csv(first["table1.csv"])
     assert {"distribution", "label", "n", "mean", "std", "paper_mean"} <= set(back.columns)
     diffs = pd.read_csv(first["differences.csv"])
-    assert len(diffs) == 4 * len(DISTS)  # RoBE - three rows, Geometric - PPO
+    # RoBE - three rows, the other variant - Geometric, Geometric - PPO
+    assert len(diffs) == 5 * len(DISTS)
     assert {"p_value", "p_holm"} <= set(diffs.columns)
 
 
@@ -420,7 +423,7 @@ def test_differences_say_how_many_intervals_they_show(tmp_path, records):
     """The Markdown heading and the LaTeX comment state the number of intervals (rows) and
     that the p (Holm) column adjusts over all of them."""
     one_dist = records[records["distribution"] == "combo"]
-    for df, m, comparisons in ((records, 8, 4), (one_dist, 4, 4)):
+    for df, m, comparisons in ((records, 10, 5), (one_dist, 5, 5)):
         out = write_tables(df, MAIN, tmp_path / str(m), n_boot=50)
         assert len(pd.read_csv(out["differences.csv"])) == m
         md = out["differences.md"].read_text(encoding="utf-8")
@@ -428,7 +431,7 @@ def test_differences_say_how_many_intervals_they_show(tmp_path, records):
         assert f"{m} intervals ({comparisons} comparisons" in heading
         assert f"Holm-Bonferroni adjusted over all {m} rows" in heading
         assert md.splitlines()[2].rstrip().endswith("p (Holm) |")
-        assert len([x for x in md.splitlines() if x.startswith("| RoBE")]) == 3 * m // 4
+        assert len([x for x in md.splitlines() if x.startswith("| RoBE")]) == 4 * m // 5
         tex = out["differences.tex"].read_text(encoding="utf-8")
         assert "% Paired F1" in tex
         assert f"{m} intervals" in tex.splitlines()[0]

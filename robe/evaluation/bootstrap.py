@@ -200,11 +200,12 @@ def all_paired_differences(
 ) -> pd.DataFrame:
     """RoBE against every other row present (the baselines first, then the other RoBE
     rows; a multi-step row is given as its gain over RoBE), then each other row of the
-    main variant (another objective reading, the multi-step loop) against the baselines:
-    whether a RoBE setting beats a baseline is asked of that setting, not only of the main
-    row. Last, each baseline against the ones before it in the table (Geometric minus PPO),
-    for the paper's ordering of the baselines. An ensemble's risk-averse planner (mean - k x
-    spread) is also set against the same ensemble planned with the members' mean.
+    main variant (another objective reading, the multi-step loop) against the baselines and
+    each other model variant's row against geometric: whether a RoBE setting beats a
+    baseline is asked of that setting, not only of the main row. Last, each baseline against
+    the ones before it in the table (Geometric minus PPO), for the paper's ordering of the
+    baselines. An ensemble's risk-averse planner (mean - k x spread) is also set against the
+    same ensemble planned with the members' mean.
 
     Columns: ``COLUMNS`` and p_holm, the p-values Holm-adjusted over every row returned."""
     df = with_labels(df, main_variant, main_planner)
@@ -218,6 +219,10 @@ def all_paired_differences(
     pairs += [(m, "RoBE") for m in multi]
     main_rows = set(df.loc[df["variant"] == main_variant, "label"]) - {"RoBE"}
     pairs += [(a, b) for a in labels if a in main_rows for b in baselines]
+    # Another model variant is judged against the rule as well as against the main row.
+    variants = set(df.loc[df["variant"] != main_variant, "label"]) & set(labels)
+    others = [x for x in labels if x in variants and x.startswith("RoBE (")]
+    pairs += [(a, "Geometric") for a in others if "Geometric" in baselines]
     pairs += [(b, earlier) for i, b in enumerate(baselines) for earlier in baselines[:i]]
     pairs += [p for p in _risk_pairs(df, main_variant, main_planner) if p[1] in labels]
     parts = [paired_differences(df, a, b, n_boot, seed) for a, b in pairs]

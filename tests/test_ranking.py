@@ -90,3 +90,14 @@ def test_one_scene_ranked_end_to_end_from_its_own_stream(tmp_path):
     fixed.assign(scene_seed=1).to_parquet(tmp_path / "foreign.parquet")
     with pytest.raises(RankingError, match="rebuild"):
         rank_variant(params, TRAINED, scenes, tmp_path / "foreign.parquet", tmp_path / "y.parquet")
+
+
+def test_the_fixed_set_alone_leaves_out_what_the_search_found():
+    df = scene(
+        [0.5, 0.6, 0.3, 0.55], [0.5, 0.55, 0.3, 0.9], kinds=["rule", "move", "random", "plan"]
+    )
+    (row,) = figures(df).itertuples()
+    assert row.regret == pytest.approx(0.05)  # the plan, rated 0.9, is not the best
+    assert row.pick_bias == pytest.approx(0.35)
+    assert row.fixed_regret == pytest.approx(0.0)  # among the rest the model picks right
+    assert row.fixed_pick_bias == pytest.approx(-0.05)

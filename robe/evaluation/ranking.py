@@ -16,7 +16,10 @@ distribution: the mean per-scene Spearman correlation; the order accuracy of pai
 ``APART`` apart in simulated F1; the same over the good actions only (both within ``GOOD`` of
 the scene's best, at least ``GOOD_APART`` apart), where the planner's choice is made; the
 top-1 regret (the best simulated F1 among the K minus that of the action the model rates
-highest); that pick's bias (predicted minus simulated F1) and its gain over the rule.
+highest); that pick's bias (predicted minus simulated F1) and its gain over the rule; and
+the regret and pick bias among the fixed set alone, which the model's search never chose:
+how far the pick's error is the model's own, and how far the search's, which seeks out
+what the model over-rates.
 """
 
 from __future__ import annotations
@@ -62,7 +65,11 @@ FIGURES = (
     "pick_gain",
     "pick_gain_low",
     "pick_gain_high",
+    "fixed_regret",
+    "fixed_pick_bias",
 )
+#: The actions every model is scored on alike (not searched for by the model).
+FIXED_KINDS = ("rule", "move", "random")
 
 
 class RankingError(ValueError):
@@ -300,6 +307,10 @@ def figures(df: pd.DataFrame, seed: int = 0, resamples: int = 2000) -> pd.DataFr
             "good_pairs": int(per["good_pairs"].sum()),
             "pick_bias": float(per["pick_bias"].mean()),
         }
+        fixed = df[(df["distribution"] == dist) & df["kind"].isin(FIXED_KINDS)]
+        alone = pd.DataFrame([scene_figures(g) for _, g in fixed.groupby("scene")])
+        row["fixed_regret"] = float(alone["regret"].mean())
+        row["fixed_pick_bias"] = float(alone["pick_bias"].mean())
         for key in ("regret", "pick_gain"):
             values = per[key].to_numpy()
             boot = np.nanmean(values[idx], axis=1)

@@ -13,7 +13,7 @@ from robe.files import write_text
 from robe.workflow.tracking import TrackingConfig
 
 #: Figures logged to a model's training run, as ranking.<distribution>.<figure>.
-LOGGED = ("spearman", "order", "good_order", "regret", "pick_bias", "pick_gain")
+LOGGED = ("spearman", "order", "good_order", "regret", "pick_bias", "pick_gain", "fixed_regret")
 
 
 def rank_tracked(
@@ -57,14 +57,16 @@ def ranking_table(files: dict[str, list[str]], md: str | Path, csv: str | Path, 
 def _markdown(table: pd.DataFrame) -> str:
     head = (
         "| variant | distribution | scenes | K | Spearman | order (pairs) | good order (pairs) "
-        "| regret [95% CI] | pick bias | pick gain over rule [95% CI] |\n"
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+        "| regret [95% CI] | pick bias | pick gain over rule [95% CI] "
+        "| fixed set: regret / pick bias |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     )
     lines = [
         f"| {r.variant} | {r.distribution} | {r.scenes} | {r.actions:.1f} | {r.spearman:.2f} "
         f"| {r.order:.2f} ({r.pairs}) | {r.good_order:.2f} ({r.good_pairs}) "
         f"| {r.regret:.3f} [{r.regret_low:.3f}, {r.regret_high:.3f}] | {r.pick_bias:+.3f} "
-        f"| {r.pick_gain:+.3f} [{r.pick_gain_low:+.3f}, {r.pick_gain_high:+.3f}] |"
+        f"| {r.pick_gain:+.3f} [{r.pick_gain_low:+.3f}, {r.pick_gain_high:+.3f}] "
+        f"| {r.fixed_regret:.3f} / {r.fixed_pick_bias:+.3f} |"
         for r in table.itertuples()
     ]
     return head + "\n".join(lines) + "\n"

@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from robe.files import write_parquet
 from robe.geometry.body import TARGETS
 from robe.geometry.objective import f_score
 from robe.geometry.outcome import Scorer
@@ -159,7 +160,7 @@ def simulate_fixed(params: RankingParams, scenes: str | Path, out: str | Path) -
         _progress("fixed set", k, len(seeds), t0, rows[-len(actions) :])
     df = pd.DataFrame(rows)
     df.insert(0, "distribution", params.distribution)
-    _write(df, out)
+    write_parquet(out, df)
     return df
 
 
@@ -212,7 +213,7 @@ def rank_variant(
         rows.append(both)
         _progress("ranked", k, len(seeds), t0, own)
     df = pd.concat(rows, ignore_index=True)
-    _write(df, out)
+    write_parquet(out, df)
     return df
 
 
@@ -251,12 +252,6 @@ def _progress(what: str, k: int, n: int, t0: float, rows: list[dict]) -> None:
         elapsed,
         elapsed / (k + 1) * (n - k - 1),
     )
-
-
-def _write(df: pd.DataFrame, out: str | Path) -> None:
-    from robe.files import write_parquet
-
-    write_parquet(out, df)
 
 
 def scene_figures(g: pd.DataFrame) -> dict:

@@ -263,6 +263,13 @@ properties:
           shards: {type: integer, minimum: 1, default: 2, description: Shards per cell (at most evaluate.shards).}
           iterations: {type: integer, minimum: 1, default: 6, description: CMA-ES iterations (each population simulated).}
           population: {type: integer, minimum: 2, default: 8, description: CMA-ES population.}
+          noise:
+            description: "Execution noise (m, Gaussian per action coordinate): for each level the ceiling's chosen action and the geometric rule's action are simulated again at noise_samples offsets shared by both (columns f1_noise<mm>mm, rule_f1_noise<mm>mm). Empty: off."
+            type: array
+            items: {type: number, minimum: 0.001, maximum: 0.2}
+            uniqueItems: true
+            default: []
+          noise_samples: {type: integer, minimum: 1, default: 4, description: Offsets per noise level.}
       headroom:
         description: "Upper bound of the main variant's own search (method headroom): its best distinct candidates by predicted objective, each simulated; the F1 a perfect ranking of them reaches."
         type: object
@@ -299,7 +306,7 @@ properties:
             additionalProperties: {type: integer, minimum: 1}
         default: 10
       row_rollouts:
-        description: "Rows that decide with fewer paired scenes than the main rows: each evaluates only the first N rollouts of every shard it runs on (null or absent: all). readings: the main variant's readings after the first; variants: the other RoBE rows (other variants, the closed loop); ppo_sim, ppo_model: the PPO rows."
+        description: "Rows that decide with fewer paired scenes than the main rows: each evaluates only the first N rollouts of every shard it runs on (null or absent: all). readings: the main variant's readings after the first; variants: the other RoBE rows (other variants, the closed loop); ppo_sim, ppo_model: the PPO rows; ceiling, headroom: the upper bounds."
         type: object
         additionalProperties: false
         default: {}
@@ -308,4 +315,6 @@ properties:
           variants: {type: [integer, "null"], minimum: 1}
           ppo_sim: {type: [integer, "null"], minimum: 1}
           ppo_model: {type: [integer, "null"], minimum: 1}
+          ceiling: {type: [integer, "null"], minimum: 1}
+          headroom: {type: [integer, "null"], minimum: 1}
       action_space: {type: string, enum: [sim, robot], default: sim, description: Action space of every method.}

@@ -157,6 +157,30 @@ def test_readings_table_sets_each_row_against_geometric_on_the_same_scenes():
     assert "+0.200 [+0.200, +0.200]" in text
 
 
+def test_the_ceiling_under_noise_is_set_against_the_rule_on_the_same_offsets():
+    df = _records()
+    ceiling = df["method"] == "ceiling"
+    df.loc[ceiling, "rule_f1"] = 0.5
+    df.loc[ceiling, "f1_noise10mm"] = [0.6, 0.6, 0.5, 0.5]
+    df.loc[ceiling, "rule_f1_noise10mm"] = [0.5, 0.5, 0.5, 0.5]
+    df.loc[ceiling, "f1_noise20mm"] = 0.4
+    df.loc[ceiling, "rule_f1_noise20mm"] = 0.45
+    long = readings_long(df, "m", "fscore", n_boot=200)
+    row = long.iloc[0]
+    assert row["rule"] == pytest.approx(0.5)
+    assert row["ceiling_noise10mm"] == pytest.approx(0.55)
+    assert row["ceiling_minus_rule_noise10mm"] == pytest.approx(0.05)
+    assert row["ceiling_minus_rule_noise20mm"] == pytest.approx(-0.05)
+    assert list(long.columns).index("ceiling_noise10mm") < list(long.columns).index(
+        "ceiling_noise20mm"
+    )
+    text = readings_markdown(long)
+    assert "10 mm" in text
+    assert "20 mm" in text
+    assert "-0.050 [-0.050, -0.050]" in text
+    assert "noise" not in readings_markdown(readings_long(_records(), "m", "fscore", n_boot=20))
+
+
 def test_the_objective_experiment_plans_ceilings_on_the_main_rows_scenes():
     config = effective_config(
         [ROOT / "config" / "config.yaml", ROOT / "config" / "objective.yaml"],
@@ -170,7 +194,13 @@ def test_the_objective_experiment_plans_ceilings_on_the_main_rows_scenes():
     ceiling = [f for f in files if "/ceiling-" in f]
     assert all(f.split("/")[3] in config["evaluate"]["ceiling"]["distributions"] for f in ceiling)
     assert not [f for f in grid.method_outputs(config) if "/ceiling-" in f]
-    assert grid.diagnostics(config) == {"iterations": 6, "population": 8, "candidates": 8}
+    assert grid.diagnostics(config) == {
+        "iterations": 6,
+        "population": 8,
+        "noise": [],
+        "noise_samples": 4,
+        "candidates": 8,
+    }
     assert grid.group_methods(config, "ceiling-fscore-warm") == [
         {"method": "ceiling", "variant": "", "planner": "fscore-warm"}
     ]
@@ -289,3 +319,24 @@ def test_the_other_variants_can_be_evaluated_on_fewer_distributions():
     assert grid.group_distributions(config, other) == ["training", "combo"]  # the grid's order
     files = grid.evaluation_outputs(config)
     assert {f.split("/")[3] for f in files if f.split("/")[2] == other} == {"training", "combo"}
+
+
+def test_the_noise_experiment_runs_the_main_planners_ceiling_on_twenty_scenes_at_two_levels(
+    tmp_path,
+):
+    config = effective_config(
+        [ROOT / "config" / "config.yaml", ROOT / "config" / "ceiling_noise.yaml"],
+        ROOT / "config" / "schema.yaml",
+    )
+    assert [g for g in grid.eval_groups(config) if g.startswith("ceiling-")] == [
+        "ceiling-fscore-warm"
+    ]
+    assert grid.diagnostics(config)["noise"] == [0.01, 0.02]
+    assert grid.group_rollouts(config, "ceiling-fscore-warm", "combo") == 20
+    assert grid.group_rollouts(config, "geometric", "combo") == 50  # the main rows keep theirs
+    same_mm = tmp_path / "same_mm.yaml"
+    same_mm.write_text("evaluate: {ceiling: {noise: [0.01, 0.0104]}}\n")
+    with pytest.raises(ConfigError, match="whole mm"):
+        effective_config(
+            [ROOT / "config" / "config.yaml", same_mm], ROOT / "config" / "schema.yaml"
+        )

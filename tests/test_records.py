@@ -74,6 +74,24 @@ def test_round_trip_of_written_records(tmp_path):
     assert set(loaded["status"]) <= set(STATUSES)
 
 
+def test_the_ceilings_noise_columns_are_kept_where_a_file_has_them(tmp_path):
+    ceiling = records_of("ceiling", planner="fscore-warm", n=2)
+    for r in ceiling:
+        r.update(rule_f1=0.5, f1_noise10mm=0.6, rule_f1_noise10mm=0.4, unknown_column=1.0)
+    ceiling[1]["f1_noise10mm"] = None  # every one of its offsets exploded
+    paths = [
+        write_records(ceiling, tmp_path / "ceiling.parquet"),
+        write_records(records_of("geometric", f1=1.0), tmp_path / "geometric.parquet"),
+    ]
+    loaded = load_records(paths)
+    extra = ["rule_f1", "f1_noise10mm", "rule_f1_noise10mm"]
+    assert list(loaded.columns) == [*RECORD_COLUMNS, *extra]  # unknown columns are not kept
+    ceil = loaded[loaded["method"] == "ceiling"]
+    assert ceil["f1_noise10mm"].tolist()[0] == pytest.approx(0.6)
+    assert np.isnan(ceil["f1_noise10mm"].tolist()[1])
+    assert loaded.loc[loaded["method"] == "geometric", extra].isna().all().all()
+
+
 def test_single_path_is_accepted(tmp_path):
     path = write_records(records_of("geometric"), tmp_path / "one.parquet")
     assert len(load_records(path)) == 4

@@ -11,6 +11,12 @@
   candidates would reach (the row's F1 and action are the best of them). If it does not clear
   a baseline, the limit is the objective or the search, not the model's ranking.
 
+With execution noise (``noise``: standard deviations in metres), the ceiling's chosen action
+and the geometric rule's action are each simulated again at ``noise_samples`` Gaussian
+offsets, the same offsets for both: whether the room a perfect model would find survives a
+robot that misses its pick and place by a centimetre or two, or is a narrow spike of the
+simulated F1 that only an exact search of the simulator can hit.
+
 The objective of a simulated outcome is computed on the same voxel nodes as the planner's
 prediction (``robe.planning.problem.Problem``), so it is the value a perfect model would have
 predicted; F1 is scored by the evaluation's scorer, as every other row.
@@ -24,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robe.geometry.outcome import Scorer
-from robe.planning.cmaes import Search, plan, search, start_point
+from robe.planning.cmaes import Search, plan, rule_action, search, start_point
 from robe.planning.problem import FORBIDDEN, Problem
 from robe.planning.settings import PlanConfig
 from robe.sim.scene import ClothExplodedError
@@ -114,13 +120,60 @@ def simulate_top(scene, scorer: Scorer, found: Search, cfg: PlanConfig, k: int) 
     return sim.result()
 
 
-def ceiling_row(scene, scorer: Scorer, target: str, cfg: PlanConfig) -> dict:
+def execution_offsets(seed: int, sigma: float, samples: int) -> np.ndarray:
+    """(samples, 4) metric offsets of a pick-and-place executed with Gaussian error ``sigma``
+    per coordinate: standard normal draws of the scene's seed scaled by ``sigma``, so every
+    noise level and both actions of a scene share them (paired, nested comparisons)."""
+    unit = np.random.default_rng([seed, 9]).standard_normal((samples, 4))
+    return sigma * unit
+
+
+def noise_field(sigma: float) -> str:
+    """A noise level's column suffix, in whole millimetres: ``noise10mm`` for 0.01 m."""
+    return f"noise{round(sigma * 1000)}mm"
+
+
+def noisy_f1(scene, scorer: Scorer, action: np.ndarray, offsets: np.ndarray, low, high) -> float:
+    """Mean simulated F1 of ``action`` executed at each offset, clipped into the action space
+    [low, high] (a grasp or release at the bed's edge cannot land beyond it); an exploded
+    cloth is left out, NaN if every one exploded."""
+    f1 = []
+    for d in offsets:
+        a = np.clip(np.asarray(action, dtype=float) + d, low, high)
+        try:
+            out = scene.apply(a)
+        except ClothExplodedError:
+            continue
+        f1.append(scorer.score(scene.samples.points(out.cloth), a).f1)
+    return float(np.mean(f1)) if f1 else float("nan")
+
+
+def ceiling_row(
+    scene,
+    scorer: Scorer,
+    target: str,
+    cfg: PlanConfig,
+    noise: tuple[float, ...] = (),
+    noise_samples: int = 4,
+) -> dict:
     """The ceiling's record fields: the best-objective action's simulated scores, the best F1
-    seen, the candidates simulated."""
+    seen, the candidates simulated; with ``noise``, per level the mean F1 of that action and
+    of the rule's action under execution noise (``f1_<level>``, ``rule_f1_<level>``) and the
+    rule's exact F1 (``rule_f1``)."""
     t0 = time.perf_counter()
     _, sim = simulated_search(scene, scorer, target, cfg)
     best = int(np.argmax(sim.objective))  # the first best, as the search kept it
-    return _row(sim, best, time.perf_counter() - t0, predicted=float("nan"))
+    row = _row(sim, best, time.perf_counter() - t0, predicted=float("nan"))
+    if noise and sim.scores[best]:
+        space = cfg.space()  # the search's own action space, as its Problem holds it
+        rule = rule_action(scene.surface, scene.pose, target, *space)
+        row["rule_f1"] = noisy_f1(scene, scorer, rule, np.zeros((1, 4)), *space)
+        for sigma in noise:
+            offsets = execution_offsets(cfg.seed, sigma, noise_samples)
+            level = noise_field(sigma)
+            row[f"f1_{level}"] = noisy_f1(scene, scorer, sim.actions[best], offsets, *space)
+            row[f"rule_f1_{level}"] = noisy_f1(scene, scorer, rule, offsets, *space)
+    return row
 
 
 def headroom_row(

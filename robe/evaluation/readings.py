@@ -9,12 +9,17 @@ Columns (F1 means over the paired scenes; differences with bootstrap 95% interva
 planner, ``bias`` its mean predicted minus simulated F1, ``ceiling`` the F1 of the ceiling's
 best-objective action, ``best_seen`` the best F1 among the ceiling's candidates, ``headroom``
 the best simulated of RoBE's own top candidates, ``geometric``; then ceiling - geometric,
-planned - geometric and headroom - geometric.
+planned - geometric and headroom - geometric. Where the ceiling was also executed under noise
+(``evaluate.ceiling.noise``), per level ``<level>``: ``ceiling_<level>`` and ``rule_<level>``,
+the mean F1 of the ceiling's action and of the rule's under that noise, and
+``ceiling_minus_rule_<level>`` paired on the same offsets; ``rule`` is the rule's exact F1 as
+the ceiling job simulated it.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -66,6 +71,43 @@ def _mean(df: pd.DataFrame, label: str, dist: str, column: str = "f1") -> float:
     return float(x.mean()) if len(x) else math.nan
 
 
+#: A noise level's column suffix (``robe.evaluation.ceiling.noise_field``), its mm captured.
+_LEVEL = r"noise(\d+)mm"
+
+
+def _levels(columns, prefix: str) -> list[str]:
+    """The noise levels of the columns ``<prefix><level>``, in increasing order."""
+    found = [m for c in columns if (m := re.fullmatch(prefix + _LEVEL, c))]
+    return [m.group(0)[len(prefix) :] for m in sorted(found, key=lambda m: int(m.group(1)))]
+
+
+def _mm(level: str) -> str:
+    return re.fullmatch(_LEVEL, level).group(1)
+
+
+def noise_levels(df: pd.DataFrame) -> list[str]:
+    """The execution-noise levels the ceilings were run at (``noise10mm``, ...), in order."""
+    return _levels(df.columns, "f1_")
+
+
+def _noise_columns(rows: pd.DataFrame, levels: list[str], n_boot: int, seed: int) -> dict:
+    """The ceiling rows' F1 under each noise level against the rule's on the same offsets."""
+    dist = rows["distribution"].iloc[0]
+    out = {"rule": _mean(rows.assign(label="rule"), "rule", dist, "rule_f1")}
+    for level in levels:
+        ceil, rule = (
+            rows.assign(label=name, f1=rows[column])
+            for name, column in (("ceiling", f"f1_{level}"), ("rule", f"rule_f1_{level}"))
+        )
+        pair = pd.concat([ceil, rule], ignore_index=True)
+        out[f"ceiling_{level}"] = _mean(ceil, "ceiling", dist)
+        out[f"rule_{level}"] = _mean(rule, "rule", dist)
+        d = _diff(pair, "ceiling", "rule", dist, n_boot, seed)
+        for suffix, v in zip(("", "_lo", "_hi"), d, strict=True):
+            out[f"ceiling_minus_rule_{level}{suffix}"] = v
+    return out
+
+
 def readings_long(
     df: pd.DataFrame,
     main_variant: str,
@@ -81,6 +123,17 @@ def readings_long(
     best["f1"] = best["f1_best_seen"]
     best["label"] = best["label"] + " best seen"
     both = pd.concat([df, best[best["method"] == "ceiling"]], ignore_index=True)
+    levels = noise_levels(bounds)
+    columns = (
+        _COLUMNS
+        + (["rule"] if levels else [])
+        + [
+            f"{x}{e}"
+            for level in levels
+            for x in (f"ceiling_{level}", f"rule_{level}", f"ceiling_minus_rule_{level}")
+            for e in (("", "_lo", "_hi") if x.startswith("ceiling_minus") else ("",))
+        ]
+    )
     rows = []
     for dist in distribution_order(bounds["distribution"].unique()):
         if dist not in set(bounds["distribution"]):
@@ -110,8 +163,11 @@ def readings_long(
                 d = _diff(both_s, label, "Geometric", dist, n_boot, seed)
                 for suffix, v in zip(("", "_lo", "_hi"), d, strict=True):
                     row[f"{name}_minus_geometric{suffix}"] = v
+            ceilings = mine[(mine["method"] == "ceiling") & mine["f1"].notna()]
+            if levels and not ceilings.empty:
+                row.update(_noise_columns(ceilings, levels, n_boot, seed))
             rows.append(row)
-    return pd.DataFrame(rows, columns=_COLUMNS).astype({"n": "int64"})
+    return pd.DataFrame(rows, columns=columns).astype({"n": "int64"})
 
 
 def _f(x: float, signed: bool = False) -> str:
@@ -120,11 +176,12 @@ def _f(x: float, signed: bool = False) -> str:
     return f"{x:+.3f}" if signed else f"{x:.3f}"
 
 
-def _ci(row: pd.Series, name: str) -> str:
-    m = row[f"{name}_minus_geometric"]
+def _ci(row: pd.Series, name: str, column: str | None = None) -> str:
+    column = column or f"{name}_minus_geometric"
+    m = row[column]
     if not math.isfinite(m):
         return "—"
-    lo, hi = row[f"{name}_minus_geometric_lo"], row[f"{name}_minus_geometric_hi"]
+    lo, hi = row[f"{column}_lo"], row[f"{column}_hi"]
     return f"{m:+.3f} [{lo:+.3f}, {hi:+.3f}]"
 
 
@@ -160,7 +217,35 @@ def readings_markdown(long: pd.DataFrame) -> str:
         ]
         for _, r in long.iterrows()
     ]
-    return to_markdown(header, rows, left=2)
+    table = to_markdown(header, rows, left=2)
+    levels = _levels(long.columns, "ceiling_minus_rule_")
+    return table + (_noise_markdown(long, levels) if levels else "")
+
+
+def _noise_markdown(long: pd.DataFrame, levels: list[str]) -> str:
+    """The ceilings under execution noise: per level, the ceiling's action and the rule's
+    executed at the same offsets (the exact ceiling against the rule's exact F1 first)."""
+    header = ["Distribution", "Planner", "noise (sd)", "Ceiling", "Rule", "Ceiling - Rule"]
+    rows = []
+    for _, r in long.iterrows():
+        if not math.isfinite(r["rule"]):
+            continue
+        name = DISTRIBUTION_NAMES.get(r["distribution"], r["distribution"])
+        exact = r["ceiling"] - r["rule"]
+        rows.append([name, r["planner"], "none", _f(r["ceiling"]), _f(r["rule"]), _f(exact, True)])
+        for level in levels:
+            rows.append(
+                [
+                    name,
+                    r["planner"],
+                    _mm(level) + " mm",
+                    _f(r[f"ceiling_{level}"]),
+                    _f(r[f"rule_{level}"]),
+                    _ci(r, "", f"ceiling_minus_rule_{level}"),
+                ]
+            )
+    title = "\nThe ceilings executed with Gaussian noise on every action coordinate:\n\n"
+    return title + to_markdown(header, rows, left=3)
 
 
 def write_readings(

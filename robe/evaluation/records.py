@@ -9,6 +9,7 @@ the same for both.
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -69,6 +70,16 @@ RECORD_DEFAULTS: dict[str, object] = {
     "fallback": "",
 }
 RECORD_COLUMNS: tuple[str, ...] = tuple(RECORD_DEFAULTS)
+#: Optional float columns, kept where a file has them (NaN in the rows of files without):
+#: the ceiling under execution noise (``robe.evaluation.ceiling``), the rule's exact F1 and,
+#: per noise level, the mean F1 of the ceiling's action and of the rule's.
+OPTIONAL_COLUMN = re.compile(r"rule_f1|(rule_)?f1_noise\d+mm")
+
+
+def optional_columns(columns: Iterable[str]) -> list[str]:
+    """The optional record columns among ``columns``, in their order, each once."""
+    return list(dict.fromkeys(c for c in columns if OPTIONAL_COLUMN.fullmatch(c)))
+
 
 #: What happened to a rollout: scored normally, the planner raised, the cloth exploded (the
 #: last two count with F1 0, or in a closed loop with the F1 its earlier actions reached).
@@ -156,7 +167,7 @@ def load_records(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> pd.D
     for path in paths:
         df = pd.read_parquet(path)
         _require(df, RECORD_COLUMNS, str(path))
-        df = _normalise(df[list(RECORD_COLUMNS)])
+        df = _normalise(df[list(RECORD_COLUMNS) + optional_columns(df.columns)])
         bad = sorted(set(df["method"]) - set(METHODS))
         if bad:
             raise ValueError(f"{path}: unknown method(s) {', '.join(bad)}")

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from robe.evaluation.records import RECORD_COLUMNS, RECORD_DEFAULTS
+from robe.evaluation.records import RECORD_COLUMNS, RECORD_DEFAULTS, optional_columns
 from robe.evaluation.scenes import load_settled, rollout_plan, settled_scene
 from robe.files import write_parquet
 from robe.geometry.outcome import Scorer
@@ -78,7 +78,8 @@ class EvalParams:
     #: robe_multi's loop: max_steps, min_gain (``robe.planning.multistep.uncover``).
     multistep: dict = field(default_factory=dict)
     #: The upper-bound rows (``robe.evaluation.ceiling``): the ceiling's CMA-ES budget
-    #: (iterations, population) and the headroom's simulated candidates.
+    #: (iterations, population) and execution noise (noise, noise_samples), and the
+    #: headroom's simulated candidates.
     diagnostics: dict = field(default_factory=dict)
 
 
@@ -272,7 +273,14 @@ def _upper_bound(
                 "iterations": int(diag.get("iterations", ceiling.CEILING_ITERATIONS)),
                 "population": int(diag.get("population", ceiling.CEILING_POPULATION)),
             }
-            row = ceiling.ceiling_row(scene, scorer, target, replace(cfg, **budget))
+            row = ceiling.ceiling_row(
+                scene,
+                scorer,
+                target,
+                replace(cfg, **budget),
+                noise=tuple(float(s) for s in diag.get("noise", ())),
+                noise_samples=int(diag.get("noise_samples", 4)),
+            )
         else:
             k = int(diag.get("candidates", ceiling.HEADROOM_CANDIDATES))
             obs = _observation(spec, model, scene)
@@ -405,8 +413,9 @@ def write_records(records: list[dict], out: str | Path) -> Path:
     """Parquet, written atomically."""
     import pandas as pd
 
-    frame = pd.DataFrame.from_records(records, columns=list(RECORD_COLUMNS))
+    extra = optional_columns(k for r in records for k in r)
+    frame = pd.DataFrame.from_records(records, columns=[*RECORD_COLUMNS, *extra])
     # Numbers that may be missing (NaN) are floats in every file, whatever the rows hold
     # (a grasp's validity is True, False or NaN).
-    floats = [c for c, v in RECORD_DEFAULTS.items() if isinstance(v, float)]
+    floats = [c for c, v in RECORD_DEFAULTS.items() if isinstance(v, float)] + extra
     return write_parquet(out, frame.astype(dict.fromkeys(floats, float)))

@@ -175,6 +175,9 @@ def cross_key_problems(config: dict) -> list[str]:
                 f"plan.{key}: set by the planner's name (evaluate.readings, for example "
                 "'fscore-warm-cloth'; aggregation.planner), not in plan"
             )
+    levels = [round(s * 1000) for s in ev["ceiling"]["noise"]]
+    if len(set(levels)) < len(levels):  # each level names its columns in whole millimetres
+        problems.append(f"evaluate.ceiling.noise: {levels} mm: levels must differ by whole mm")
     per = ev["rollouts_per_shard"]
     missing = [d for d in ev["distributions"] if isinstance(per, dict) and d not in per]
     if missing:

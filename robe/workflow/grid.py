@@ -223,6 +223,8 @@ def _row_cap(config: dict, group: str) -> int | None:
     kind, _, variant = group.partition("-")
     if kind == "ppo":
         return caps.get(f"ppo_{variant}")
+    if kind in UPPER_BOUNDS:
+        return caps.get(kind)
     return caps.get("variants") if _other_robe(config, group) else None
 
 
@@ -251,7 +253,10 @@ def group_distributions(config: dict, group: str) -> list[str]:
 def diagnostics(config: dict) -> dict:
     """The upper bounds' budgets (``robe.evaluation.rollouts.EvalParams.diagnostics``)."""
     ev = config["evaluate"]
-    keys = {"ceiling": ("iterations", "population"), "headroom": ("candidates",)}
+    keys = {
+        "ceiling": ("iterations", "population", "noise", "noise_samples"),
+        "headroom": ("candidates",),
+    }
     return {k: ev[kind][k] for kind, names in keys.items() for k in names}
 
 

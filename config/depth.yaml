@@ -1,9 +1,9 @@
 # Is the model's reach the limit? With 4 message-passing steps on 5 cm voxels a node sees
 # the cloth within about 20 cm, while where a pull folds the blanket, and where its edges
 # and the bed's edges lie, are up to a metre away. gnn2d_deep is the default gnn2d with 10
-# steps (about 50 cm), on the same 500 training samples (docs/model.md, "Ranking the
-# variants"). Run on top of the default configuration (nothing beyond the data, the two
-# models and the rows it needs):
+# steps (about 50 cm), on the same 500 training samples (docs/model.md, "More message
+# passing"). Run on top of the default configuration (nothing beyond the data, the two models
+# and the rows it needs):
 #   snakemake results/tables/ranking.md results/tables/differences.md --cores 2 \
 #     --configfile config/config.yaml config/depth.yaml
 # The ranking orders each model's actions on 20 scenes each of training and combo; the paired

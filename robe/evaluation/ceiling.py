@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robe.evaluation.records import noise_field
 from robe.geometry.outcome import Scorer
 from robe.planning.cmaes import Search, plan, rule_action, search, start_point
 from robe.planning.problem import FORBIDDEN, Problem
@@ -126,11 +127,6 @@ def execution_offsets(seed: int, sigma: float, samples: int) -> np.ndarray:
     noise level and both actions of a scene share them (paired, nested comparisons)."""
     unit = np.random.default_rng([seed, 9]).standard_normal((samples, 4))
     return sigma * unit
-
-
-def noise_field(sigma: float) -> str:
-    """A noise level's column suffix, in whole millimetres: ``noise10mm`` for 0.01 m."""
-    return f"noise{round(sigma * 1000)}mm"
 
 
 def noisy_f1(scene, scorer: Scorer, action: np.ndarray, offsets: np.ndarray, low, high) -> float:

@@ -29,11 +29,18 @@ from robe.evaluation.bootstrap import paired_differences
 from robe.evaluation.formats import to_csv, to_markdown
 from robe.evaluation.records import (
     DISTRIBUTION_NAMES,
+    NOISE_LEVEL,
     distribution_order,
     method_label,
     with_labels,
 )
 from robe.files import write_text
+
+
+def _with_ci(column: str) -> tuple[str, str, str]:
+    """A paired difference's columns: its mean and its interval's bounds."""
+    return column, f"{column}_lo", f"{column}_hi"
+
 
 _COLUMNS = [
     "distribution",
@@ -45,11 +52,7 @@ _COLUMNS = [
     "best_seen",
     "headroom",
     "geometric",
-    *(
-        f"{x}_minus_geometric{e}"
-        for x in ("ceiling", "planned", "headroom")
-        for e in ("", "_lo", "_hi")
-    ),
+    *(c for x in ("ceiling", "planned", "headroom") for c in _with_ci(f"{x}_minus_geometric")),
 ]
 
 
@@ -71,18 +74,14 @@ def _mean(df: pd.DataFrame, label: str, dist: str, column: str = "f1") -> float:
     return float(x.mean()) if len(x) else math.nan
 
 
-#: A noise level's column suffix (``robe.evaluation.ceiling.noise_field``), its mm captured.
-_LEVEL = r"noise(\d+)mm"
-
-
 def _levels(columns, prefix: str) -> list[str]:
     """The noise levels of the columns ``<prefix><level>``, in increasing order."""
-    found = [m for c in columns if (m := re.fullmatch(prefix + _LEVEL, c))]
+    found = [m for c in columns if (m := re.fullmatch(prefix + NOISE_LEVEL, c))]
     return [m.group(0)[len(prefix) :] for m in sorted(found, key=lambda m: int(m.group(1)))]
 
 
 def _mm(level: str) -> str:
-    return re.fullmatch(_LEVEL, level).group(1)
+    return re.fullmatch(NOISE_LEVEL, level).group(1)
 
 
 def noise_levels(df: pd.DataFrame) -> list[str]:
@@ -103,8 +102,7 @@ def _noise_columns(rows: pd.DataFrame, levels: list[str], n_boot: int, seed: int
         out[f"ceiling_{level}"] = _mean(ceil, "ceiling", dist)
         out[f"rule_{level}"] = _mean(rule, "rule", dist)
         d = _diff(pair, "ceiling", "rule", dist, n_boot, seed)
-        for suffix, v in zip(("", "_lo", "_hi"), d, strict=True):
-            out[f"ceiling_minus_rule_{level}{suffix}"] = v
+        out.update(zip(_with_ci(f"ceiling_minus_rule_{level}"), d, strict=True))
     return out
 
 
@@ -128,10 +126,9 @@ def readings_long(
         _COLUMNS
         + (["rule"] if levels else [])
         + [
-            f"{x}{e}"
+            c
             for level in levels
-            for x in (f"ceiling_{level}", f"rule_{level}", f"ceiling_minus_rule_{level}")
-            for e in (("", "_lo", "_hi") if x.startswith("ceiling_minus") else ("",))
+            for c in (f"ceiling_{level}", f"rule_{level}", *_with_ci(f"ceiling_minus_rule_{level}"))
         ]
     )
     rows = []
@@ -161,8 +158,7 @@ def readings_long(
             }
             for name, label in (("ceiling", ceil), ("planned", robe), ("headroom", head)):
                 d = _diff(both_s, label, "Geometric", dist, n_boot, seed)
-                for suffix, v in zip(("", "_lo", "_hi"), d, strict=True):
-                    row[f"{name}_minus_geometric{suffix}"] = v
+                row.update(zip(_with_ci(f"{name}_minus_geometric"), d, strict=True))
             ceilings = mine[(mine["method"] == "ceiling") & mine["f1"].notna()]
             if levels and not ceilings.empty:
                 row.update(_noise_columns(ceilings, levels, n_boot, seed))
@@ -176,12 +172,10 @@ def _f(x: float, signed: bool = False) -> str:
     return f"{x:+.3f}" if signed else f"{x:.3f}"
 
 
-def _ci(row: pd.Series, name: str, column: str | None = None) -> str:
-    column = column or f"{name}_minus_geometric"
-    m = row[column]
+def _ci(row: pd.Series, column: str) -> str:
+    m, lo, hi = (row[c] for c in _with_ci(column))
     if not math.isfinite(m):
         return "—"
-    lo, hi = row[f"{column}_lo"], row[f"{column}_hi"]
     return f"{m:+.3f} [{lo:+.3f}, {hi:+.3f}]"
 
 
@@ -211,9 +205,9 @@ def readings_markdown(long: pd.DataFrame) -> str:
             _f(r["best_seen"]),
             _f(r["headroom"]),
             _f(r["geometric"]),
-            _ci(r, "ceiling"),
-            _ci(r, "planned"),
-            _ci(r, "headroom"),
+            _ci(r, "ceiling_minus_geometric"),
+            _ci(r, "planned_minus_geometric"),
+            _ci(r, "headroom_minus_geometric"),
         ]
         for _, r in long.iterrows()
     ]
@@ -241,7 +235,7 @@ def _noise_markdown(long: pd.DataFrame, levels: list[str]) -> str:
                     _mm(level) + " mm",
                     _f(r[f"ceiling_{level}"]),
                     _f(r[f"rule_{level}"]),
-                    _ci(r, "", f"ceiling_minus_rule_{level}"),
+                    _ci(r, f"ceiling_minus_rule_{level}"),
                 ]
             )
     title = "\nThe ceilings executed with Gaussian noise on every action coordinate:\n\n"

@@ -70,10 +70,17 @@ RECORD_DEFAULTS: dict[str, object] = {
     "fallback": "",
 }
 RECORD_COLUMNS: tuple[str, ...] = tuple(RECORD_DEFAULTS)
+#: An execution-noise level's column suffix (``noise_field``), its millimetres captured.
+NOISE_LEVEL = r"noise(\d+)mm"
 #: Optional float columns, kept where a file has them (NaN in the rows of files without):
 #: the ceiling under execution noise (``robe.evaluation.ceiling``), the rule's exact F1 and,
 #: per noise level, the mean F1 of the ceiling's action and of the rule's.
-OPTIONAL_COLUMN = re.compile(r"rule_f1|(rule_)?f1_noise\d+mm")
+OPTIONAL_COLUMN = re.compile(rf"rule_f1|(rule_)?f1_{NOISE_LEVEL}")
+
+
+def noise_field(sigma: float) -> str:
+    """A noise level's column suffix, in whole millimetres: ``noise10mm`` for 0.01 m."""
+    return f"noise{round(sigma * 1000)}mm"
 
 
 def optional_columns(columns: Iterable[str]) -> list[str]:

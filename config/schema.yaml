@@ -130,6 +130,7 @@ properties:
         members: {type: integer, minimum: 1, maximum: 20, description: "An ensemble's number of members K (one training job each)."}
         features: {type: string, enum: [absolute, relative], default: absolute, description: "Node inputs: positions in the bed frame (the paper's) or seen from the grasp (robe.model.features)."}
         body: {type: boolean, default: false, description: "Whether every node also sees the person under the blanket: the vector to the nearest body point and its length, clipped at 0.3 m (robe.geometry.body.body_features). The paper's model sees the cloth alone."}
+        bed: {type: boolean, default: false, description: "Whether every node also sees the mattress's edges: its signed distance to each of the four, clipped at 0.3 m (robe.geometry.bed.bed_features). A grasp-relative model otherwise cannot tell where a shifted blanket drops over an edge."}
         train_samples: {type: [integer, "null"], minimum: 1, default: null, description: Training graphs used (a prefix of the training split; null = all).}
         extra_shards: {type: integer, minimum: 1, description: "Train on the random training shards and this many more (numbered after them; a dataset of its own, results/data/rounds/<variant>/), e.g. a larger random dataset beside the default's."}
         shards_of:

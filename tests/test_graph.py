@@ -181,3 +181,35 @@ def test_body_features_point_to_the_nearest_body_point_within_reach():
     assert g.x.shape == (3, 2 + 4 + 3)
     with pytest.raises(ValueError, match="extra"):
         build_graph(nodes, np.zeros(4), extra=f[:2])
+
+
+def test_bed_features_give_the_signed_distance_to_each_mattress_edge_within_reach():
+    from robe.geometry.bed import BED_REACH, BED_X, BED_Y, bed_features
+
+    nodes = np.array([[0.0, 0.0], [BED_X - 0.1, 0.0], [BED_X + 0.05, -BED_Y + 0.02]])
+    f = bed_features(nodes)
+    assert f.shape == (3, 4)
+    np.testing.assert_allclose(f[0], BED_REACH)  # the middle: every edge out of reach
+    np.testing.assert_allclose(f[1], [0.1, BED_REACH, BED_REACH, BED_REACH])
+    # beyond the +x edge (an unfolded overhang) and near the foot: negative, then small
+    np.testing.assert_allclose(f[2], [-0.05, BED_REACH, BED_REACH, 0.02])
+    # a node just inside one edge and one just beyond the opposite edge differ
+    a, b = bed_features(np.array([[-BED_X + 0.06, 0.0], [BED_X + 0.06, 0.0]]))
+    assert not np.allclose(a, b)
+
+
+def test_node_context_puts_the_body_before_the_bed_and_is_none_for_the_cloth_alone():
+    from robe.data.graph import context_size, node_context
+    from robe.geometry.bed import bed_features
+    from robe.geometry.body import body_features
+    from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
+
+    nodes = np.random.default_rng(0).uniform(-0.5, 0.5, size=(7, 2))
+    person = (DEFAULT_POSE, DEFAULT_BODY)
+    assert node_context(nodes) is None
+    assert context_size() == 0
+    both = node_context(nodes, person, bed=True)
+    assert both.shape == (7, context_size(body=True, bed=True)) == (7, 7)
+    np.testing.assert_array_equal(both[:, :3], body_features(nodes, *person))
+    np.testing.assert_array_equal(both[:, 3:], bed_features(nodes))
+    np.testing.assert_array_equal(node_context(nodes, bed=True), bed_features(nodes))

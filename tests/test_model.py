@@ -271,24 +271,30 @@ def test_relative_features_do_not_see_where_on_the_bed(dim):
     assert relative.config.node_in == dim + 2
 
 
-@pytest.mark.parametrize("features", ["absolute", "relative"])
-def test_a_body_aware_model_sees_the_body_and_batches_its_candidates(features):
-    """The body's columns join the per-graph term of the batched first layer: the same
-    predictions as one graph per action, and other predictions when the body moves."""
-    from robe.geometry.body import BODY_FEATURES, body_features
+@pytest.mark.parametrize(
+    ("features", "bed"), [("absolute", False), ("relative", False), ("relative", True)]
+)
+def test_a_body_aware_model_sees_the_body_and_batches_its_candidates(features, bed):
+    """The context's columns (the body's, then, for a bed-aware model, the mattress edges')
+    join the per-graph term of the batched first layer: the same predictions as one graph
+    per action, and other predictions when the body moves."""
+    from robe.data.graph import context_size, node_context
+    from robe.geometry.body import body_features
     from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
 
-    model = make_model(features=features, body=True)
-    assert model.config.node_in == (6 if features == "absolute" else 4) + BODY_FEATURES
+    model = make_model(features=features, body=True, bed=bed)
+    assert model.config.node_in == (6 if features == "absolute" else 4) + context_size(True, bed)
     base = sheet()
     pos = base.pos.numpy()
     pose, body = DEFAULT_POSE, DEFAULT_BODY
-    extra = body_features(pos, pose, body)
+    extra = node_context(pos, (pose, body), bed)
     graph = build_graph(pos, np.zeros(4), radius=0.06, extra=extra)
     actions = torch.tensor(np.random.default_rng(1).uniform(-0.4, 0.4, size=(3, 4)))
     batched = model.predict_actions(graph, actions)
     for k, a in enumerate(actions.numpy()):
         single = model.predict(build_graph(pos, a, radius=0.06, extra=extra))
         torch.testing.assert_close(batched[k], single, atol=1e-5, rtol=1e-5)
-    moved = build_graph(pos, np.zeros(4), radius=0.06, extra=body_features(pos + 0.2, pose, body))
+    moved_extra = extra.copy()
+    moved_extra[:, :3] = body_features(pos + 0.2, pose, body)
+    moved = build_graph(pos, np.zeros(4), radius=0.06, extra=moved_extra)
     assert not torch.allclose(model.predict_actions(moved, actions), batched)

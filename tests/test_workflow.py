@@ -330,10 +330,30 @@ def test_the_ranking_experiment_collects_fresh_combo_shards_and_ranks_every_mode
     assert "results/data/combo/shard-11.npz" not in out
 
 
+def test_the_bed_experiment_shares_its_combo_shards_between_its_two_combo_models(tmp_path):
+    """config/bed.yaml on the default: the ten fresh combo shards are collected once for
+    the two bed-aware models trained on combo draws (a dataset each), four trainings, each
+    model ranked on training and combo."""
+    proc = snakemake(
+        tmp_path,
+        "-n",
+        "results/tables/ranking.md",
+        "--configfile",
+        str(ROOT / "config" / "config.yaml"),
+        str(ROOT / "config" / "bed.yaml"),
+    )
+    counts = job_counts(planned(proc))
+    assert counts["collect_shard"] == 10 + 4 + 10
+    assert counts["merge_round"] == 2
+    assert counts["train_model"] == 4
+    assert counts["ranking_variant"] == 4 * 2
+
+
 @pytest.mark.slow
 def test_a_body_aware_model_on_varied_data_is_ranked_end_to_end(tmp_path, isolated_mlflow):
-    """A tiny ranking run: a body-aware model trained on a fresh combo shard, ranked on one
-    scene; its figures land in the table and in its training run."""
+    """A tiny ranking run: a body- and bed-aware model trained on a fresh combo shard, ranked
+    on one scene; its figures land in the table and in its training run, and its file says
+    how its graphs are built."""
     import mlflow
 
     extra = tmp_path / "rank.yaml"
@@ -345,6 +365,7 @@ def test_a_body_aware_model_on_varied_data_is_ranked_end_to_end(tmp_path, isolat
                         "mode": "2d",
                         "features": "relative",
                         "body": True,
+                        "bed": True,
                         "shards_of": {"combo": 2},
                     }
                 },
@@ -375,3 +396,10 @@ def test_a_body_aware_model_on_varied_data_is_ranked_end_to_end(tmp_path, isolat
     mlflow.set_tracking_uri(f"sqlite:///{tmp_path}/results/mlflow/mlflow.db")
     metrics = mlflow.get_run(run_id).data.metrics
     assert "ranking.combo.regret" in metrics
+    from robe.model.files import graph_settings
+    from robe.model.loading import load_model
+
+    model = load_model(tmp_path / "results/models/gnn2d_body/model.pt")
+    assert graph_settings(model)["body"]
+    assert graph_settings(model)["bed"]
+    assert model.config.node_in == 4 + 3 + 4

@@ -48,8 +48,23 @@ class GraphSettings:
     radius: float = 0.06
     mode: str = "2d"
     observation: str = "surface"
-    #: Whether each node also sees the person under the blanket (``build_graph``'s extra).
+    #: Whether each node also sees the person under the blanket and the mattress's edges
+    #: (``robe.data.graph.node_context``).
     body: bool = False
+    bed: bool = False
+
+    @classmethod
+    def of_model(cls, graph: dict) -> GraphSettings:
+        """The settings a saved model's graphs were built with (``robe.model.files.
+        graph_settings``); a model saved before a flag existed has it off."""
+        return cls(
+            graph["voxel"],
+            graph["radius"],
+            graph["mode"],
+            graph["observation"],
+            bool(graph.get("body", False)),
+            bool(graph.get("bed", False)),
+        )
 
     @property
     def nodes(self) -> str:
@@ -140,6 +155,7 @@ def _graphs(
             mode=settings.mode,
             nodes=settings.nodes,
             person=(arrays["pose"][i], arrays["body"][i]) if settings.body else None,
+            bed=settings.bed,
         )
         if points:
             bp = body_points(arrays["pose"][i], arrays["body"][i]).points

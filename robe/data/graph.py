@@ -15,11 +15,21 @@ import torch
 from scipy.spatial import cKDTree
 from torch_geometric.data import Data
 
+from robe.geometry.bed import BED_FEATURES, bed_features
 from robe.geometry.body import BODY_FEATURES, body_features
 from robe.geometry.cloud import Mode, process_cloud
 
 ACTION_DIM = 4  # (grasp x, grasp y, release x, release y), bed frame, metres
-__all__ = ["ACTION_DIM", "BODY_FEATURES", "build_graph", "graph_from_sample", "radius_edges"]
+__all__ = [
+    "ACTION_DIM",
+    "BED_FEATURES",
+    "BODY_FEATURES",
+    "build_graph",
+    "context_size",
+    "graph_from_sample",
+    "node_context",
+    "radius_edges",
+]
 
 
 def _as_pos(pos: np.ndarray, name: str = "pos") -> np.ndarray:
@@ -75,8 +85,8 @@ def build_graph(
         pos: (M, D) float32 node positions.
         x: (M, D + 4) float32 node features, [position (D), action (4)]: the paper's node
             features, position plus the global action (grasp xy, release xy) on every node;
-            (M, D + 4 + X) with ``extra`` (M, X) per-node features appended (the body seen
-            from each node, ``robe.geometry.body.body_features``).
+            (M, D + 4 + X) with ``extra`` (M, X) per-node features appended (what each
+            node sees of its surroundings, ``node_context``).
         action: (1, 4) float32 the action once per graph (batches stack it to (B, 4)).
         edge_index: (2, E) int64, row 0 = source j (sender), row 1 = destination i
             (receiver), from `radius_edges`.
@@ -129,13 +139,35 @@ def graph_from_sample(
     mode: Mode = "2d",
     nodes: str = "nearest",
     person: tuple[np.ndarray, np.ndarray] | None = None,
+    bed: bool = False,
 ) -> Data:
     """Training graph from one raw (N, 3) initial/final cloud pair and its action.
 
     `process_cloud` chooses the nodes on the initial cloud; `y` is the displacement of the
-    same vertices to the final cloud. With ``person`` (pose 28, body 9) every node also sees
-    the body (``robe.geometry.body.body_features``). See `build_graph` for the fields.
+    same vertices to the final cloud. With ``person`` (pose 28, body 9) and/or ``bed`` every
+    node also sees the body and/or the mattress's edges (``node_context``). See `build_graph`
+    for the fields.
     """
     pc = process_cloud(cloth_initial, cloth_final, voxel=voxel, mode=mode, nodes=nodes)
-    extra = None if person is None else body_features(pc.initial[:, :2], *person)
+    extra = node_context(pc.initial[:, :2], person, bed)
     return build_graph(pc.initial, action, radius=radius, target=pc.displacement, extra=extra)
+
+
+def node_context(
+    nodes_xy: np.ndarray, person: tuple[np.ndarray, np.ndarray] | None = None, bed: bool = False
+) -> np.ndarray | None:
+    """(M, X) what each node sees beside the cloth, or None for the paper's cloth-only model:
+    the person (``robe.geometry.body.body_features``, given (pose, body)), then the
+    mattress's edges (``robe.geometry.bed.bed_features``). Training graphs and the planner's
+    graph both build it here, so the columns always come in this order."""
+    parts = []
+    if person is not None:
+        parts.append(body_features(nodes_xy, *person))
+    if bed:
+        parts.append(bed_features(nodes_xy))
+    return np.concatenate(parts, axis=1) if parts else None
+
+
+def context_size(body: bool = False, bed: bool = False) -> int:
+    """X, the number of ``node_context`` columns."""
+    return BODY_FEATURES * bool(body) + BED_FEATURES * bool(bed)

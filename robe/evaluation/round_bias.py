@@ -60,10 +60,7 @@ def round_samples(folder: Path) -> tuple[dict, list[str], list[int], Mesh]:
 
 def scored(model, arrays: dict, targets: list[str], mesh: Mesh) -> np.ndarray:
     """(n, 2): predicted and simulated F1 of each sample for its target."""
-    g = graph_settings(model)
-    settings = GraphSettings(
-        g["voxel"], g["radius"], g["mode"], g["observation"], bool(g.get("body", False))
-    )
+    settings = GraphSettings.of_model(graph_settings(model))
     graphs = _graphs(arrays, settings, None, mesh)
     model.eval()
     with torch.no_grad():

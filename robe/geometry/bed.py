@@ -34,6 +34,22 @@ for _low, _high in ACTION_SPACES.values():
 #: lambda; the test itself is ``robe.geometry.blanket.on_cloth``).
 GRASP_RADIUS = 0.028
 
+#: How far a node sees the mattress's edges (m): farther from an edge says nothing more.
+BED_REACH = 0.3
+#: Columns of ``bed_features``.
+BED_FEATURES = 4
+
+
+def bed_features(nodes_xy: np.ndarray) -> np.ndarray:
+    """(M, 4) the mattress's edges as each node sees them: its signed distance to the +x, -x,
+    +y and -y edge (positive on the mattress, negative where a 2D graph's unfolded overhang
+    lies beyond it), clipped to +-``BED_REACH``. Node features of a bed-aware dynamics model
+    (``robe.data.graph.node_context``): a grasp-relative model otherwise cannot tell where
+    the cloth drops over an edge once the blanket is shifted or turned."""
+    xy = np.asarray(nodes_xy, dtype=float)[:, :2]
+    d = np.stack([BED_X - xy[:, 0], BED_X + xy[:, 0], BED_Y - xy[:, 1], BED_Y + xy[:, 1]], axis=1)
+    return np.clip(d, -BED_REACH, BED_REACH)
+
 
 def action_space_bounds(name: str) -> tuple[np.ndarray, np.ndarray]:
     """The (low, high) bounds of a named action space, or ``ValueError`` listing the names."""

@@ -53,7 +53,7 @@ import torch.nn.functional as F
 from torch import Tensor, nn
 from torch_geometric.data import Data
 
-from robe.data.graph import ACTION_DIM, BODY_FEATURES
+from robe.data.graph import ACTION_DIM, context_size
 from robe.model.features import FEATURES, feature_map, feature_size
 
 
@@ -67,12 +67,11 @@ class ModelConfig:
         the same as hidden.
     mlp_layers: linear layers per MLP (2 = Linear-ReLU-Linear; the reference used 3).
     steps: message-passing steps (interaction blocks, unshared weights; paper: 4).
-    factorised: compute the edge MLP's first layer per node and gather (True), or on the
-        concatenated [e_ij, h_j, h_i] per edge (False, the reference way). Same parameters,
-        same function; only the cost differs.
+    factorised: compute the edge MLP's first layer per node and gather (True), or per edge
+        on [e_ij, h_j, h_i] (False, the reference way): same parameters and function.
     features: the node input, "absolute" or "relative" (``robe.model.features``).
-    body: whether every node also sees the person under the blanket (``BODY_FEATURES``
-        columns after the action: ``robe.geometry.body.body_features``).
+    body, bed: whether every node also sees the person under the blanket and the mattress's
+        edges (columns after the action: ``robe.data.graph.node_context``).
 
     The default (hidden 64, edge_hidden 16, 2-layer MLPs, 4 steps, factorised) trains about
     15x faster per graph than `reference()` on one core and reached the same validation
@@ -87,6 +86,7 @@ class ModelConfig:
     factorised: bool = True
     features: str = "absolute"
     body: bool = False
+    bed: bool = False
 
     def __post_init__(self) -> None:
         if self.dim not in (2, 3):
@@ -108,8 +108,8 @@ class ModelConfig:
 
     @property
     def extra(self) -> int:
-        """Per-node columns of x after the action (the body's, or none)."""
-        return BODY_FEATURES if self.body else 0
+        """Per-node columns of x after the action (``robe.data.graph.node_context``)."""
+        return context_size(self.body, self.bed)
 
     @property
     def edge_in(self) -> int:

@@ -13,9 +13,8 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robe.data.dataset import NODES_OF
-from robe.data.graph import build_graph
+from robe.data.graph import build_graph, node_context
 from robe.geometry.bed import GRASP_RADIUS, scale_action
-from robe.geometry.body import body_features
 from robe.geometry.cloud import ProcessedCloud, process_observation
 from robe.geometry.objective import covered, covered_batch, objective_terms_batch
 from robe.geometry.outcome import TargetPoints
@@ -78,8 +77,9 @@ class Problem:
         self.nodes = proc.initial  # (M, D)
         self.nodes_2d = self.nodes[:, :2]
         self.radius = float(graph["radius"])
-        # A body-aware model's nodes also see the person (robe.geometry.body.body_features).
-        extra = body_features(self.nodes_2d, pose, body) if graph.get("body") else None
+        # A body- or bed-aware model's nodes also see the person or the mattress's edges.
+        person = (pose, body) if graph.get("body") else None
+        extra = node_context(self.nodes_2d, person, bool(graph.get("bed")))
         self.graph = build_graph(self.nodes, np.zeros(4), self.radius, extra=extra)
         self._cloth_index = cKDTree(cloud[:, :2])  # built once for every population
         # Grasps kept on the cloth (cfg.grasp == "cloth"): the observed points a grasp may

@@ -35,14 +35,7 @@ def combine_ensemble(
 ) -> dict:
     """Build, calibrate and save the ensemble ``name``; write its metrics and run."""
     members = [load_model(p) for p in member_paths]
-    settings = graph_settings(members[0])
-    graph = GraphSettings(
-        settings["voxel"],
-        settings["radius"],
-        settings["mode"],
-        settings["observation"],
-        bool(settings.get("body", False)),
-    )
+    graph = GraphSettings.of_model(graph_settings(members[0]))
     val = ClothGraphDataset(manifest, "val", graph)
     scale = fit_scale(*member_f1(members, val))
     ensemble = Ensemble(members, scale)

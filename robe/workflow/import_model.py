@@ -42,10 +42,7 @@ def import_model(
         from robe.model.files import graph_settings
         from robe.model.quality import quality
 
-        g = graph_settings(model)
-        graph = GraphSettings(
-            g["voxel"], g["radius"], g["mode"], g["observation"], bool(g.get("body", False))
-        )
+        graph = GraphSettings.of_model(graph_settings(model))
         for dist, path in heldout.items():
             if dist != "training":  # the file's own training data is unknown: no test split
                 metrics[dist] = quality(model, ClothGraphDataset(path, "all", graph))

@@ -40,6 +40,7 @@ class VariantParams:
     hidden: int | None = None
     steps: int | None = None
     body: bool = False
+    bed: bool = False
     train: TrainConfig = field(default_factory=TrainConfig)
     graph: GraphSettings = field(default_factory=GraphSettings)
 
@@ -51,6 +52,7 @@ class VariantParams:
         "hidden",
         "steps",
         "body",
+        "bed",
     }
 
     @classmethod
@@ -64,11 +66,17 @@ class VariantParams:
             mode=own.get("mode", "2d"),
             observation=own.get("observation", "surface"),
             body=bool(own.get("body", False)),
+            bed=bool(own.get("bed", False)),
         )
         return cls(name=name, train=TrainConfig(**train_cfg), graph=settings, **own)
 
     def model_config(self) -> ModelConfig:
-        cfg = ModelConfig(dim=3 if self.mode == "3d" else 2, features=self.features, body=self.body)
+        cfg = ModelConfig(
+            dim=3 if self.mode == "3d" else 2,
+            features=self.features,
+            body=self.body,
+            bed=self.bed,
+        )
         over = {k: v for k, v in (("hidden", self.hidden), ("steps", self.steps)) if v}
         return ModelConfig.from_dict({**cfg.to_dict(), **over})
 

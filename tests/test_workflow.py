@@ -102,6 +102,21 @@ def planned(proc: subprocess.CompletedProcess) -> str:
     return proc.stdout + proc.stderr
 
 
+def planned_overlay(tmp_path: Path, target: str, overlay: str) -> str:
+    """The dry run's plan for ``target`` with config/<overlay> on the default configuration."""
+    config = ROOT / "config"
+    return planned(
+        snakemake(
+            tmp_path,
+            "-n",
+            target,
+            "--configfile",
+            str(config / "config.yaml"),
+            str(config / overlay),
+        )
+    )
+
+
 def edit(path: Path) -> None:
     with path.open("a") as f:
         f.write("\n# an edit\n")
@@ -311,15 +326,7 @@ def test_the_ranking_experiment_collects_fresh_combo_shards_and_ranks_every_mode
     """config/ranking.yaml on the default: ten combo shards after the held-out one, their own
     dataset, four trainings; the ranking's scenes
     and fixed actions once per distribution, each model ranked on each."""
-    proc = snakemake(
-        tmp_path,
-        "-n",
-        "results/tables/ranking.md",
-        "--configfile",
-        str(ROOT / "config" / "config.yaml"),
-        str(ROOT / "config" / "ranking.yaml"),
-    )
-    out = planned(proc)
+    out = planned_overlay(tmp_path, "results/tables/ranking.md", "ranking.yaml")
     counts = job_counts(out)
     assert counts["collect_shard"] == 10 + 4 + 10
     assert counts["merge_round"] == 1
@@ -334,15 +341,7 @@ def test_the_bed_experiment_shares_its_combo_shards_between_its_two_combo_models
     """config/bed.yaml on the default: the ten fresh combo shards are collected once for
     the two bed-aware models trained on combo draws (a dataset each), four trainings, each
     model ranked on training and combo."""
-    proc = snakemake(
-        tmp_path,
-        "-n",
-        "results/tables/ranking.md",
-        "--configfile",
-        str(ROOT / "config" / "config.yaml"),
-        str(ROOT / "config" / "bed.yaml"),
-    )
-    counts = job_counts(planned(proc))
+    counts = job_counts(planned_overlay(tmp_path, "results/tables/ranking.md", "bed.yaml"))
     assert counts["collect_shard"] == 10 + 4 + 10
     assert counts["merge_round"] == 2
     assert counts["train_model"] == 4

@@ -102,19 +102,11 @@ def planned(proc: subprocess.CompletedProcess) -> str:
     return proc.stdout + proc.stderr
 
 
-def planned_overlay(tmp_path: Path, target: str, overlay: str) -> str:
-    """The dry run's plan for ``target`` with config/<overlay> on the default configuration."""
+def planned_overlay(tmp_path: Path, target: str, *overlays: str) -> str:
+    """The dry run's plan for ``target`` with config/<overlays> on the default configuration."""
     config = ROOT / "config"
-    return planned(
-        snakemake(
-            tmp_path,
-            "-n",
-            target,
-            "--configfile",
-            str(config / "config.yaml"),
-            str(config / overlay),
-        )
-    )
+    files = [str(config / name) for name in ("config.yaml", *overlays)]
+    return planned(snakemake(tmp_path, "-n", target, "--configfile", *files))
 
 
 def edit(path: Path) -> None:
@@ -346,6 +338,21 @@ def test_the_bed_experiment_shares_its_combo_shards_between_its_two_combo_models
     assert counts["merge_round"] == 2
     assert counts["train_model"] == 4
     assert counts["ranking_variant"] == 4 * 2
+
+
+def test_the_bed_data_experiment_extends_the_bed_experiments_shards(tmp_path):
+    """config/bed_more.yaml on config/bed.yaml: the 1,000-sample combo model's 20 combo shards
+    include the 500-sample one's 10, and the mixed model's 10 fresh training shards come after
+    the default's; five trainings, each model ranked on training and combo."""
+    out = planned_overlay(tmp_path, "results/tables/ranking.md", "bed.yaml", "bed_more.yaml")
+    counts = job_counts(out)
+    assert counts["collect_shard"] == 10 + 4 + 20 + 10
+    assert counts["merge_round"] == 3
+    assert counts["train_model"] == 5
+    assert counts["ranking_variant"] == 5 * 2
+    assert "results/data/combo/shard-20.npz" in out
+    assert "results/data/combo/shard-21.npz" not in out
+    assert "results/data/training/shard-19.npz" in out
 
 
 @pytest.mark.slow

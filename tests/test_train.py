@@ -178,3 +178,20 @@ def test_initial_weights_come_from_the_training_seed_not_the_process():
     for k, v in a.items():
         assert torch.equal(v, b[k]), k
     assert any(not torch.equal(v, other[k]) for k, v in a.items())
+
+
+def test_a_variants_graph_keys_reach_both_its_graphs_and_its_network():
+    """mode, observation, body and bed configure the graphs; the network's input size follows
+    from the same settings, and the rest of the variant goes to training."""
+    from robe.workflow.train_model import VariantParams
+
+    spec = {"mode": "2d", "features": "relative", "body": True, "bed": True, "epochs": 3}
+    params = VariantParams.from_config("v", spec, {"seed": 0}, {"voxel": 0.04, "radius": 0.05})
+    g = params.graph
+    assert (g.mode, g.observation, g.body, g.bed, g.voxel) == ("2d", "surface", True, True, 0.04)
+    cfg = params.model_config()
+    assert (cfg.dim, cfg.features, cfg.body, cfg.bed) == (2, "relative", True, True)
+    assert params.train.epochs == 3
+    plain = VariantParams.from_config("w", {"mode": "3d"}, {})
+    assert plain.mode == "3d" and plain.model_config().dim == 3
+    assert not (plain.graph.body or plain.graph.bed or plain.model_config().bed)

@@ -30,52 +30,46 @@ log = logging.getLogger(__name__)
 @dataclass(frozen=True)
 class VariantParams:
     """A model variant (config key ``models.<name>``) merged with the ``train`` defaults and
-    the workflow's ``graph`` settings (voxel, radius)."""
+    the workflow's ``graph`` settings (voxel, radius). What the graphs hold (mode,
+    observation, body, bed) lives in ``graph`` alone, so the data and the network read one
+    copy."""
 
     name: str
-    mode: str = "2d"
-    observation: str = "surface"
     features: str = "absolute"
     train_samples: int | None = None
     hidden: int | None = None
     steps: int | None = None
-    body: bool = False
-    bed: bool = False
     train: TrainConfig = field(default_factory=TrainConfig)
     graph: GraphSettings = field(default_factory=GraphSettings)
 
-    KEYS: ClassVar[set[str]] = {
-        "mode",
-        "observation",
-        "features",
-        "train_samples",
-        "hidden",
-        "steps",
-        "body",
-        "bed",
-    }
+    GRAPH_KEYS: ClassVar[set[str]] = {"mode", "observation", "body", "bed"}
+    KEYS: ClassVar[set[str]] = {"features", "train_samples", "hidden", "steps"} | GRAPH_KEYS
 
     @classmethod
     def from_config(
         cls, name: str, variant: dict, train_defaults: dict, graph: dict | None = None
     ) -> VariantParams:
         train_cfg = {**train_defaults, **{k: v for k, v in variant.items() if k not in cls.KEYS}}
-        own = {k: v for k, v in variant.items() if k in cls.KEYS}
+        own = {k: v for k, v in variant.items() if k in cls.KEYS - cls.GRAPH_KEYS}
         settings = GraphSettings(
             **(graph or {}),
-            mode=own.get("mode", "2d"),
-            observation=own.get("observation", "surface"),
-            body=bool(own.get("body", False)),
-            bed=bool(own.get("bed", False)),
+            mode=variant.get("mode", "2d"),
+            observation=variant.get("observation", "surface"),
+            body=bool(variant.get("body", False)),
+            bed=bool(variant.get("bed", False)),
         )
         return cls(name=name, train=TrainConfig(**train_cfg), graph=settings, **own)
+
+    @property
+    def mode(self) -> str:
+        return self.graph.mode
 
     def model_config(self) -> ModelConfig:
         cfg = ModelConfig(
             dim=3 if self.mode == "3d" else 2,
             features=self.features,
-            body=self.body,
-            bed=self.bed,
+            body=self.graph.body,
+            bed=self.graph.bed,
         )
         over = {k: v for k, v in (("hidden", self.hidden), ("steps", self.steps)) if v}
         return ModelConfig.from_dict({**cfg.to_dict(), **over})

@@ -355,6 +355,22 @@ def test_the_bed_data_experiment_extends_the_bed_experiments_shards(tmp_path):
     assert "results/data/training/shard-19.npz" in out
 
 
+def test_the_bed_ensemble_trains_two_more_seeds_of_the_combo_model(tmp_path):
+    """config/bed_ensemble.yaml on config/bed.yaml: the ensemble's members are the combo
+    model and two more seeds of it on the same combo shards, combined once; its planners
+    (the members' mean, and mean - 1 x spread) share one evaluation job per distribution."""
+    out = planned_overlay(
+        tmp_path, "results/tables/differences.md", "bed.yaml", "bed_ensemble.yaml"
+    )
+    counts = job_counts(out)
+    assert counts["collect_shard"] == 10 + 4 + 10
+    assert counts["train_model"] == 5
+    assert counts["combine_ensemble"] == 1
+    assert "results/models/gnn2d_combo_bed_seed2/model.pt" in out
+    assert "results/models/gnn2d_combo_bed_seed3/model.pt" not in out
+    assert "results/eval/robe-gnn2d_combo_bed_ens/combo/shard-0.parquet" in out
+
+
 @pytest.mark.slow
 def test_a_body_aware_model_on_varied_data_is_ranked_end_to_end(tmp_path, isolated_mlflow):
     """A tiny ranking run: a body- and bed-aware model trained on a fresh combo shard, ranked

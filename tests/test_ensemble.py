@@ -185,6 +185,27 @@ def test_an_ensemble_plan_reports_the_members_means_and_names_the_risk_adjusted_
     assert "score" not in single.to_json()
 
 
+def test_the_ranking_rates_an_ensembles_actions_by_its_members_mean_f1():
+    """The ranking's predicted F1 for an ensemble is what its plan reports: the members'
+    mean, each member scored on its own (not the (K, B) stack handed on as one model's)."""
+    from robe.evaluation.ranking import predicted_f1
+    from robe.planning.problem import Problem
+
+    scene, target = World().scene, "right_leg"
+    ens = disagreeing(target)
+    cfg = PlanConfig(iterations=3, population=4)
+    res = plan(ens, scene.surface, scene.pose, scene.body, target, cfg)
+    problem = Problem(scene.surface, scene.pose, scene.body, target, cfg, ens.graph)
+    rng = np.random.default_rng(0)
+    actions = np.vstack([res.action, res.action + rng.normal(0, 0.05, size=(2, 4))])
+    rated = predicted_f1(ens, problem, actions)
+    each = np.array([predicted_f1(m, problem, actions) for m in ens.members])
+    assert rated.shape == (3,)
+    np.testing.assert_allclose(rated, each.mean(axis=0))
+    assert each.std(axis=0).max() > 0  # the members disagree, so the mean is not any one's
+    assert rated[0] == pytest.approx(res.predicted_f1)
+
+
 def test_the_plan_command_prints_what_the_ensemble_plan_reports(tmp_path):
     from robe.planning.methods import plan_with
 

@@ -193,5 +193,8 @@ def test_a_variants_graph_keys_reach_both_its_graphs_and_its_network():
     assert (cfg.dim, cfg.features, cfg.body, cfg.bed) == (2, "relative", True, True)
     assert params.train.epochs == 3
     plain = VariantParams.from_config("w", {"mode": "3d"}, {})
-    assert plain.mode == "3d" and plain.model_config().dim == 3
-    assert not (plain.graph.body or plain.graph.bed or plain.model_config().bed)
+    assert plain.mode == "3d"
+    assert plain.model_config().dim == 3
+    assert not plain.graph.body
+    assert not plain.graph.bed
+    assert not plain.model_config().bed

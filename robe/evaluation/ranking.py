@@ -218,12 +218,17 @@ def rank_variant(
 
 
 def predicted_f1(model, problem, actions: np.ndarray) -> np.ndarray:
-    """The model's predicted F1 of each action, as the planner scores a candidate."""
+    """The model's predicted F1 of each action, as the planner reports a plan's: for an
+    ensemble, the mean of its members' F1, each member's prediction scored on its own."""
     from robe.planning.problem import predict_population
 
-    _, _, _, after = problem.score(actions, predict_population(model, problem, actions))
+    disp = predict_population(model, problem, actions)
     mask, before, head = problem.target_mask, problem.before, problem.head_mask
-    return np.array([f_score(mask, before, a, head).f1 for a in after])
+    members = disp if disp.ndim == 4 else disp[None]  # (K, B, M, D)
+    f1 = [
+        [f_score(mask, before, a, head).f1 for a in problem.score(actions, d)[3]] for d in members
+    ]
+    return np.mean(f1, axis=0)
 
 
 def _row(k, seed, target, kind, radius, action, f1, valid) -> dict:

@@ -1,6 +1,5 @@
-# Three trainings of the bed-aware combo model in one ensemble (docs/model.md, "Seeing the
-# bed: more data, and three trainings at once"). Run on top of the default configuration and
-# config/bed.yaml:
+# Three trainings of the bed-aware combo model in one ensemble (docs/model.md, "More data,
+# and three trainings at once"). Run on top of the default configuration and config/bed.yaml:
 #   snakemake results/tables/ranking.md results/tables/differences.md --cores 2 \
 #     --configfile config/config.yaml config/bed.yaml config/bed_ensemble.yaml
 # gnn2d_combo_bed's win on combo moves with its training: two seeds give +0.086 and +0.056

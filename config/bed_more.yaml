@@ -1,5 +1,5 @@
-# The bed-aware model on more data (docs/model.md, "Seeing the bed: more data"). Run on top
-# of the default configuration and config/bed.yaml:
+# The bed-aware model on more data (docs/model.md, "More data, and three trainings at
+# once"). Run on top of the default configuration and config/bed.yaml:
 #   snakemake results/tables/ranking.md results/tables/differences.md --cores 2 \
 #     --configfile config/config.yaml config/bed.yaml config/bed_more.yaml
 # config/bed.yaml's two bed-aware winners come from two models: gnn2d_bed (500 training

@@ -34,7 +34,6 @@ import pandas as pd
 
 from robe.files import write_parquet
 from robe.geometry.body import TARGETS
-from robe.geometry.objective import f_score
 from robe.geometry.outcome import Scorer
 from robe.sim.distributions import DISTRIBUTIONS, make_scene
 from robe.sim.scene import ClothExplodedError
@@ -223,11 +222,8 @@ def predicted_f1(model, problem, actions: np.ndarray) -> np.ndarray:
     from robe.planning.problem import predict_population
 
     disp = predict_population(model, problem, actions)
-    mask, before, head = problem.target_mask, problem.before, problem.head_mask
     members = disp if disp.ndim == 4 else disp[None]  # (K, B, M, D)
-    f1 = [
-        [f_score(mask, before, a, head).f1 for a in problem.score(actions, d)[3]] for d in members
-    ]
+    f1 = [[problem.f1(a) for a in problem.score(actions, d)[3]] for d in members]
     return np.mean(f1, axis=0)
 
 

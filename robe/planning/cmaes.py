@@ -17,7 +17,6 @@ from typing import Any
 import numpy as np
 
 from robe.geometry.bed import unscale_action
-from robe.geometry.objective import f_score
 from robe.model.files import graph_settings
 from robe.planning.problem import (
     Problem,
@@ -283,7 +282,7 @@ def plan(
         report = _members_report(model, problem, action, disp, cfg.risk)
     else:
         total, terms, finals, after = problem.score(action[None], disp[None])
-        f1 = float(f_score(problem.target_mask, problem.before, after[0], problem.head_mask).f1)
+        f1 = problem.f1(after[0])
         report = {
             "objective": float(total[0]),
             "score": float(total[0]),
@@ -311,12 +310,7 @@ def _members_report(model, problem: Problem, action: np.ndarray, disp: np.ndarra
     prediction (see ``PlanResult``)."""
     scored = [problem.score(action[None], d[None]) for d in disp]
     totals = np.array([float(total[0]) for total, _, _, _ in scored])
-    f1s = np.array(
-        [
-            f_score(problem.target_mask, problem.before, after[0], problem.head_mask).f1
-            for _, _, _, after in scored
-        ]
-    )
+    f1s = np.array([problem.f1(after[0]) for _, _, _, after in scored])
     low, high = (float(v) for v in model.interval(f1s))
     member = int(np.argmin(np.abs(f1s - f1s.mean())))  # the first of equals
     names = asdict(scored[0][1])

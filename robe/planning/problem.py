@@ -16,7 +16,7 @@ from robe.data.dataset import NODES_OF
 from robe.data.graph import build_graph, node_context
 from robe.geometry.bed import GRASP_RADIUS, scale_action
 from robe.geometry.cloud import ProcessedCloud, process_observation
-from robe.geometry.objective import covered, covered_batch, objective_terms_batch
+from robe.geometry.objective import covered, covered_batch, f_score, objective_terms_batch
 from robe.geometry.outcome import TargetPoints
 from robe.geometry.pose import JOINTS
 from robe.planning.settings import PlanConfig
@@ -132,6 +132,11 @@ class Problem:
         cloud within ``GRASP_RADIUS`` in 2D); else the action moves nothing."""
         dist, _ = self._cloth_index.query(actions[:, :2])
         return dist < GRASP_RADIUS
+
+    def f1(self, after: np.ndarray) -> float:
+        """The F-score of one coverage after the action (``score``'s last output, one row):
+        the target's points uncovered, the others' kept covered (robe.geometry.objective)."""
+        return float(f_score(self.target_mask, self.before, after, self.head_mask).f1)
 
     def score(self, actions: np.ndarray, displacement: np.ndarray):
         """Objective terms for (B, 4) metric actions and (B, M, D) predicted displacements."""

@@ -112,6 +112,7 @@ properties:
       device: {type: string, x-robe-names: devices, description: "Where to train; auto = cuda if available."}
       threads: {type: integer, minimum: 1, description: CPU threads (and Snakemake threads) of a training job.}
       coverage_weight: {type: number, minimum: 0, description: "Weight of a loss on the body points' coverage after the pull (soft coverage under the predicted nodes against the simulated coverage, robe.model.coverage) beside the displacement loss; 0 = the paper's loss alone."}
+      pair_weight: {type: number, minimum: 0, description: "Weight of a loss on the change in the body points' coverage between two pulls of one settled scene (the squared difference of their coverage errors, robe.model.coverage); training batches then hold whole scenes; 0 = off."}
   models:
     description: Model variants, by name (the name becomes a wildcard and a run name).
     type: object
@@ -146,6 +147,7 @@ properties:
         lr: {type: number, exclusiveMinimum: 0, description: Overrides train.lr.}
         seed: {type: integer, minimum: 0, description: Overrides train.seed.}
         coverage_weight: {type: number, minimum: 0, description: Overrides train.coverage_weight.}
+        pair_weight: {type: number, minimum: 0, description: Overrides train.pair_weight.}
   ppo:
     description: PPO baseline training, one policy per target (robe.baselines.ppo.config.PPOConfig; defaults from it).
     type: object

@@ -18,6 +18,7 @@ from robe.data.dataset import (
     split_indices,
 )
 from robe.files import sha256, write_json, write_npz
+from robe.geometry.body import N_POINTS
 from robe.sim.settings import DEFAULT
 
 NX, NY = 28, 38
@@ -232,3 +233,12 @@ def test_graph_dataset_for_both_observations(merged):
         lo_v, hi_v = gv.x[:, :2].min(0).values, gv.x[:, :2].max(0).values
         np.testing.assert_allclose(lo_s.numpy(), lo_v.numpy(), atol=0.06)
         np.testing.assert_allclose(hi_s.numpy(), hi_v.numpy(), atol=0.06)
+
+
+def test_graphs_for_the_coverage_losses_hold_their_body_points_and_scene(merged):
+    path = merged[0]
+    data = ClothGraphDataset(path, "train", GraphSettings(), limit=3, points=True)
+    for i in range(3):
+        assert data[i].points.shape == (N_POINTS, 2)
+        assert int(data[i].scene) == int(data.raw["scene_seed"][i])
+    assert getattr(ClothGraphDataset(path, "train", limit=1)[0], "scene", None) is None

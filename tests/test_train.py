@@ -14,6 +14,7 @@ from robe.data.graph import build_graph
 from robe.model.network import ClothDynamics, ModelConfig
 from robe.model.settings import TrainConfig
 from robe.model.training import (
+    SceneBatches,
     displacement_errors,
     evaluate_loss,
     resolve_device,
@@ -111,6 +112,33 @@ def test_train_rejects_empty_sets():
     train_set = tiny_graphs(2, seed=0)
     with pytest.raises(ValueError, match="at least one graph"):
         train(fresh_model(train_set), train_set, [], CFG)
+
+
+def test_scene_batches_keep_each_scenes_pulls_together_in_a_seeded_order():
+    scenes = [10, 11, 10, 12, 11, 10, 13, 12, 14, 10]  # scene 10 has 4 pulls, 14 one
+
+    def batches(seed):
+        return list(SceneBatches(scenes, 5, torch.Generator().manual_seed(seed)))
+
+    first = batches(0)
+    assert sorted(i for b in first for i in b) == list(range(len(scenes)))
+    for b in first:
+        assert len(b) <= 5
+        for scene in {scenes[i] for i in b}:  # a scene in a batch brings all its pulls
+            assert {i for i in b if scenes[i] == scene} == {
+                i for i, s in enumerate(scenes) if s == scene
+            }
+    assert batches(0) == first
+    assert any(batches(seed) != first for seed in (1, 2, 3))
+
+
+def test_the_pair_loss_needs_each_graphs_scene():
+    train_set = tiny_graphs(2, seed=0)
+    cfg = TrainConfig(epochs=1, batch_size=2, seed=0, device="cpu", pair_weight=1.0)
+    with pytest.raises(ValueError, match="need each graph's scene"):
+        train(fresh_model(train_set), train_set, train_set, cfg)
+    with pytest.raises(ValueError, match="pair_weight must be >= 0"):
+        TrainConfig(pair_weight=-1.0)
 
 
 def test_displacement_errors_separate_moved_and_unmoved():

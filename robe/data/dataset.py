@@ -138,7 +138,8 @@ def _graphs(
     arrays: dict, settings: GraphSettings, rows=None, mesh: Mesh | None = None, points=False
 ):
     """Graphs of the samples ``rows`` (all by default); with ``points`` each also holds its
-    person's body points (``points`` (P, 2), for the coverage loss: robe.model.coverage)."""
+    person's body points (``points`` (P, 2)) and its settled scene's seed (``scene`` (1,)),
+    for the coverage losses (robe.model.coverage)."""
     rows = range(len(arrays["action"])) if rows is None else rows
     samples = mesh.samples() if settings.observation == "surface" else None
     out = []
@@ -160,6 +161,7 @@ def _graphs(
         if points:
             bp = body_points(arrays["pose"][i], arrays["body"][i]).points
             graph.points = torch.from_numpy(bp.astype(np.float32))
+            graph.scene = torch.tensor([int(arrays["scene_seed"][i])])
         out.append(graph)
     return out
 

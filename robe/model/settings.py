@@ -22,7 +22,8 @@ class TrainConfig:
     batch; speed only), workers (DataLoader worker processes collating batches; 0 = in the
     main process; the order is the seed's either way), coverage_weight (weight of the loss
     on the body points' coverage beside the displacement loss, ``robe.model.coverage``;
-    0 = the paper's loss alone).
+    0 = the paper's loss alone), pair_weight (weight of the loss on the change in that
+    coverage between two pulls of one scene; batches then hold whole scenes).
     """
 
     epochs: int = 60
@@ -37,6 +38,7 @@ class TrainConfig:
     eval_batch_size: int = 100
     workers: int = 0
     coverage_weight: float = 0.0
+    pair_weight: float = 0.0
 
     def __post_init__(self) -> None:
         if self.epochs < 1 or self.batch_size < 1 or self.eval_batch_size < 1:
@@ -47,8 +49,11 @@ class TrainConfig:
             raise ValueError(f"device must be one of {DEVICES}, got {self.device!r}")
         if self.schedule not in SCHEDULES:
             raise ValueError(f"schedule must be one of {SCHEDULES}, got {self.schedule!r}")
-        if min(self.threads, self.grad_clip, self.workers, self.coverage_weight) < 0:
-            raise ValueError("threads, grad_clip, workers and coverage_weight must be >= 0")
+        weights = (self.coverage_weight, self.pair_weight)
+        if min(self.threads, self.grad_clip, self.workers, *weights) < 0:
+            raise ValueError(
+                "threads, grad_clip, workers, coverage_weight and pair_weight must be >= 0"
+            )
         if not 0 < self.lr_final_factor <= 1:
             raise ValueError(f"lr_final_factor must lie in (0, 1], got {self.lr_final_factor}")
 

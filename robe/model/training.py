@@ -2,7 +2,9 @@
 
 Adam on the MSE between normalised prediction and normalised target (paper: batch 100,
 lr 1e-4, 250 epochs; with ``coverage_weight`` also a term on the body points' coverage,
-``robe.model.coverage``), graphs shuffled by a seeded generator so that a seed fixes the order;
+and with ``pair_weight`` one on its change between pulls of a scene, ``robe.model.coverage``),
+graphs shuffled by a seeded generator so that a seed fixes the order (with ``pair_weight``
+whole scenes are shuffled, so that a batch holds every pull of its scenes);
 the kept weights are those of the epoch with the lowest validation loss.
 """
 
@@ -17,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 from torch import Tensor
-from torch.utils.data import RandomSampler
+from torch.utils.data import RandomSampler, Sampler
 from torch_geometric.data import Data
 from torch_geometric.loader import DataLoader
 
@@ -57,22 +59,53 @@ class TrainResult:
     best_val_loss: float = math.inf
 
 
+class SceneBatches(Sampler[list[int]]):
+    """Batches of whole scenes: the scenes (graphs sharing a ``scene`` id) in an order drawn
+    by ``generator``, packed into batches of at most ``batch_size`` graphs (a scene with
+    more pulls than that fills a batch of its own)."""
+
+    def __init__(self, scenes: Sequence[int], batch_size: int, generator: torch.Generator):
+        groups: dict[int, list[int]] = {}
+        for index, scene in enumerate(scenes):
+            groups.setdefault(int(scene), []).append(index)
+        self.groups = list(groups.values())
+        self.batch_size = batch_size
+        self.generator = generator
+
+    def __iter__(self):
+        batch: list[int] = []
+        for g in torch.randperm(len(self.groups), generator=self.generator).tolist():
+            group = self.groups[g]
+            if batch and len(batch) + len(group) > self.batch_size:
+                yield batch
+                batch = []
+            batch.extend(group)
+        if batch:
+            yield batch
+
+
 def _loader(
     dataset: Sequence[Data],
     batch_size: int,
     generator: torch.Generator | None = None,
     workers: int = 0,
+    by_scene: bool = False,
 ) -> DataLoader:
     """Batches of `dataset` in order, or shuffled by `generator` alone (the sampler owns
-    it, so the order does not depend on the number of workers)."""
+    it, so the order does not depend on the number of workers); `by_scene`: shuffled
+    scene by scene (`SceneBatches`, from each graph's ``scene``)."""
+    workers_kw = {"num_workers": workers, "persistent_workers": workers > 0}
+    if by_scene:
+        missing = [i for i, g in enumerate(dataset) if getattr(g, "scene", None) is None]
+        if missing:
+            raise ValueError(
+                f"batches by scene need each graph's scene; graph {missing[0]} has none "
+                "(ClothGraphDataset(..., points=True) adds it)"
+            )
+        batches = SceneBatches([int(g.scene) for g in dataset], batch_size, generator)
+        return DataLoader(dataset, batch_sampler=batches, **workers_kw)
     sampler = None if generator is None else RandomSampler(dataset, generator=generator)
-    return DataLoader(
-        dataset,
-        batch_size=batch_size,
-        sampler=sampler,
-        num_workers=workers,
-        persistent_workers=workers > 0,
-    )
+    return DataLoader(dataset, batch_size=batch_size, sampler=sampler, **workers_kw)
 
 
 def _model_device(model: ClothDynamics) -> torch.device:
@@ -105,7 +138,7 @@ def train(
     model.to(device)
     optimiser = torch.optim.Adam(model.parameters(), lr=cfg.lr)
     generator = torch.Generator().manual_seed(cfg.seed)
-    loader = _loader(train_set, cfg.batch_size, generator, cfg.workers)
+    loader = _loader(train_set, cfg.batch_size, generator, cfg.workers, cfg.pair_weight > 0)
     result = TrainResult(best_state=_cpu_state(model))
     for epoch in range(1, cfg.epochs + 1):
         t0 = time.perf_counter()
@@ -117,7 +150,7 @@ def train(
         for batch in loader:
             batch = batch.to(device)
             optimiser.zero_grad(set_to_none=True)
-            loss = training_loss(model, batch, cfg.coverage_weight)
+            loss = training_loss(model, batch, cfg.coverage_weight, cfg.pair_weight)
             loss.backward()
             if cfg.grad_clip:
                 torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)

@@ -96,7 +96,8 @@ def train_variant(
     """Train one variant, log it to MLflow, write the three outputs."""
     t0 = time.perf_counter()
     graph = params.graph
-    points = params.train.coverage_weight > 0  # the coverage loss needs the body points
+    # The coverage losses need the body points (and the pair term each graph's scene).
+    points = params.train.coverage_weight > 0 or params.train.pair_weight > 0
     train_set = ClothGraphDataset(
         manifest, "train", graph, limit=params.train_samples, points=points
     )

@@ -371,15 +371,15 @@ def test_the_bed_ensemble_trains_two_more_seeds_of_the_combo_model(tmp_path):
     assert "results/eval/robe-gnn2d_combo_bed_ens/combo/shard-0.parquet" in out
 
 
-def test_the_coverage_experiment_trains_three_combo_models_and_no_default(tmp_path):
-    """config/bed_cover.yaml on config/bed.yaml: the combo model and its two coverage-loss
-    twins train on the same ten combo shards; the combo model is the main row, so the
-    default gnn2d is neither trained nor planned with."""
+def test_the_scored_loss_experiment_trains_five_combo_models_and_no_default(tmp_path):
+    """config/bed_cover.yaml on config/bed.yaml: the combo model and its four twins with the
+    coverage or the pair loss train on the same ten combo shards; the combo model is the
+    main row, so the default gnn2d is neither trained nor planned with."""
     out = planned_overlay(tmp_path, "results/tables/differences.md", "bed.yaml", "bed_cover.yaml")
     counts = job_counts(out)
     assert counts["collect_shard"] == 10 + 4 + 10
-    assert counts["train_model"] == 3
-    assert "results/models/gnn2d_combo_bed_cover1/model.pt" in out
+    assert counts["train_model"] == 5
+    assert "results/models/gnn2d_combo_bed_pair3/model.pt" in out
     assert "results/models/gnn2d/model.pt" not in out
     assert "results/eval/robe-gnn2d_combo_bed/combo/shard-0.parquet" in out
 

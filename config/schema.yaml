@@ -139,6 +139,8 @@ properties:
           propertyNames: {enum: [training, body, pose, blanket, combo]}
           additionalProperties: {type: integer, minimum: 0}
           description: "Train on random data of these distributions instead of the training data, this many shards each (numbered after data.shards', so fresh scenes outside every held-out set; a dataset of its own, results/data/rounds/<variant>/): blanket placements, bodies and poses varied in the data. The paper trains on the training distribution only."
+        near_rule: {type: number, exclusiveMinimum: 0, maximum: 1, description: "With shards_of: draw this share of the pulls near the geometric rule's action for a target drawn at random (a Gaussian of near_sigma around it in the normalised action space, where the warm-started planner searches) and the rest uniformly; the variant collects shards of its own on the same scenes as the random shards of those numbers. The paper's data is uniform."}
+        near_sigma: {type: number, exclusiveMinimum: 0, description: "With near_rule: the Gaussian's standard deviation in the normalised [-1, 1]^4 action space (default plan.sigma0, the planner's initial step)."}
         data_of: {type: string, description: "Train on the dataset of this aggregation round's variant or of a variant with extra_shards (for example a round's data at another number of epochs)."}
         hidden: {type: integer, minimum: 4, description: Latent width (default the model's).}
         steps: {type: integer, minimum: 1, description: Message-passing steps (default 4).}

@@ -24,6 +24,32 @@ rule collect_shard:
         "scripts/collect_shard.py"
 
 
+# A variant's own shards with a share of the pulls near the geometric rule's action
+# (models.<v>.near_rule): the same scenes as the random shards of those numbers.
+rule collect_near:
+    wildcard_constraints:
+        variant=constraint(NEAR),
+    output:
+        npz="results/data/rounds/{variant}/{distribution}-{shard}.npz",
+        meta="results/data/rounds/{variant}/{distribution}-{shard}.json",
+    log:
+        "logs/collect_near/{variant}-{distribution}-{shard}.log",
+    benchmark:
+        "benchmarks/collect_near/{variant}-{distribution}-{shard}.tsv"
+    params:
+        samples=config["data"]["samples_per_shard"],
+        actions_per_scene=config["data"]["actions_per_scene"],
+        max_retries=config["data"]["max_retries"],
+        seed=config["seed"],
+        sim=config["sim"],
+        near=lambda wildcards: grid.near_settings(config, wildcards.variant),
+        code=script_hash("collect_shard"),
+    threads: 1
+    priority: 10
+    script:
+        "scripts/collect_shard.py"
+
+
 rule merge_data:
     input:
         npz=shard_files("npz"),

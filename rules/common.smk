@@ -16,6 +16,7 @@ IMPORTED = [v for v in VARIANTS if "file" in config["models"][v]]
 TRAINED = [v for v in VARIANTS if v not in ENSEMBLES + IMPORTED]
 ROUNDS = grid.round_variants(config)
 EXTRA = grid.extra_variants(config)
+NEAR = grid.near_variants(config)
 
 
 def constraint(names):
@@ -46,7 +47,8 @@ def variant_config(wildcards):
     """A params function: the config of one model variant (the keys that say where its data
     comes from are the workflow's, not the training's)."""
     spec = config["models"][wildcards.variant]
-    return {k: v for k, v in spec.items() if k not in ("extra_shards", "shards_of", "data_of")}
+    data_keys = ("extra_shards", "shards_of", "data_of", "near_rule", "near_sigma")
+    return {k: v for k, v in spec.items() if k not in data_keys}
 
 
 def ppo_settings(section):

@@ -108,3 +108,43 @@ def test_tampered_shard_fails_merge_by_name(collected, tmp_path):
             tmp_path / "m.json",
             split=SplitSettings(),
         )
+
+
+@pytest.mark.slow
+def test_near_rule_pulls_lie_near_the_rules_action_on_the_random_shards_scenes(collected, tmp_path):
+    from dataclasses import replace
+
+    from robe.baselines.geometric import geometric_action
+    from robe.geometry.bed import ACTION_HIGH, ACTION_LOW, unscale_action
+    from robe.geometry.body import TARGETS
+    from robe.planning.cmaes import rule_action
+    from robe.sim.distributions import make_scene
+
+    root, params, _ = collected
+
+    def rule(pose, cloud, target):
+        return geometric_action(pose, cloud, target).action
+
+    near = replace(params, near_rule=1.0, near_sigma=0.02)
+    with pytest.raises(ValueError, match="needs the geometric rule"):
+        collect_shard(near, tmp_path / "near.npz", tmp_path / "near.json")
+    meta = collect_shard(near, tmp_path / "near.npz", tmp_path / "near.json", rule=rule)
+    assert meta["near_rule_pulls"] == 3
+    assert meta["params"]["near_rule"] == 1.0
+    drawn, uniform = load_shard(tmp_path / "near.npz"), load_shard(root / "shard-0.npz")
+    # The same settled scenes as the random shard of that number, other actions.
+    np.testing.assert_array_equal(drawn["scene_seed"], uniform["scene_seed"])
+    np.testing.assert_array_equal(drawn["cloth_initial"], uniform["cloth_initial"])
+    assert not np.allclose(drawn["action"], uniform["action"])
+    with make_scene("training", int(drawn["scene_seed"][0])) as scene:
+        rules = np.array(
+            [
+                unscale_action(rule_action(scene.surface, scene.pose, t, ACTION_LOW, ACTION_HIGH))
+                for t in TARGETS
+            ]
+        )
+    for action in drawn["action"][:2]:
+        gap = np.linalg.norm(rules - unscale_action(action), axis=1).min()
+        assert gap < 0.02 * 5  # within five of its standard deviations of some target's rule
+    with pytest.raises(ValueError, match="near_rule"):
+        collect_shard(replace(params, near_rule=1.5), tmp_path / "x.npz", tmp_path / "x.json")

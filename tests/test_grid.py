@@ -116,6 +116,14 @@ def test_a_variant_trains_on_fresh_shards_of_other_distributions(tmp_path):
         "results/data/training/shard-11.json",
         "results/data/blanket/shard-1.json",
     ]
+    near = {"models": {"x": {"shards_of": {"combo": 2}, "near_rule": 0.5, "near_sigma": 0.1}}}
+    cfg = config(extra=near, tmp_path=tmp_path)
+    assert grid.near_variants(cfg) == ["x"]
+    assert grid.round_shards(cfg, "x", "npz") == [
+        "results/data/rounds/x/combo-1.npz",
+        "results/data/rounds/x/combo-2.npz",
+    ]
+    assert grid.near_settings(cfg, "x") == {"near_rule": 0.5, "near_sigma": 0.1}
     assert grid.ranking_outputs(config("ranking.yaml")) == [
         f"results/ranking/models/{v}/{d}.parquet"
         for v in ("gnn2d", "gnn2d_combo", "gnn2d_body", "gnn2d_cover")
@@ -129,6 +137,9 @@ def test_a_variant_trains_on_fresh_shards_of_other_distributions(tmp_path):
         ({"models": {"x": {"shards_of": {"combo": 0}}}}, "no shards"),
         ({"models": {"x": {"shards_of": {"combo": 1}, "extra_shards": 2}}}, "one dataset"),
         ({"models": {"x": {"shards_of": {"nowhere": 1}}}}, "nowhere"),
+        ({"models": {"x": {"near_rule": 0.5}}}, "need shards_of"),
+        ({"models": {"x": {"shards_of": {"combo": 1}, "near_rule": 2}}}, "near_rule"),
+        ({"models": {"x": {"shards_of": {"combo": 1}, "near_sigma": 0.1}}}, "only with near_rule"),
         ({"ranking": {"variants": ["missing"]}}, "ranking.variants"),
     ],
 )

@@ -384,6 +384,21 @@ def test_the_scored_loss_experiment_trains_five_combo_models_and_no_default(tmp_
     assert "results/eval/robe-gnn2d_combo_bed/combo/shard-0.parquet" in out
 
 
+def test_the_near_rule_experiment_collects_its_own_shards_for_two_models(tmp_path):
+    """config/bed_near.yaml on config/bed.yaml: each near variant collects ten shards of its
+    own (half the pulls near the rule's action), the combo one on the scenes of the combo
+    model's shards; three trainings, the combo model the main row."""
+    out = planned_overlay(tmp_path, "results/tables/differences.md", "bed.yaml", "bed_near.yaml")
+    counts = job_counts(out)
+    assert counts["collect_shard"] == 10 + 4 + 10
+    assert counts["collect_near"] == 10 + 10
+    assert counts["train_model"] == 3
+    assert "results/data/rounds/gnn2d_combo_bed_near/combo-10.npz" in out
+    assert "results/data/rounds/gnn2d_bed_near/training-19.npz" in out
+    assert "results/models/gnn2d/model.pt" not in out
+    assert "results/eval/robe-gnn2d_combo_bed_near/combo/shard-0.parquet" in out
+
+
 @pytest.mark.slow
 def test_a_body_aware_model_on_varied_data_is_ranked_end_to_end(tmp_path, isolated_mlflow):
     """A tiny ranking run: a body- and bed-aware model trained on a fresh combo shard, ranked
@@ -402,6 +417,7 @@ def test_a_body_aware_model_on_varied_data_is_ranked_end_to_end(tmp_path, isolat
                         "body": True,
                         "bed": True,
                         "shards_of": {"combo": 2},
+                        "near_rule": 0.5,
                     }
                 },
                 "plan": {"iterations": 2},
@@ -423,10 +439,11 @@ def test_a_body_aware_model_on_varied_data_is_ranked_end_to_end(tmp_path, isolat
         ["gnn2d_body", "combo", 1, 5.0]
     ]
     manifest = json.loads((tmp_path / "results/data/rounds/gnn2d_body/manifest.json").read_text())
-    assert [s["file"] for s in manifest["shards"]] == [
-        "../../combo/shard-1.npz",
-        "../../combo/shard-2.npz",
-    ]
+    # Its own shards, half the pulls near the rule's action, on the random shards' scenes.
+    assert [s["file"] for s in manifest["shards"]] == ["combo-1.npz", "combo-2.npz"]
+    near = json.loads((tmp_path / "results/data/rounds/gnn2d_body/combo-1.json").read_text())
+    assert near["params"]["near_rule"] == 0.5
+    assert near["params"]["near_sigma"] == 0.2
     run_id = json.loads((tmp_path / "results/models/gnn2d_body/run.json").read_text())["run_id"]
     mlflow.set_tracking_uri(f"sqlite:///{tmp_path}/results/mlflow/mlflow.db")
     metrics = mlflow.get_run(run_id).data.metrics

@@ -1,5 +1,9 @@
 """Random-interaction data collection: one shard of (initial cloth, action, final cloth).
 
+Pulls are drawn uniformly from the action space (the paper's), or a share of them near the
+geometric rule's action (``near_rule``): where the warm-started planner searches, so that
+the model learns the fine order of actions there rather than over the whole space.
+
 A shard's randomness derives from (base seed, distribution, shard) through
 ``numpy.random.SeedSequence``: the same config gives bit-identical shards on any machine
 and in any order of execution.
@@ -9,6 +13,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -16,7 +21,8 @@ import numpy as np
 
 from robe import __version__
 from robe.files import sha256, write_json, write_npz
-from robe.geometry.bed import ACTION_HIGH, ACTION_LOW
+from robe.geometry.bed import ACTION_HIGH, ACTION_LOW, scale_action, unscale_action
+from robe.geometry.body import TARGETS
 from robe.sim.distributions import DISTRIBUTIONS, make_scene
 from robe.sim.scene import ClothExplodedError
 from robe.sim.settings import DEFAULT
@@ -42,6 +48,11 @@ class CollectParams:
     actions_per_scene: int = 1
     max_retries: int = 200
     sim: dict = field(default_factory=dict)
+    #: Share of pulls drawn near the geometric rule's action for a target drawn at random.
+    near_rule: float = 0.0
+    #: Their Gaussian's standard deviation in the normalised [-1, 1]^4 action space (the
+    #: planner's initial CMA-ES step, robe.planning.settings.PlanConfig.sigma0).
+    near_sigma: float = 0.2
 
 
 def shard_seed(base_seed: int, distribution: str, shard: int) -> np.random.SeedSequence:
@@ -54,18 +65,31 @@ def sample_action(rng: np.random.Generator) -> np.ndarray:
     return rng.uniform(ACTION_LOW, ACTION_HIGH)
 
 
-def collect_shard(params: CollectParams, out: str | Path, sidecar: str | Path) -> dict:
+#: The geometric rule as collection needs it: (pose, observed cloud, target) -> its action
+#: (4,) in the simulation action space (``robe.baselines.geometric``; passed in, so that
+#: collection never imports the baselines).
+Rule = Callable[[np.ndarray, np.ndarray, str], np.ndarray]
+
+
+def collect_shard(
+    params: CollectParams, out: str | Path, sidecar: str | Path, rule: Rule | None = None
+) -> dict:
     """Simulate ``params.samples`` random pick-and-places; write the shard and its sidecar.
 
     Each settled scene serves ``actions_per_scene`` actions (exactly, by forking the settled
     world). An action's grasp is re-drawn until there is cloth under it (the rule of
     ``robe.geometry.blanket``), at most ``max_retries`` times; a scene whose cloth explodes
-    is skipped. Both are counted.
+    is skipped. Both are counted. Pulls near the rule's action (``params.near_rule``) need
+    ``rule``.
     """
     if params.distribution not in DISTRIBUTIONS:
         raise ValueError(f"unknown distribution {params.distribution!r}")
     if params.samples < 1 or params.actions_per_scene < 1:
         raise ValueError("samples and actions_per_scene must be at least 1")
+    if not 0.0 <= params.near_rule <= 1.0 or params.near_sigma <= 0:
+        raise ValueError("near_rule must lie in [0, 1] and near_sigma be positive")
+    if params.near_rule > 0 and rule is None:
+        raise ValueError("near_rule > 0 needs the geometric rule (rule=...)")
     settings = DEFAULT.with_overrides(params.sim)
     ss = shard_seed(params.base_seed, params.distribution, params.shard)
     scene_ss, action_ss = ss.spawn(2)
@@ -74,7 +98,7 @@ def collect_shard(params: CollectParams, out: str | Path, sidecar: str | Path) -
     scene_seeds = iter(np.random.default_rng(scene_ss).integers(0, 2**31 - 1, size=10**6))
 
     rows: dict[str, list] = {k: [] for k in SHARD_KEYS}
-    exploded, skipped_scenes, total_retries, below = 0, 0, 0, 0
+    exploded, skipped_scenes, total_retries, below, near = 0, 0, 0, 0, 0
     t0 = time.perf_counter()
     while len(rows["action"]) < params.samples:
         seed = int(next(scene_seeds))
@@ -87,7 +111,14 @@ def collect_shard(params: CollectParams, out: str | Path, sidecar: str | Path) -
         with scene:
             initial = scene.cloth.astype(np.float32)
             for _ in range(min(params.actions_per_scene, params.samples - len(rows["action"]))):
-                action, retries = _valid_action(scene, action_rng, params.max_retries)
+                # Drawn only with near_rule > 0, so random shards stay as they were.
+                if params.near_rule > 0 and action_rng.random() < params.near_rule:
+                    action, retries = _near_action(
+                        scene, rule, action_rng, params.near_sigma, params.max_retries
+                    )
+                    near += action is not None
+                else:
+                    action, retries = _valid_action(scene, action_rng, params.max_retries)
                 total_retries += retries
                 if action is None:
                     skipped_scenes += 1
@@ -143,6 +174,7 @@ def collect_shard(params: CollectParams, out: str | Path, sidecar: str | Path) -
         "exploded": exploded,
         "skipped_scenes": skipped_scenes,
         "vertices_below_mattress": below,  # diagnostic, summed over samples
+        "near_rule_pulls": near,
         "seconds": round(time.perf_counter() - t0, 2),
         "sha256": sha256(out),
         "robe_version": __version__,
@@ -155,6 +187,20 @@ def _valid_action(scene, rng: np.random.Generator, max_retries: int):
     """Draw actions until the grasp lands on the cloth; (action or None, re-draws used)."""
     for retries in range(max_retries + 1):
         action = sample_action(rng)
+        if scene.grasp_point(action[:2]) is not None:
+            return action, retries
+    return None, max_retries
+
+
+def _near_action(scene, rule: Rule, rng: np.random.Generator, sigma: float, max_retries: int):
+    """The rule's action for a random target moved by a Gaussian of ``sigma`` (normalised
+    space, clipped into it), re-drawn until the grasp lands on the cloth; (action or None,
+    re-draws used)."""
+    target = TARGETS[int(rng.integers(len(TARGETS)))]
+    centre = np.clip(rule(scene.pose, scene.surface, target), ACTION_LOW, ACTION_HIGH)
+    centre = unscale_action(centre)
+    for retries in range(max_retries + 1):
+        action = scale_action(np.clip(centre + sigma * rng.standard_normal(4), -1.0, 1.0))
         if scene.grasp_point(action[:2]) is not None:
             return action, retries
     return None, max_retries

@@ -163,6 +163,10 @@ def cross_key_problems(config: dict) -> list[str]:
             problems.append(f"models.{name}: extra_shards or shards_of (a variant has one dataset)")
         if "shards_of" in spec and not any(spec["shards_of"].values()):
             problems.append(f"models.{name}.shards_of: no shards (at least one distribution > 0)")
+        if ("near_rule" in spec or "near_sigma" in spec) and "shards_of" not in spec:
+            problems.append(f"models.{name}: near_rule and near_sigma need shards_of")
+        if "near_sigma" in spec and "near_rule" not in spec:
+            problems.append(f"models.{name}.near_sigma: only with near_rule")
         if "file" in spec and "ensemble_of" in spec:
             problems.append(f"models.{name}: a variant is read from a file or an ensemble")
     unknown = [v for v in config["ranking"]["variants"] if v not in models]

@@ -13,7 +13,7 @@ model. Each is its own job, so adding or changing one reruns nothing else.
 from __future__ import annotations
 
 from robe.geometry.body import TARGETS
-from robe.planning.settings import planner_name
+from robe.planning.settings import PlanConfig, planner_name
 from robe.sim.distributions import DISTRIBUTIONS
 
 #: Names of ``evaluate.methods``: robe_multi is RoBE in a closed loop of up to three actions,
@@ -95,6 +95,22 @@ def extra_variants(config: dict) -> list[str]:
     ]
 
 
+def near_variants(config: dict) -> list[str]:
+    """``shards_of`` variants whose data draws a share of its pulls near the geometric rule's
+    action (``near_rule``): shards of their own, ``results/data/rounds/<v>/<d>-<k>.npz``."""
+    return [
+        v for v, spec in config["models"].items() if spec.get("shards_of") and spec.get("near_rule")
+    ]
+
+
+def near_settings(config: dict, variant: str) -> dict:
+    """A near variant's collection settings (``robe.data.collect.CollectParams``): its share
+    of pulls near the rule and their spread (default: the planner's initial CMA-ES step)."""
+    spec = config["models"][variant]
+    sigma = spec.get("near_sigma", config["plan"].get("sigma0", PlanConfig.sigma0))
+    return {"near_rule": float(spec["near_rule"]), "near_sigma": float(sigma)}
+
+
 def round_of(config: dict, variant: str) -> int:
     """The round number of a round variant (``round_variants``)."""
     return round_variants(config).index(variant) + 1
@@ -115,7 +131,7 @@ def round_shards(config: dict, variant: str, ext: str) -> list[str]:
     agg, base = config["aggregation"], shard_files(config, "training", ext)
     spec = config["models"].get(variant, {})
     if spec.get("shards_of"):
-        return own_shards(config, spec["shards_of"], ext)
+        return own_shards(config, spec["shards_of"], ext, variant)
     extra = spec.get("extra_shards")
     if extra:
         n = config["data"]["shards"]["training"]
@@ -126,14 +142,20 @@ def round_shards(config: dict, variant: str, ext: str) -> list[str]:
     ]
 
 
-def own_shards(config: dict, shards_of: dict, ext: str) -> list[str]:
+def own_shards(config: dict, shards_of: dict, ext: str, variant: str | None = None) -> list[str]:
     """A ``shards_of`` dataset's shards: per distribution, that many random shards numbered
     after the ones ``data.shards`` configures. So they are fresh scenes, never in a
     distribution's held-out set (its configured shards), nor in the default's training data,
-    nor in the evaluation (whose scene seeds are another stream)."""
+    nor in the evaluation (whose scene seeds are another stream). A variant with
+    ``near_rule`` collects its own (``near_variants``), on the same scenes as the random
+    shards of those numbers."""
     configured = config["data"]["shards"]
+    if variant in near_variants(config):
+        pattern = f"results/data/rounds/{variant}/{{d}}-{{k}}.{ext}"
+    else:
+        pattern = f"results/data/{{d}}/shard-{{k}}.{ext}"
     return [
-        f"results/data/{d}/shard-{k}.{ext}"
+        pattern.format(d=d, k=k)
         for d in DISTRIBUTIONS
         for k in range(configured.get(d, 0), configured.get(d, 0) + int(shards_of.get(d, 0)))
     ]

@@ -4,10 +4,10 @@
 #     --configfile config/config.yaml config/bed.yaml config/bed_near.yaml
 # The warm-started planner searches near the geometric rule's action (CMA-ES from it with an
 # initial step of 0.2 in the normalised action space), where the models order actions worst;
-# uniform random pulls put about one in twelve there. Here half of each variant's pulls are
-# the rule's action for a target drawn at random, moved by a Gaussian of that step
-# (models.<v>.near_rule, robe.data.collect), the rest uniform, at the same budget of 500
-# samples:
+# of uniform random pulls on combo scenes 5.5% lie within 0.4 (normalised) of some target's
+# rule action. Here half of each variant's pulls are the rule's action for a target drawn
+# at random, moved by a Gaussian of that step (models.<v>.near_rule, robe.data.collect),
+# the rest uniform, at the same budget of 500 samples:
 # - gnn2d_combo_bed_near: gnn2d_combo_bed's recipe (bed features, 10 combo shards) on the
 #   same settled scenes as gnn2d_combo_bed's data, only the pulls differ;
 # - gnn2d_bed_near: gnn2d_bed's recipe on 10 fresh training-distribution shards.

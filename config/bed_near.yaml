@@ -9,7 +9,7 @@
 # at random, moved by a Gaussian of that step (models.<v>.near_rule, robe.data.collect),
 # the rest uniform, at the same budget of 500 samples:
 # - gnn2d_combo_bed_near: gnn2d_combo_bed's recipe (bed features, 10 combo shards) on the
-#   same settled scenes as gnn2d_combo_bed's data, only the pulls differ;
+#   same scene-seed stream as gnn2d_combo_bed's data, the pulls differ;
 # - gnn2d_bed_near: gnn2d_bed's recipe on 10 fresh training-distribution shards.
 # gnn2d_combo_bed is the main row on 50 paired scenes of training and combo; the new models
 # are ranked on the same 20 scenes and planned with on the first 30 of both.

@@ -25,7 +25,7 @@ rule collect_shard:
 
 
 # A variant's own shards with a share of the pulls near the geometric rule's action
-# (models.<v>.near_rule): the same scenes as the random shards of those numbers.
+# (models.<v>.near_rule): the same scene-seed stream as the random shards of those numbers.
 rule collect_near:
     wildcard_constraints:
         variant=constraint(NEAR),
@@ -43,11 +43,11 @@ rule collect_near:
         seed=config["seed"],
         sim=config["sim"],
         near=lambda wildcards: grid.near_settings(config, wildcards.variant),
-        code=script_hash("collect_shard"),
+        code=script_hash("collect_near"),
     threads: 1
     priority: 10
     script:
-        "scripts/collect_shard.py"
+        "scripts/collect_near.py"
 
 
 rule merge_data:

@@ -32,6 +32,9 @@ def test_collection_covers_the_simulator_and_the_bed() -> None:
     # Scoring and tables are not the collection's business.
     assert "robe/geometry/objective.py" not in files
     assert "robe/evaluation/tables.py" not in files
+    # The rule the near pulls are drawn around is the near shards' business only.
+    assert "robe/baselines/geometric.py" not in files
+    assert "robe/baselines/geometric.py" in rel(module_closure(SCRIPTS / "collect_near.py", ROOT))
 
 
 def test_names_a_package_exports_lazily_are_in_the_closure(tmp_path) -> None:

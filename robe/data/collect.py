@@ -87,7 +87,10 @@ def collect_shard(
     if params.samples < 1 or params.actions_per_scene < 1:
         raise ValueError("samples and actions_per_scene must be at least 1")
     if not 0.0 <= params.near_rule <= 1.0 or params.near_sigma <= 0:
-        raise ValueError("near_rule must lie in [0, 1] and near_sigma be positive")
+        raise ValueError(
+            f"near_rule must lie in [0, 1] and near_sigma be positive, got "
+            f"{params.near_rule} and {params.near_sigma}"
+        )
     if params.near_rule > 0 and rule is None:
         raise ValueError("near_rule > 0 needs the geometric rule (rule=...)")
     settings = DEFAULT.with_overrides(params.sim)
@@ -112,11 +115,11 @@ def collect_shard(
             initial = scene.cloth.astype(np.float32)
             for _ in range(min(params.actions_per_scene, params.samples - len(rows["action"]))):
                 # Drawn only with near_rule > 0, so random shards stay as they were.
-                if params.near_rule > 0 and action_rng.random() < params.near_rule:
+                drawn_near = params.near_rule > 0 and action_rng.random() < params.near_rule
+                if drawn_near:
                     action, retries = _near_action(
                         scene, rule, action_rng, params.near_sigma, params.max_retries
                     )
-                    near += action is not None
                 else:
                     action, retries = _valid_action(scene, action_rng, params.max_retries)
                 total_retries += retries
@@ -141,6 +144,7 @@ def collect_shard(
                     ("retries", retries),
                 ):
                     rows[key].append(value)
+                near += drawn_near
                 done = len(rows["action"])
                 elapsed = time.perf_counter() - t0
                 log.info(

@@ -147,7 +147,7 @@ def own_shards(config: dict, shards_of: dict, ext: str, variant: str | None = No
     after the ones ``data.shards`` configures. So they are fresh scenes, never in a
     distribution's held-out set (its configured shards), nor in the default's training data,
     nor in the evaluation (whose scene seeds are another stream). A variant with
-    ``near_rule`` collects its own (``near_variants``), on the same scenes as the random
+    ``near_rule`` collects its own (``near_variants``), on the same scene seeds as the random
     shards of those numbers."""
     configured = config["data"]["shards"]
     if variant in near_variants(config):

@@ -55,6 +55,21 @@ class CollectParams:
     near_sigma: float = 0.2
 
 
+def job_params(wildcards, params, **near) -> CollectParams:
+    """The settings of one collection job from its Snakemake wildcards (distribution, shard)
+    and params (rules/collect.smk); ``near`` adds ``near_rule`` and ``near_sigma``."""
+    return CollectParams(
+        distribution=wildcards.distribution,
+        shard=int(wildcards.shard),
+        samples=int(params.samples),
+        base_seed=int(params.seed),
+        actions_per_scene=int(params.actions_per_scene),
+        max_retries=int(params.max_retries),
+        sim=dict(params.sim),
+        **near,
+    )
+
+
 def shard_seed(base_seed: int, distribution: str, shard: int) -> np.random.SeedSequence:
     """The seed sequence of one shard: a function of (base seed, distribution, shard) only."""
     return np.random.SeedSequence([base_seed, DISTRIBUTIONS.index(distribution), shard])

@@ -5,19 +5,7 @@ passed in, so that the random shards' code hash does not follow the baseline's c
 import logging
 
 from robe.baselines.geometric import geometric_action
-from robe.data.collect import CollectParams, collect_shard
-
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
-params = CollectParams(
-    distribution=snakemake.wildcards.distribution,
-    shard=int(snakemake.wildcards.shard),
-    samples=int(snakemake.params.samples),
-    base_seed=int(snakemake.params.seed),
-    actions_per_scene=int(snakemake.params.actions_per_scene),
-    max_retries=int(snakemake.params.max_retries),
-    sim=dict(snakemake.params.sim),
-    **dict(snakemake.params.near),
-)
+from robe.data.collect import collect_shard, job_params
 
 
 def rule(pose, cloud, target):
@@ -25,4 +13,6 @@ def rule(pose, cloud, target):
     return geometric_action(pose, cloud, target).action
 
 
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
+params = job_params(snakemake.wildcards, snakemake.params, **snakemake.params.near)
 collect_shard(params, snakemake.output.npz, snakemake.output.meta, rule=rule)

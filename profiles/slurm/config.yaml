@@ -32,6 +32,9 @@ set-resources:
   collect_shard:
     runtime: 120           # 50 samples x ~5-7 s, with margin
     mem_mb: 2000
+  collect_near:
+    runtime: 120           # as collect_shard (measured: 200 s for 50 samples here)
+    mem_mb: 2000
   merge_data:
     runtime: 60
     mem_mb: 16000          # 10,000 samples x 2 clouds in memory at paper scale

@@ -150,7 +150,7 @@ def own_shards(config: dict, shards_of: dict, ext: str, variant: str | None = No
     ``near_rule`` collects its own (``near_variants``), on the same scene seeds as the random
     shards of those numbers."""
     configured = config["data"]["shards"]
-    if variant in near_variants(config):
+    if variant is not None and config["models"][variant].get("near_rule"):
         pattern = f"results/data/rounds/{variant}/{{d}}-{{k}}.{ext}"
     else:
         pattern = f"results/data/{{d}}/shard-{{k}}.{ext}"

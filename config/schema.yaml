@@ -196,18 +196,19 @@ properties:
       grasp: {type: string, enum: [any, cloth], description: "Grasps CMA-ES tries: anywhere in the action space (the reference's), or moved to the nearest observed cloth point (every candidate holds cloth)."}
       risk: {type: number, minimum: 0, description: "With an ensemble model: score candidates by the members' mean objective minus risk times their spread."}
   aggregation:
-    description: "On-policy data aggregation (robe.data.aggregate): round r plans with the round r-1 model (round 0: base) on fresh training-distribution scenes, executes the plan and the search's next-best candidates, adds them to the data and trains <base>_r<r> on everything so far (a model variant with the base's settings)."
+    description: "On-policy data aggregation (robe.data.aggregate): round r plans with the round r-1 model (round 0: base) on fresh scenes of aggregation.distribution, executes the plan and the search's next-best candidates, adds them to the data and trains <base>_r<r> on everything so far (a model variant with the base's settings)."
     type: object
     additionalProperties: false
     default: {}
     properties:
       rounds: {type: integer, minimum: 0, default: 0, description: "Rounds R (0: no aggregation); adds the variants <base>_r1 .. <base>_rR."}
-      base: {type: string, pattern: "^[A-Za-z0-9_]+$", default: gnn2d, description: The trained variant of round 0 (random data only).}
+      base: {type: string, pattern: "^[A-Za-z0-9_]+$", default: gnn2d, description: "The trained variant of round 0; every round trains on its dataset (the random training data, or its shards_of or extra_shards) and the rounds so far."}
+      distribution: {type: string, enum: [training, body, pose, blanket, combo], default: training, description: "The distribution of the rounds' fresh scenes (the paper's protocol: training; combo, where plans are over-rated most)."}
       planner: {type: [string, "null"], pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?(-trust[0-9.]+)?)?(-jitter[0-9.]+)?(-cloth)?$", default: null, description: "The planner that collects (null: evaluate.readings[0], the main planner)."}
       shards: {type: integer, minimum: 1, default: 4, description: Collection jobs per round.}
       scenes_per_shard: {type: integer, minimum: 1, default: 10, description: Fresh scenes per job.}
       actions_per_scene: {type: integer, minimum: 1, default: 4, description: "Actions executed per scene: the plan, then the search's next-best distinct candidates (exploration)."}
-      control_shards: {type: integer, minimum: 0, default: 0, description: "More random training shards for the equal-budget control <base>_random (trained on the random data and these; 0: no control). Size them to the rounds' samples."}
+      control_shards: {type: integer, minimum: 0, default: 0, description: "More random shards for the equal-budget control <base>_random (trained on the base's data and these: training shards, or with a shards_of base more shards of aggregation.distribution; 0: no control). Size them to the rounds' samples."}
   ranking:
     description: "The ranking measurement (robe.evaluation.ranking; rules/ranking.smk): on settled scenes of their own, whether each model orders actions as the simulator does (results/tables/ranking.md, and metrics ranking.<distribution>.* of each model's training run). Planned with the main planner (evaluate.readings[0])."
     type: object

@@ -1,6 +1,6 @@
 # On-policy data aggregation (config key `aggregation`): round r plans with the round r-1
-# model on fresh training scenes, then <base>_r<r> trains on the random data and every round
-# so far (train_model, with the round's manifest); a variant with extra_shards (such as
+# model on fresh scenes of aggregation.distribution, then <base>_r<r> trains on the base's
+# data and every round so far (train_model, with the round's manifest); a variant with extra_shards (such as
 # <base>_random, the rounds' equal-budget control) on the random data and more random shards.
 
 
@@ -20,6 +20,7 @@ rule collect_round:
         "benchmarks/collect_round/{variant}-{shard}.tsv"
     params:
         round=round_number,
+        distribution=config["aggregation"]["distribution"],
         scenes=config["aggregation"]["scenes_per_shard"],
         actions_per_scene=config["aggregation"]["actions_per_scene"],
         planner=config["aggregation"]["planner"] or config["evaluate"]["readings"][0],

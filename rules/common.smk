@@ -47,8 +47,7 @@ def variant_config(wildcards):
     """A params function: the config of one model variant (the keys that say where its data
     comes from are the workflow's, not the training's)."""
     spec = config["models"][wildcards.variant]
-    data_keys = ("extra_shards", "shards_of", "data_of", "near_rule", "near_sigma")
-    return {k: v for k, v in spec.items() if k not in data_keys}
+    return {k: v for k, v in spec.items() if k not in grid.DATA_KEYS}
 
 
 def ppo_settings(section):

@@ -73,9 +73,53 @@ def test_a_variant_can_train_on_a_rounds_dataset_with_its_own_settings():
     assert any("models.gnn2d_e60.data_of" in p for p in cross_key_problems(bad))
 
 
+def test_rounds_on_combo_train_on_the_bases_own_shards_and_the_rounds():
+    config = effective_config(
+        [ROOT / "config" / f for f in ("config.yaml", "bed.yaml", "bed_aggregate.yaml")],
+        ROOT / "config" / "schema.yaml",
+    )
+    base = "gnn2d_combo_bed"
+    rounds = grid.round_variants(config)
+    assert rounds == [f"{base}_r1", f"{base}_r2"]
+    own = grid.own_shards(config, {"combo": 10}, "npz")
+    r2 = grid.round_shards(config, rounds[1], "npz")
+    assert r2[:10] == own == [f"results/data/combo/shard-{k}.npz" for k in range(1, 11)]
+    assert r2[10:] == [f"results/data/rounds/{v}/shard-{k}.npz" for v in rounds for k in range(5)]
+    # A round keeps the base's model settings, not where the base's data comes from.
+    spec = {k: v for k, v in config["models"][base].items() if k != "shards_of"}
+    assert config["models"][rounds[0]] == {**spec, "train_samples": None}
+    assert rounds[0] not in grid.extra_variants(config)
+    assert config["aggregation"]["distribution"] == "combo"
+
+    # The equal-budget control of a shards_of base: more shards of the rounds' distribution.
+    config["aggregation"]["control_shards"] = 4
+    config["models"].pop(f"{base}_r1")
+    config["models"].pop(f"{base}_r2")
+    grid.expand_rounds(config)
+    control = config["models"][f"{base}_random"]
+    assert control["shards_of"] == {"combo": 14}
+    assert grid.round_shards(config, f"{base}_random", "npz")[10:] == [
+        f"results/data/combo/shard-{k}.npz" for k in range(11, 15)
+    ]
+    assert config["models"][base]["shards_of"] == {"combo": 10}  # the base is untouched
+
+    bad = copy.deepcopy(config)
+    bad["models"][base]["data_of"] = f"{base}_random"
+    assert any("aggregation.base" in p and "data_of" in p for p in cross_key_problems(bad))
+    with pytest.raises(ValueError, match="'moon' is not one of"):
+        RoundParams(round=1, shard=0, scenes=1, distribution="moon")
+
+
 @pytest.mark.slow
 def test_a_round_shard_holds_the_plan_and_its_next_best_candidates(tmp_path):
-    params = RoundParams(round=1, shard=0, scenes=1, actions_per_scene=3, plan={"iterations": 2})
+    params = RoundParams(
+        round=1,
+        shard=0,
+        scenes=1,
+        actions_per_scene=3,
+        plan={"iterations": 2},
+        distribution="combo",
+    )
     out = tmp_path / "rounds" / "shard-0.npz"
     meta = collect_round_shard(
         params, round_planner(params, TRAINED), out, out.with_suffix(".json")
@@ -85,6 +129,7 @@ def test_a_round_shard_holds_the_plan_and_its_next_best_candidates(tmp_path):
     assert len(data["action"]) == meta["samples"] == 3
     assert len({tuple(a) for a in data["action"].tolist()}) == 3  # distinct actions
     assert set(data["scene_seed"].tolist()) == {round_seeds(0, 1, 0, 1)[0]}
+    assert meta["distribution"] == meta["params"]["distribution"] == "combo"
     (plan,) = meta["planned"]
     assert plan["target"] == "right_arm"
     assert meta["planned_bias"] == pytest.approx(plan["predicted_f1"] - plan["f1"])

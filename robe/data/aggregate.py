@@ -4,8 +4,9 @@ A model trained on uniform random pulls is unbiased on random pulls and over-opt
 the pulls CMA-ES picks: the optimiser goes where the model's errors flatter it. Data
 aggregation for system identification (Ross and Bagnell, ICML 2012) fixes the mismatch by
 training on the distribution the planner induces: in round r, plan with the round r-1 model
-on fresh training-distribution scenes, execute in the simulator, add (cloud, action, final
-cloud) to the data and retrain on everything so far.
+on fresh scenes (of the training distribution, or of the one the caller names, such as combo
+where the model's plans are over-rated most), execute in the simulator, add (cloud, action,
+final cloud) to the data and retrain on everything so far.
 
 One shard of a round (``collect_round_shard``): ``scenes`` fresh scenes (seeds from
 ``SeedSequence([base seed, 200 + round, shard])``, a stream of their own: the data's are
@@ -34,7 +35,7 @@ from robe.data.collect import SHARD_KEYS
 from robe.files import sha256, write_json, write_npz
 from robe.geometry.body import TARGETS
 from robe.geometry.outcome import Scorer
-from robe.sim.distributions import make_scene
+from robe.sim.distributions import DISTRIBUTIONS, make_scene
 from robe.sim.scene import ClothExplodedError
 from robe.sim.settings import DEFAULT
 
@@ -57,10 +58,15 @@ class RoundParams:
     action_space: str = "sim"
     plan: dict = field(default_factory=dict)
     sim: dict = field(default_factory=dict)
+    distribution: str = "training"
 
     def __post_init__(self) -> None:
         if self.round < 1 or self.scenes < 1 or self.actions_per_scene < 1:
             raise ValueError("round, scenes and actions_per_scene must be at least 1")
+        if self.distribution not in DISTRIBUTIONS:
+            raise ValueError(
+                f"distribution {self.distribution!r} is not one of {list(DISTRIBUTIONS)}"
+            )
 
 
 def round_seeds(base_seed: int, round_: int, shard: int, n: int) -> list[int]:
@@ -86,7 +92,7 @@ def collect_round_shard(params: RoundParams, choose: Chooser, out, sidecar) -> d
     while k < params.scenes:
         seed, target = next(seeds), TARGETS[k % len(TARGETS)]
         try:
-            scene = make_scene("training", seed, settings)
+            scene = make_scene(params.distribution, seed, settings)
         except ClothExplodedError as err:
             exploded += 1
             log.warning("scene %d exploded while settling, replaced: %s", seed, err)
@@ -149,7 +155,7 @@ def collect_round_shard(params: RoundParams, choose: Chooser, out, sidecar) -> d
     write_npz(out, **arrays)
     bias = [p["predicted_f1"] - p["f1"] for p in planned]
     meta = {
-        "distribution": "training",
+        "distribution": params.distribution,
         "shard": params.shard,
         "samples": len(arrays["action"]),
         "vertices": int(arrays["cloth_initial"].shape[1]),

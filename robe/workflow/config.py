@@ -147,6 +147,11 @@ def cross_key_problems(config: dict) -> list[str]:
         base = models.get(agg["base"])
         if base is None or "ensemble_of" in base or "file" in base:
             problems.append(f"aggregation.base: {agg['base']!r} is not a trained model variant")
+        elif "data_of" in base:
+            problems.append(
+                f"aggregation.base: {agg['base']!r} trains on another variant's data "
+                "(data_of); name that variant as the base"
+            )
         clash = [v for v in rounds if v in models]
         if clash:
             problems.append(f"models: {clash} are names of aggregation rounds' variants")
@@ -169,7 +174,7 @@ def cross_key_problems(config: dict) -> list[str]:
             problems.append(f"models.{name}.near_sigma: only with near_rule")
         if "file" in spec and "ensemble_of" in spec:
             problems.append(f"models.{name}: a variant is read from a file or an ensemble")
-    unknown = [v for v in config["ranking"]["variants"] if v not in models]
+    unknown = [v for v in config["ranking"]["variants"] if v not in models and v not in rounds]
     if unknown:
         problems.append(f"ranking.variants: {unknown} are not model variants (keys of models)")
     defaults = dataclass_defaults(PlanConfig)

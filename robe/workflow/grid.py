@@ -72,16 +72,30 @@ def control_variant(config: dict) -> list[str]:
     return [f"{agg['base']}_random"] if agg["rounds"] and agg["control_shards"] else []
 
 
+#: A model variant's keys that say where its data comes from (the workflow's, not training's).
+DATA_KEYS = ("extra_shards", "shards_of", "data_of", "near_rule", "near_sigma")
+
+
 def expand_rounds(config: dict) -> None:
     """Add every aggregation round's variant, and the random control, to
     ``config["models"]`` (in place): the base variant's settings, trained on all of its
-    dataset (random data and the rounds so far, or ``control_shards`` more random shards)."""
+    dataset (the base's data and the rounds so far; the control: the base's data and
+    ``control_shards`` more random shards, of the training distribution or, for a base with
+    ``shards_of``, of ``aggregation.distribution``)."""
     agg = config["aggregation"]
-    base = {**config["models"][agg["base"]], "train_samples": None}
+    spec = {**config["models"][agg["base"]], "train_samples": None}
+    base = {k: v for k, v in spec.items() if k not in DATA_KEYS}
     for name in round_variants(config):
         config["models"].setdefault(name, dict(base))
     for name in control_variant(config):
-        config["models"].setdefault(name, {**base, "extra_shards": int(agg["control_shards"])})
+        extra = int(agg["control_shards"])
+        if "shards_of" in spec:
+            d = agg["distribution"]
+            control = {**spec, "shards_of": {**spec["shards_of"]}}
+            control["shards_of"][d] = int(control["shards_of"].get(d, 0)) + extra
+        else:
+            control = {**spec, "extra_shards": int(spec.get("extra_shards", 0)) + extra}
+        config["models"].setdefault(name, control)
 
 
 def extra_variants(config: dict) -> list[str]:
@@ -123,23 +137,25 @@ def previous_model(config: dict, variant: str) -> str:
 
 
 def round_shards(config: dict, variant: str, ext: str) -> list[str]:
-    """What a round's dataset holds: the random training shards, then every round's shards
-    up to this one (retrain on everything so far); a variant's with ``extra_shards`` (the
-    rounds' random control, a larger random dataset): the random training shards and that
-    many more (numbered after them, so their scenes and pulls are fresh draws of the same
-    random process)."""
+    """What a variant's own dataset holds. A round's: the base's data (the random training
+    shards, or the base's own dataset), then every round's shards up to this one (retrain on
+    everything so far). A ``shards_of`` variant's: its own shards (``own_shards``). One with
+    ``extra_shards`` (a larger random dataset, such as the rounds' random control): the
+    random training shards and that many more (numbered after them, so their scenes and
+    pulls are fresh draws of the same random process)."""
     agg, base = config["aggregation"], shard_files(config, "training", ext)
+    if variant in round_variants(config):
+        if agg["base"] in extra_variants(config):
+            base = round_shards(config, agg["base"], ext)
+        rounds = round_variants(config)[: round_of(config, variant)]
+        return base + [
+            f"results/data/rounds/{v}/shard-{k}.{ext}" for v in rounds for k in range(agg["shards"])
+        ]
     spec = config["models"].get(variant, {})
     if spec.get("shards_of"):
         return own_shards(config, spec["shards_of"], ext, variant)
-    extra = spec.get("extra_shards")
-    if extra:
-        n = config["data"]["shards"]["training"]
-        return base + [f"results/data/training/shard-{k}.{ext}" for k in range(n, n + extra)]
-    rounds = round_variants(config)[: round_of(config, variant)]
-    return base + [
-        f"results/data/rounds/{v}/shard-{k}.{ext}" for v in rounds for k in range(agg["shards"])
-    ]
+    n, extra = config["data"]["shards"]["training"], int(spec.get("extra_shards", 0))
+    return base + [f"results/data/training/shard-{k}.{ext}" for k in range(n, n + extra)]
 
 
 def own_shards(config: dict, shards_of: dict, ext: str, variant: str | None = None) -> list[str]:

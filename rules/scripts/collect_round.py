@@ -17,6 +17,7 @@ params = RoundParams(
     action_space=snakemake.params.action_space,
     plan=dict(snakemake.params.plan),
     sim=dict(snakemake.params.sim),
+    distribution=snakemake.params.distribution,
 )
 collect_round_tracked(
     params,

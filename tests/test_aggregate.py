@@ -112,11 +112,13 @@ def test_rounds_on_combo_train_on_the_bases_own_shards_and_the_rounds():
 
 @pytest.mark.slow
 def test_a_round_shard_holds_the_plan_and_its_next_best_candidates(tmp_path):
+    # On combo's moved blanket, with grasps moved onto the cloth (every candidate holds it).
     params = RoundParams(
         round=1,
         shard=0,
         scenes=1,
         actions_per_scene=3,
+        planner="reference-cloth",
         plan={"iterations": 2},
         distribution="combo",
     )

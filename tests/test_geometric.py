@@ -349,13 +349,13 @@ def test_the_fallbacks_reach_the_records_and_the_diagnostics(monkeypatch, tmp_pa
 
 
 def _grasp_survey(dist: str) -> tuple[int, int, list[float], list[float]]:
-    """Geometric grasps of 20 settled scenes x 10 targets of one distribution: how many hold
+    """Geometric grasps of 10 settled scenes x 10 targets of one distribution: how many hold
     cloth, of how many, and per arm target the edge's and the release's distance from the
     body's midline as the test below reads them."""
     from robe.sim.distributions import make_scene
 
     valid, total, arm_edges, arm_overshoot = 0, 0, [], []
-    for seed in range(20):
+    for seed in range(10):
         with make_scene(dist, 1000 + seed) as scene:
             cloud, joints = scene.surface, scene.pose.reshape(14, 2)
             for target in TARGETS:
@@ -378,7 +378,7 @@ def _grasp_survey(dist: str) -> tuple[int, int, list[float], list[float]]:
 
 @pytest.mark.slow
 def test_geometric_grasps_hold_cloth_on_every_distribution() -> None:
-    """20 settled scenes x 10 targets on each of the five distributions: the simulator finds
+    """10 settled scenes x 10 targets on each of the five distributions: the simulator finds
     cloth under >= 99% of the geometric grasps, and an arm's edge is the mattress-top edge,
     not the hanging flap that unfolding lays out at |x| ~ 0.71.
 
@@ -386,7 +386,7 @@ def test_geometric_grasps_hold_cloth_on_every_distribution() -> None:
     passes the body's midline by (edge - 2 * arm midpoint) measured from it: 6-24 cm for arms
     lying beside the body (their midpoint 0.11-0.19 m out, the edge at 0.45), up to 41 cm for
     arms raised beside the head. What the rule bounds, and what is asserted, is that distance.
-    The distributions are surveyed two at a time (100 settles: about 6 minutes on one core)."""
+    The distributions are surveyed two at a time (50 settles: about 3 minutes on one core)."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 

@@ -115,7 +115,7 @@ def edit(path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_end_to_end_then_nothing_to_do(tmp_path):
+def test_end_to_end_then_nothing_to_do(tmp_path, isolated_mlflow):
     snakemake(tmp_path)
     assert (tmp_path / "results/demo/rollout.npz").stat().st_size > 0
     assert (tmp_path / "results/demo/rollout.png").stat().st_size > 0
@@ -174,6 +174,9 @@ def test_end_to_end_then_nothing_to_do(tmp_path):
     edit(tables)  # only the tables (and their figure) read it
     counts = job_counts(planned(snakemake(tmp_path, "-n", root=wf)))
     assert counts == {"tables": 1, "all": 1, "total": 2}
+
+    # The ranking measurement of a variant on data of its own, on the run's held-out sets.
+    rank_a_body_aware_model(tmp_path)
 
 
 @pytest.mark.slow
@@ -399,11 +402,10 @@ def test_the_near_rule_experiment_collects_its_own_shards_for_two_models(tmp_pat
     assert "results/eval/robe-gnn2d_combo_bed_near/combo/shard-0.parquet" in out
 
 
-@pytest.mark.slow
-def test_a_body_aware_model_on_varied_data_is_ranked_end_to_end(tmp_path, isolated_mlflow):
-    """A tiny ranking run: a body- and bed-aware model trained on a fresh combo shard, ranked
-    on one scene; its figures land in the table and in its training run, and its file says
-    how its graphs are built."""
+def rank_a_body_aware_model(tmp_path: Path) -> None:
+    """A tiny ranking run in a finished run's folder: a body- and bed-aware model trained on
+    fresh combo shards, ranked on one scene; its figures land in the table and in its
+    training run, and its file says how its graphs are built."""
     import mlflow
 
     extra = tmp_path / "rank.yaml"

@@ -1,16 +1,19 @@
-# Tiny override for CI: changes only sizes (sample counts, epochs, rollouts) of the default
-# configuration, so the whole workflow runs end to end in a few minutes.
+# Tiny override for CI: changes only sizes (sample counts, epochs, planner iterations,
+# rollouts) of the default configuration, so the whole workflow runs end to end in minutes.
 data:
   shards: {training: 2, body: 1, pose: 1, blanket: 1, combo: 1}
   samples_per_shard: 3
+plan:
+  iterations: 3
+  population: 4
 train:
   epochs: 2
   batch_size: 4
   threads: 1
 ppo:
-  timesteps: 8
-  n_steps: 4
-  batch_size: 4
+  timesteps: 4
+  n_steps: 2
+  batch_size: 2
   n_epochs: 1
   pool_size: 1
 ppo_model:

@@ -1,7 +1,8 @@
 # On-policy data aggregation (config key `aggregation`): round r plans with the round r-1
 # model on fresh scenes of aggregation.distribution, then <base>_r<r> trains on the base's
-# data and every round so far (train_model, with the round's manifest); a variant with extra_shards (such as
-# <base>_random, the rounds' equal-budget control) on the random data and more random shards.
+# data and every round so far (train_model, with the round's manifest); a variant with
+# extra_shards or shards_of (such as <base>_random, the rounds' equal-budget control) on a
+# random dataset of its own.
 
 
 rule collect_round:

@@ -31,7 +31,14 @@ from robe.model.settings import DEVICES, TrainConfig
 from robe.planning.methods import METHODS
 from robe.planning.settings import NAMED, PlanConfig
 from robe.sim.distributions import DISTRIBUTIONS
-from robe.workflow.grid import EVAL_METHODS, expand_ensembles, expand_rounds, extra_variants
+from robe.workflow.grid import (
+    EVAL_METHODS,
+    control_variant,
+    expand_ensembles,
+    expand_rounds,
+    extra_variants,
+    round_variants,
+)
 
 NAMES: dict[str, tuple[str, ...]] = {
     "distributions": DISTRIBUTIONS,
@@ -123,8 +130,7 @@ def cross_key_problems(config: dict) -> list[str]:
     problems = []
     ev, models = config["evaluate"], config["models"]
     agg = config["aggregation"]
-    rounds = [f"{agg['base']}_r{r}" for r in range(1, agg["rounds"] + 1)]
-    rounds += [f"{agg['base']}_random"] if agg["rounds"] and agg["control_shards"] else []
+    rounds = round_variants(config) + control_variant(config)
     unknown = [v for v in ev["variants"] if v not in models and v not in rounds]
     stray = [v for v in ev["variant_readings"] if v not in ev["variants"]]
     if stray:

@@ -113,6 +113,7 @@ properties:
       threads: {type: integer, minimum: 1, description: CPU threads (and Snakemake threads) of a training job.}
       coverage_weight: {type: number, minimum: 0, description: "Weight of a loss on the body points' coverage after the pull (soft coverage under the predicted nodes against the simulated coverage, robe.model.coverage) beside the displacement loss; 0 = the paper's loss alone."}
       pair_weight: {type: number, minimum: 0, description: "Weight of a loss on the change in the body points' coverage between two pulls of one settled scene (the squared difference of their coverage errors, robe.model.coverage); training batches then hold whole scenes; 0 = off."}
+      select: {type: string, x-robe-names: selections, description: "Which epoch's weights a training keeps: the lowest validation loss (the paper's), or the lowest F1 error on the validation split (mean |predicted - simulated| F1 over every target, what the planner ranks actions by; both are logged every epoch)."}
   models:
     description: Model variants, by name (the name becomes a wildcard and a run name).
     type: object
@@ -150,6 +151,7 @@ properties:
         seed: {type: integer, minimum: 0, description: Overrides train.seed.}
         coverage_weight: {type: number, minimum: 0, description: Overrides train.coverage_weight.}
         pair_weight: {type: number, minimum: 0, description: Overrides train.pair_weight.}
+        select: {type: string, x-robe-names: selections, description: Overrides train.select.}
   ppo:
     description: PPO baseline training, one policy per target (robe.baselines.ppo.config.PPOConfig; defaults from it).
     type: object

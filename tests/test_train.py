@@ -108,6 +108,35 @@ def test_best_checkpoint_is_chosen_by_validation_loss():
         assert torch.equal(v, result.best_state[k]), k
 
 
+def test_val_f1_scores_every_epoch_and_select_keeps_its_lowest():
+    train_set, val_set = tiny_graphs(4, seed=0), tiny_graphs(3, seed=1)
+    errors = iter([0.30, 0.20, 0.25, 0.10, 0.40, 0.15])  # lowest at epoch 4
+    states = []
+
+    def scorer(model):
+        states.append({k: v.clone() for k, v in model.state_dict().items()})
+        return {"f1_abs_error": next(errors), "f1_bias": 0.01}
+
+    cfg = TrainConfig(epochs=6, batch_size=2, lr=3e-2, seed=0, device="cpu", select="val_f1")
+    model = fresh_model(train_set)
+    result = train(model, train_set, val_set, cfg, val_f1=scorer)
+    assert [r["val_f1_error"] for r in result.history] == [0.30, 0.20, 0.25, 0.10, 0.40, 0.15]
+    assert all(r["val_f1_bias"] == 0.01 for r in result.history)
+    assert result.best_epoch == 4
+    assert result.best_val_loss == result.history[3]["val_loss"]
+    for k, v in model.state_dict().items():  # the weights scored at epoch 4
+        assert torch.equal(v, states[3][k]), k
+
+
+def test_select_by_val_f1_needs_a_scorer_and_a_known_name():
+    train_set = tiny_graphs(2, seed=0)
+    cfg = TrainConfig(epochs=1, batch_size=2, device="cpu", select="val_f1")
+    with pytest.raises(ValueError, match="needs a val_f1 scorer"):
+        train(fresh_model(train_set), train_set, train_set, cfg)
+    with pytest.raises(ValueError, match="select must be one of"):
+        TrainConfig(select="val_regret")
+
+
 def test_train_rejects_empty_sets():
     train_set = tiny_graphs(2, seed=0)
     with pytest.raises(ValueError, match="at least one graph"):

@@ -125,6 +125,10 @@ def test_end_to_end_then_nothing_to_do(tmp_path, isolated_mlflow):
     for variant in ("gnn2d", "gnn3d", "gnn2d_n100"):
         run = json.loads((tmp_path / f"results/models/{variant}/run.json").read_text())
         assert len(run["run_id"]) == 32
+        metrics = json.loads((tmp_path / f"results/models/{variant}/metrics.json").read_text())
+        # the validation split's F1 error is scored every epoch, the default keeps by loss
+        assert metrics["selected_by"] == "val_loss"
+        assert 0.0 <= metrics["val_f1_error"] <= 1.0
     table1 = (tmp_path / "results/tables/table1.md").read_text()
     assert "0.77" in table1  # the paper's value beside ours
     records = pd.read_parquet(tmp_path / "results/eval/robe-gnn2d/combo/shard-0.parquet")

@@ -49,7 +49,7 @@ def sample_f1(
     bp = body_points(pose, body)
     pos = g.pos.numpy()[:, :2]
     before = covered(bp.points, pos, radius)
-    after_pred = covered(bp.points, pos + model.predict(g).numpy()[:, :2], radius)
+    after_pred = covered(bp.points, pos + _predict_cpu(model, g)[:, :2], radius)
     after_sim = covered(bp.points, pos + g.y.numpy()[:, :2], radius)
     head = head_mask(bp.segments)
     out = []
@@ -59,6 +59,15 @@ def sample_f1(
             (f_score(t, before, after_pred, head).f1, f_score(t, before, after_sim, head).f1)
         )
     return out
+
+
+def _predict_cpu(model: ClothDynamics, g) -> np.ndarray:
+    """The model's predicted displacement of a CPU graph, wherever the model is (a model in
+    training may be on a GPU)."""
+    device = model.x_mean.device
+    if device.type != "cpu":
+        g = g.clone().to(device)
+    return model.predict(g).cpu().numpy()
 
 
 def quality(model: ClothDynamics, dataset: ClothGraphDataset) -> dict[str, float]:
@@ -80,7 +89,7 @@ def member_f1(
             pos = g.pos.numpy()[:, :2]
             before = covered(bp.points, pos, radius)
             after_sim = covered(bp.points, pos + g.y.numpy()[:, :2], radius)
-            after = [covered(bp.points, pos + m.predict(g).numpy()[:, :2], radius) for m in members]
+            after = [covered(bp.points, pos + _predict_cpu(m, g)[:, :2], radius) for m in members]
             head = head_mask(bp.segments)
             for target in TARGETS:
                 t = target_mask(target, bp.segments)

@@ -7,6 +7,9 @@ from dataclasses import asdict, dataclass
 
 DEVICES = ("cpu", "cuda", "auto")
 SCHEDULES = ("constant", "cosine")
+#: What picks the kept checkpoint: the validation loss (the paper's), or the validation
+#: split's F1 error (mean |predicted - simulated| F1 over every target, what is planned on).
+SELECTIONS = ("val_loss", "val_f1")
 
 
 @dataclass(frozen=True)
@@ -23,7 +26,9 @@ class TrainConfig:
     main process; the order is the seed's either way), coverage_weight (weight of the loss
     on the body points' coverage beside the displacement loss, ``robe.model.coverage``;
     0 = the paper's loss alone), pair_weight (weight of the loss on the change in that
-    coverage between two pulls of one scene; batches then hold whole scenes).
+    coverage between two pulls of one scene; batches then hold whole scenes), select
+    (which epoch's weights are kept: "val_loss", the lowest validation loss, or "val_f1",
+    the lowest F1 error on the validation split; ``SELECTIONS``).
     """
 
     epochs: int = 60
@@ -39,6 +44,7 @@ class TrainConfig:
     workers: int = 0
     coverage_weight: float = 0.0
     pair_weight: float = 0.0
+    select: str = "val_loss"
 
     def __post_init__(self) -> None:
         if self.epochs < 1 or self.batch_size < 1 or self.eval_batch_size < 1:
@@ -49,6 +55,8 @@ class TrainConfig:
             raise ValueError(f"device must be one of {DEVICES}, got {self.device!r}")
         if self.schedule not in SCHEDULES:
             raise ValueError(f"schedule must be one of {SCHEDULES}, got {self.schedule!r}")
+        if self.select not in SELECTIONS:
+            raise ValueError(f"select must be one of {SELECTIONS}, got {self.select!r}")
         weights = (self.coverage_weight, self.pair_weight)
         if min(self.threads, self.grad_clip, self.workers, *weights) < 0:
             raise ValueError(

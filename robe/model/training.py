@@ -5,7 +5,9 @@ lr 1e-4, 250 epochs; with ``coverage_weight`` also a term on the body points' co
 and with ``pair_weight`` one on its change between pulls of a scene, ``robe.model.coverage``),
 graphs shuffled by a seeded generator so that a seed fixes the order (with ``pair_weight``
 whole scenes are shuffled, so that a batch holds every pull of its scenes);
-the kept weights are those of the epoch with the lowest validation loss.
+the kept weights are those of the epoch with the lowest validation loss, or with
+``select="val_f1"`` the lowest F1 error on the validation split (a caller's ``val_f1``
+scorer, ``robe.model.quality.f1_agreement``: what the planner ranks actions by).
 """
 
 from __future__ import annotations
@@ -49,9 +51,10 @@ def resolve_device(device: str) -> torch.device:
 
 @dataclass
 class TrainResult:
-    """best_state: state dict (CPU tensors) of the epoch with the lowest validation loss;
-    history: one record per epoch {epoch (1-based), train_loss, val_loss, lr, seconds};
-    best_epoch, best_val_loss: that epoch and its loss (normalised MSE)."""
+    """best_state: state dict (CPU tensors) of the kept epoch (the lowest validation loss,
+    or F1 error with ``select="val_f1"``); history: one record per epoch {epoch (1-based),
+    train_loss, val_loss, lr, seconds, and with a scorer val_f1_error, val_f1_bias};
+    best_epoch, best_val_loss: the kept epoch and its validation loss (normalised MSE)."""
 
     best_state: dict[str, Tensor]
     history: list[dict[str, float]] = field(default_factory=list)
@@ -118,19 +121,26 @@ def train(
     val_set: Sequence[Data],
     cfg: TrainConfig | None = None,
     on_epoch: Callable[[dict[str, float]], None] | None = None,
+    val_f1: Callable[[ClothDynamics], dict[str, float]] | None = None,
 ) -> TrainResult:
-    """Train `model` in place and leave it holding the best weights (by validation loss).
+    """Train `model` in place and leave it holding the kept weights (by ``cfg.select``).
 
     `train_set` / `val_set`: sequences of graphs with `y` (a `ClothGraphDataset` or a list);
     the model's normalisation must already be set (`set_normalisation`). Every epoch the
     training graphs are shuffled by a generator seeded from cfg.seed, one Adam step is made
     per batch, then the validation loss is computed; `on_epoch(record)` gets the epoch's
-    record. Given the same initial weights, data, seed and thread count, two CPU runs give
-    the same history (CUDA's scatter is not deterministic).
+    record. `val_f1(model)`, if given, scores the validation split's F1 agreement every
+    epoch ({f1_abs_error, f1_bias, ...}); ``select="val_f1"`` needs it. Given the same
+    initial weights, data, seed and thread count, two CPU runs give the same history (CUDA's
+    scatter is not deterministic).
     """
     cfg = cfg or TrainConfig()
     if len(train_set) == 0 or len(val_set) == 0:
         raise ValueError("train_set and val_set must both hold at least one graph")
+    if cfg.select == "val_f1" and val_f1 is None:
+        raise ValueError('select="val_f1" needs a val_f1 scorer of the validation split')
+    key = "val_f1_error" if cfg.select == "val_f1" else "val_loss"
+    best = math.inf
     seed_everything(cfg.seed)
     if cfg.threads:
         torch.set_num_threads(cfg.threads)
@@ -164,11 +174,15 @@ def train(
             "train_loss": total / count,
             "val_loss": val_loss,
             "lr": lr,
-            "seconds": time.perf_counter() - t0,
         }
+        if val_f1 is not None:
+            agreement = val_f1(model)
+            record["val_f1_error"] = agreement["f1_abs_error"]
+            record["val_f1_bias"] = agreement["f1_bias"]
+        record["seconds"] = time.perf_counter() - t0
         result.history.append(record)
-        if val_loss < result.best_val_loss:
-            result.best_val_loss, result.best_epoch = val_loss, epoch
+        if record[key] < best:
+            best, result.best_val_loss, result.best_epoch = record[key], val_loss, epoch
             result.best_state = _cpu_state(model)
         if on_epoch is not None:
             on_epoch(record)

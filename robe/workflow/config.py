@@ -4,7 +4,7 @@
 written there but taken from the code, so that each has one home:
 
 * names: a schema node ``{x-robe-names: distributions}`` becomes ``enum: [...]`` of the
-  simulator's distributions (likewise targets, methods, readings, devices), and
+  simulator's distributions (likewise targets, methods, readings, devices, selections), and
   ``x-robe-default: distributions`` a default listing them all;
 * defaults of the sections that configure a dataclass (``plan``: ``PlanConfig``, ``ppo``:
   ``PPOConfig``, ``train``: ``TrainConfig``): each property's default is the dataclass
@@ -27,7 +27,7 @@ import yaml
 from robe.baselines.ppo.config import PPOConfig
 from robe.geometry.body import TARGETS
 from robe.geometry.objective import READINGS
-from robe.model.settings import DEVICES, TrainConfig
+from robe.model.settings import DEVICES, SELECTIONS, TrainConfig
 from robe.planning.methods import METHODS
 from robe.planning.settings import NAMED, PlanConfig
 from robe.sim.distributions import DISTRIBUTIONS
@@ -47,6 +47,7 @@ NAMES: dict[str, tuple[str, ...]] = {
     "eval_methods": EVAL_METHODS,
     "readings": READINGS,
     "devices": DEVICES,
+    "selections": SELECTIONS,
 }
 SECTIONS: dict[str, type] = {
     "plan": PlanConfig,

@@ -1,8 +1,10 @@
 """The tracked job of one model variant: data, model, training, quality metrics, MLflow.
 
-Outputs (Snakemake owns them; MLflow indexes them): ``model.pt`` (the checkpoint with the
-best validation loss), ``run.json`` (the MLflow run id, for evaluation runs to link to) and
-``metrics.json`` (final metrics, including model quality beyond MSE).
+Outputs (Snakemake owns them; MLflow indexes them): ``model.pt`` (the checkpoint of the
+kept epoch), ``run.json`` (the MLflow run id, for evaluation runs to link to) and
+``metrics.json`` (final metrics, including model quality beyond MSE). Every epoch logs
+the validation split's F1 error and bias beside its loss; ``train.select`` says which of
+the two picks the checkpoint.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from robe.data.dataset import ClothGraphDataset, GraphSettings, normalisation_st
 from robe.files import write_json
 from robe.model.files import save_model
 from robe.model.network import ClothDynamics, ModelConfig
-from robe.model.quality import quality
+from robe.model.quality import f1_agreement, quality
 from robe.model.settings import TrainConfig
 from robe.model.training import seed_everything, train
 from robe.workflow.tracking import TrackingConfig, run
@@ -137,33 +139,41 @@ def train_variant(
         )
 
         def on_epoch(record: dict) -> None:
-            mlflow.log_metrics(
-                {"train_loss": record["train_loss"], "val_loss": record["val_loss"]},
-                step=int(record["epoch"]),
-            )
+            logged = ("train_loss", "val_loss", "val_f1_error", "val_f1_bias")
+            mlflow.log_metrics({k: record[k] for k in logged}, step=int(record["epoch"]))
             log.info(
-                "epoch %d/%d train %.5f val %.5f (%.1f s)",
+                "epoch %d/%d train %.5f val %.5f, F1 error %.4f (%.1f s)",
                 record["epoch"],
                 params.train.epochs,
                 record["train_loss"],
                 record["val_loss"],
+                record["val_f1_error"],
                 record["seconds"],
             )
 
-        result = train(model, train_set, val_set, params.train, on_epoch=on_epoch)
+        result = train(
+            model,
+            train_set,
+            val_set,
+            params.train,
+            on_epoch=on_epoch,
+            val_f1=lambda m: f1_agreement(m, val_set),
+        )
         model.load_state_dict(result.best_state)
         model.cpu()
         save_model(model, out_model, graph=asdict(graph))
         metrics = {
             "best_epoch": result.best_epoch,
             "best_val_loss": result.best_val_loss,
+            "selected_by": params.train.select,
+            "val_f1_error": result.history[result.best_epoch - 1]["val_f1_error"],
             "train_seconds": round(time.perf_counter() - t0, 1),
             "test": quality(model, test_set),
         }
         for dist, path in heldout.items():
             if dist != "training":  # its test split is "test" above; the others: every sample
                 metrics[dist] = quality(model, ClothGraphDataset(path, "all", graph))
-        flat = {"best_val_loss": result.best_val_loss, "best_epoch": result.best_epoch}
+        flat = {k: metrics[k] for k in ("best_val_loss", "best_epoch", "val_f1_error")}
         for section in [k for k in metrics if isinstance(metrics[k], dict)]:
             flat.update(
                 {

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import tempfile
 
 import numpy as np
 import pytest
@@ -215,12 +216,16 @@ def _mlp_mean(state: dict[str, torch.Tensor], obs: np.ndarray) -> np.ndarray:
     return (x @ state["action_net.weight"].T + state["action_net.bias"]).numpy()
 
 
-def test_train_save_load_act(tmp_path) -> None:
+def test_train_save_load_act(tmp_path, monkeypatch) -> None:
+    temp = tmp_path / "temp"
+    temp.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(temp))  # where SB3's default logger writes
     updates: list[dict] = []
     out = tmp_path / "policies" / "right_arm.pt"
     summary = train_policy("right_arm", TINY, out, updates.append, scene_factory=PaperFoldScene)
     assert out.exists()
     assert not list(out.parent.glob(".*tmp*"))
+    assert not list(temp.iterdir())  # no logger folder left behind
     assert summary["timesteps"] == 64
     assert len(updates) == 2
     assert [u["timesteps"] for u in updates] == [32, 64]

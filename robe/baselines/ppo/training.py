@@ -141,6 +141,7 @@ def train_policy(
     import stable_baselines3
     import torch
     from stable_baselines3 import PPO
+    from stable_baselines3.common.logger import Logger
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
     _target_index(target)
@@ -209,6 +210,9 @@ def train_policy(
             device=cfg.device,
             verbose=0,
         )
+        # A logger of our own writing nowhere: SB3's default makes an empty folder under
+        # the temp directory for every policy. The callback reads its values in memory.
+        model.set_logger(Logger(folder=None, output_formats=[]))
         model.learn(
             total_timesteps=cfg.timesteps,
             callback=_make_callback(

@@ -143,6 +143,7 @@ properties:
         near_rule: {type: number, exclusiveMinimum: 0, maximum: 1, description: "With shards_of: draw this share of the pulls near the geometric rule's action for a target drawn at random (a Gaussian of near_sigma around it in the normalised action space, where the warm-started planner searches) and the rest uniformly; the variant collects shards of its own on the same scene-seed stream as the random shards of those numbers. The paper's data is uniform."}
         near_sigma: {type: number, exclusiveMinimum: 0, description: "With near_rule: the Gaussian's standard deviation in the normalised [-1, 1]^4 action space (default plan.sigma0, the planner's initial step, which is the same scale with the sim action space and no trust region)."}
         data_of: {type: string, description: "Train on the dataset of this aggregation round's variant or of a variant with extra_shards (for example a round's data at another number of epochs)."}
+        radius: {type: number, exclusiveMinimum: 0, description: "Edge radius (m) of this variant's graphs, overriding graph.radius: at the default 5 cm voxels, 0.06 joins a node to its 4 nearest neighbours, 0.075 to 8 (the diagonals too). The voxel size is the workflow's for every variant, since the F-score's cover radius is tied to it."}
         hidden: {type: integer, minimum: 4, description: Latent width (default the model's).}
         steps: {type: integer, minimum: 1, description: Message-passing steps (default 4).}
         epochs: {type: integer, minimum: 1, description: Overrides train.epochs.}

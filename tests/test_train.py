@@ -255,3 +255,9 @@ def test_a_variants_graph_keys_reach_both_its_graphs_and_its_network():
     assert not plain.graph.body
     assert not plain.graph.bed
     assert not plain.model_config().bed
+    # a variant's own edge radius overrides the workflow's; its voxels stay the workflow's
+    wide = VariantParams.from_config(
+        "e", {"mode": "2d", "radius": 0.075}, {}, {"voxel": 0.05, "radius": 0.06}
+    )
+    assert (wide.graph.voxel, wide.graph.radius) == (0.05, 0.075)
+    assert params.graph.radius == 0.05

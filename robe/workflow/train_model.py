@@ -44,7 +44,7 @@ class VariantParams:
     train: TrainConfig = field(default_factory=TrainConfig)
     graph: GraphSettings = field(default_factory=GraphSettings)
 
-    GRAPH_KEYS: ClassVar[set[str]] = {"mode", "observation", "body", "bed"}
+    GRAPH_KEYS: ClassVar[set[str]] = {"mode", "observation", "body", "bed", "radius"}
     KEYS: ClassVar[set[str]] = {"features", "train_samples", "hidden", "steps"} | GRAPH_KEYS
 
     @classmethod
@@ -53,8 +53,11 @@ class VariantParams:
     ) -> VariantParams:
         train_cfg = {**train_defaults, **{k: v for k, v in variant.items() if k not in cls.KEYS}}
         own = {k: v for k, v in variant.items() if k in cls.KEYS - cls.GRAPH_KEYS}
+        # A variant's own edge radius overrides the workflow's (its voxels stay the
+        # workflow's: the F-score's cover radius is tied to them).
+        graph = {**(graph or {}), **{k: variant[k] for k in ("radius",) if k in variant}}
         settings = GraphSettings(
-            **(graph or {}),
+            **graph,
             mode=variant.get("mode", "2d"),
             observation=variant.get("observation", "surface"),
             body=bool(variant.get("body", False)),

@@ -4,17 +4,14 @@
 #     --configfile config/config.yaml config/bed.yaml config/bed_edges.yaml
 # At 5 cm voxels and 6 cm edges a node of a combo scene's graph has 6.8 edges on average
 # (its nearest neighbours in the bed plane), so 4 message passing steps reach about 24 cm.
-# These two train as gnn2d_combo_bed does (its 500 combo samples, data_of; the same
-# settings and seed) with wider edges (models.<v>.radius):
-# - gnn2d_combo_bed_edge75: 7.5 cm, the diagonals too (11.0 edges per node);
-# - gnn2d_combo_bed_edge100: 10 cm (17.4 edges per node), 4 steps reaching 40 cm.
-# Each is ranked on config/bed.yaml's 20 scenes of training and combo and planned with on
-# the first 30 evaluation scenes of both, beside gnn2d_combo_bed.
+# gnn2d_combo_bed_edge75 trains as gnn2d_combo_bed does (its 500 combo samples, data_of;
+# the same settings and seed) with 7.5 cm edges (models.<v>.radius): the diagonals too,
+# 11.0 edges per node, 4 steps reaching 30 cm. It is ranked on config/bed.yaml's 20 scenes
+# of training and combo and planned with on the first 30 evaluation scenes of both.
 models:
   gnn2d_combo_bed_edge75: {mode: 2d, features: relative, bed: true, data_of: gnn2d_combo_bed, radius: 0.075}
-  gnn2d_combo_bed_edge100: {mode: 2d, features: relative, bed: true, data_of: gnn2d_combo_bed, radius: 0.10}
 evaluate:
   main_variant: gnn2d_combo_bed
-  variants: [gnn2d_combo_bed, gnn2d_combo_bed_edge75, gnn2d_combo_bed_edge100]
+  variants: [gnn2d_combo_bed, gnn2d_combo_bed_edge75]
 ranking:
-  variants: [gnn2d_combo_bed, gnn2d_combo_bed_edge75, gnn2d_combo_bed_edge100]
+  variants: [gnn2d_combo_bed, gnn2d_combo_bed_edge75]

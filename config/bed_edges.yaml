@@ -1,5 +1,5 @@
-# What the graph holds: more edges (docs/model.md, "More edges"). Run on top of the default
-# configuration and config/bed.yaml:
+# What the graph holds: wider edges (docs/model.md, "The kept checkpoint, and wider
+# edges"). Run on top of the default configuration and config/bed.yaml:
 #   snakemake results/tables/ranking.md results/tables/differences.md --cores 2 \
 #     --configfile config/config.yaml config/bed.yaml config/bed_edges.yaml
 # At 5 cm voxels and 6 cm edges a node of a combo scene's graph has 6.8 edges on average

@@ -1,6 +1,6 @@
-# Do early checkpoints plan better? (docs/model.md, "The kept checkpoint"). Run on top of
-# the default configuration, config/bed.yaml, config/bed_aggregate.yaml and
-# config/bed_select.yaml:
+# Do early checkpoints plan better? (docs/model.md, "The kept checkpoint, and wider
+# edges"). Run on top of the default configuration, config/bed.yaml,
+# config/bed_aggregate.yaml and config/bed_select.yaml:
 #   snakemake results/tables/ranking.md results/tables/differences.md --cores 2 \
 #     --configfile config/config.yaml config/bed.yaml config/bed_aggregate.yaml \
 #     config/bed_select.yaml config/bed_epochs.yaml

@@ -1,5 +1,5 @@
-# Which checkpoint plans best? (docs/model.md, "The kept checkpoint"). Run on top of the
-# default configuration, config/bed.yaml and config/bed_aggregate.yaml:
+# Which checkpoint plans best? (docs/model.md, "The kept checkpoint, and wider edges").
+# Run on top of the default configuration, config/bed.yaml and config/bed_aggregate.yaml:
 #   snakemake results/tables/ranking.md results/tables/differences.md --cores 2 \
 #     --configfile config/config.yaml config/bed.yaml config/bed_aggregate.yaml \
 #     config/bed_select.yaml

@@ -55,7 +55,9 @@ class VariantParams:
         own = {k: v for k, v in variant.items() if k in cls.KEYS - cls.GRAPH_KEYS}
         # A variant's own edge radius overrides the workflow's (its voxels stay the
         # workflow's: the F-score's cover radius is tied to them).
-        graph = {**(graph or {}), **{k: variant[k] for k in ("radius",) if k in variant}}
+        graph = dict(graph or {})
+        if "radius" in variant:
+            graph["radius"] = variant["radius"]
         settings = GraphSettings(
             **graph,
             mode=variant.get("mode", "2d"),
@@ -161,8 +163,7 @@ def train_variant(
             params.train,
             on_epoch=on_epoch,
             val_f1=lambda m: f1_agreement(m, val_set),
-        )
-        model.load_state_dict(result.best_state)
+        )  # leaves the model holding the kept epoch's weights
         model.cpu()
         save_model(model, out_model, graph=asdict(graph))
         metrics = {

@@ -16,7 +16,7 @@ import torch
 
 from robe.baselines.ppo.standin import PaperFoldScene
 from robe.data.dataset import normalisation_stats
-from robe.data.graph import build_graph
+from robe.data.graph import build_graph, node_context
 from robe.evaluation.records import RECORD_DEFAULTS
 from robe.geometry.bed import BED_X, BED_Z
 from robe.geometry.cloud import process_cloud
@@ -27,18 +27,25 @@ from robe.model.network import ClothDynamics, ModelConfig
 from robe.sim.scene import ClothExplodedError, SimulationError
 
 
-def tiny_model(dim: int = 2) -> ClothDynamics:
-    """An untrained small model (2D, or 3D with ``dim=3``) normalised on paper-fold graphs."""
+def tiny_model(dim: int = 2, bed: bool = False) -> ClothDynamics:
+    """An untrained small model (2D, or 3D with ``dim=3``) normalised on paper-fold graphs;
+    with ``bed`` its nodes also see the mattress's edges."""
     torch.manual_seed(0)
-    model = ClothDynamics(ModelConfig(dim=dim, hidden=16, edge_hidden=8, steps=2))
+    model = ClothDynamics(ModelConfig(dim=dim, hidden=16, edge_hidden=8, steps=2, bed=bed))
     nodes = process_cloud(PaperFoldScene(0).surface, mode=f"{dim}d").initial
+    extra = node_context(nodes[:, :2], bed=bed)
     rng = np.random.default_rng(0)
     graphs = [
-        build_graph(nodes, rng.uniform(-0.4, 0.4, 4), target=rng.normal(0, 0.05, nodes.shape))
+        build_graph(
+            nodes,
+            rng.uniform(-0.4, 0.4, 4),
+            target=rng.normal(0, 0.05, nodes.shape),
+            extra=extra,
+        )
         for _ in range(3)
     ]
     model.set_normalisation(normalisation_stats(graphs, model.feature_map))
-    model.graph = {"voxel": 0.05, "radius": 0.06, "observation": "surface"}
+    model.graph = {"voxel": 0.05, "radius": 0.06, "observation": "surface", "bed": bed}
     return model.eval()
 
 

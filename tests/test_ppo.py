@@ -375,6 +375,25 @@ def test_model_env_reward_is_the_objective_of_the_prediction() -> None:
     assert reward == pytest.approx(scorer.score_nodes(scorer.nodes_before, off).objective)
 
 
+def test_model_env_gives_a_bed_aware_model_its_columns() -> None:
+    """A model that sees the mattress's edges gets them in the env's graph, as the planner
+    builds it: the reward is the objective of that graph's prediction."""
+    from robe.baselines.ppo.model_env import ModelBeddingEnv
+    from robe.data.graph import node_context
+    from robe.geometry.outcome import Scorer
+
+    model, states = tiny_model(bed=True), _states()
+    env = ModelBeddingEnv("left_arm", model, states)
+    metric = np.array([-0.3, -0.2, 0.1, -0.3])
+    env.reset(options={"scene": 0})
+    _, reward, *_ = env.step(unscale_action(metric))
+    scorer = Scorer(states[0].cloud, states[0].pose, states[0].body, "left_arm")
+    nodes = scorer.nodes_before
+    graph = build_graph(nodes, metric, 0.06, extra=node_context(nodes[:, :2], bed=True))
+    want = scorer.score_nodes(nodes + model.predict(graph).numpy(), metric)
+    assert reward == pytest.approx(want.objective, abs=1e-4)
+
+
 def test_model_env_refuses_what_it_cannot_use() -> None:
     from robe.baselines.ppo.model_env import ModelBeddingEnv, State
 

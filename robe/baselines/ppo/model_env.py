@@ -25,9 +25,8 @@ from scipy.spatial import cKDTree
 from robe.baselines.ppo.env import check_episode, pick_slot
 from robe.baselines.ppo.spaces import pose_observation, spaces
 from robe.data.dataset import NODES_OF
-from robe.data.graph import build_graph
+from robe.data.graph import build_graph, node_context
 from robe.geometry.bed import GRASP_RADIUS, scale_action
-from robe.geometry.body import body_features
 from robe.geometry.objective import COVER_RADIUS, DEFAULT_READING
 from robe.geometry.outcome import Scorer
 from robe.model.files import graph_settings
@@ -116,9 +115,9 @@ class ModelBeddingEnv(gym.Env):
                 nodes=NODES_OF[self._graph["observation"]],
             )
             nodes = scorer.nodes_before
-            extra = (
-                body_features(nodes[:, :2], st.pose, st.body) if self._graph.get("body") else None
-            )
+            # The columns the model was trained with (body, bed), as the planner builds them.
+            person = (st.pose, st.body) if self._graph.get("body") else None
+            extra = node_context(nodes[:, :2], person, bool(self._graph.get("bed")))
             graph = build_graph(nodes, np.zeros(4), self._graph["radius"], extra=extra)
             slot = _Slot(
                 pose_observation(st.pose), scorer, graph, cKDTree(np.asarray(st.cloud)[:, :2])

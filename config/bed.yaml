@@ -22,6 +22,7 @@ models:
   gnn2d_env: {mode: 2d, features: relative, bed: true, body: true, shards_of: {combo: 10}}
 evaluate:
   methods: [robe, geometric]
+  main_variant: gnn2d  # the cloth-only model these were measured beside
   readings: [fscore-warm]
   distributions: [training, combo]
   variants: [gnn2d, gnn2d_bed, gnn2d_combo_bed, gnn2d_env]

@@ -7,7 +7,10 @@
 #   snakemake --cores 2 --configfile config/full.yaml config/beyond.yaml
 # (lists replace the default's, so they are given whole).
 models:
+  gnn2d_n100: {mode: 2d, features: relative, train_samples: 100}
   gnn2d_ens: {ensemble_of: gnn2d, members: 5}
+ppo_model: {model: gnn2d}
 evaluate:
   methods: [robe, robe_multi, geometric, ppo_sim, ppo_model]
+  main_variant: gnn2d  # the cloth-only model the ensemble is made of
   variants: [gnn2d, gnn3d, gnn2d_n100, gnn2d_ens]

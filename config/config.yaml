@@ -66,10 +66,15 @@ train:
 # (null = all), hidden, steps (message passing), and any key of `train` to override it.
 # The 2D models see nodes from the grasp (features: relative): in the model ablation
 # (config/ablation.yaml, docs/model.md) that planned best off the training distribution.
+# The main model, gnn2d_bed, also gives every node its signed distance to the mattress's
+# edges (bed: true), trained on the same training data as the paper; gnn2d is the cloth-only
+# model the paper describes, a labelled row (docs/model.md, "Seeing the bed"). Every
+# variant listed here is trained.
 models:
+  gnn2d_bed: {mode: 2d, features: relative, bed: true}
   gnn2d: {mode: 2d, features: relative}
   gnn3d: {mode: 3d}
-  gnn2d_n100: {mode: 2d, features: relative, train_samples: 100}
+  gnn2d_bed_n100: {mode: 2d, features: relative, bed: true, train_samples: 100}
 
 # PPO baseline: one policy per target (paper Sec. IV-B: 1,000,000 timesteps, [100, 100]).
 # One timestep is one simulated pick-and-place, so the default budget (100 timesteps: one
@@ -85,7 +90,7 @@ ppo: {}
 # snapshot from 5,000 timesteps on scores what 100,000 do, and from 30,000 on the actions
 # stay within 2-7 cm of the 100,000's (docs/baselines.md).
 ppo_model:
-  model: gnn2d
+  model: gnn2d_bed
   timesteps: 30000
   n_steps: 1000
   batch_size: 100
@@ -103,8 +108,8 @@ plan: {}
 # (about 0.4 below the others) on 10; the other variants on training and combo only.
 evaluate:
   methods: [robe, geometric, ppo_sim, ppo_model]
-  variants: [gnn2d, gnn3d, gnn2d_n100]
-  main_variant: gnn2d
+  variants: [gnn2d_bed, gnn2d, gnn3d, gnn2d_bed_n100]
+  main_variant: gnn2d_bed
   # The main planner plans on the predicted F-score from the geometric action (the reading
   # whose upper bound and model-planned F1 measured best, docs/planning.md); the reference
   # code's objective stays as a labelled row.

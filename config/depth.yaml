@@ -13,6 +13,7 @@ models:
   gnn2d_deep: {mode: 2d, features: relative, steps: 10}
 evaluate:
   methods: [robe, geometric]
+  main_variant: gnn2d  # the cloth-only model these were measured beside
   readings: [fscore-warm]
   distributions: [training, combo]
   variants: [gnn2d, gnn2d_deep]

@@ -1,7 +1,9 @@
 """Copy a trained model into the package (robe/shipped/), named by the configuration hash.
 
-    .venv/bin/python docs/ship_model.py [--variant gnn2d] [--workdir .] [--trained-as NAME]
+    .venv/bin/python docs/ship_model.py [--variant NAME] [--workdir .] [--trained-as NAME]
         [--configfile extra.yaml ...]
+
+The variant is the configuration's main one (``evaluate.main_variant``) unless named.
 
 The hash (12 hex digits of SHA-256) covers what made the model: the seed and the data, graph,
 train and models.<variant> sections of the configuration in effect (``robe config``), and the
@@ -44,11 +46,15 @@ def commit_of(workdir: Path) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--variant", default="gnn2d")
+    parser.add_argument("--variant", help="default: the configuration's main variant")
     parser.add_argument("--workdir", type=Path, default=ROOT)
     parser.add_argument("--configfile", nargs="*", default=[])
     parser.add_argument("--trained-as", help="the variant name the run trained it under")
     args = parser.parse_args()
+    config = effective_config(
+        [ROOT / "config" / "config.yaml", *args.configfile], ROOT / "config" / "schema.yaml"
+    )
+    args.variant = args.variant or config["evaluate"]["main_variant"]
     source = args.trained_as or args.variant
     model = args.workdir / "results" / "models" / source / "model.pt"
     metrics = model.with_name("metrics.json")
@@ -56,9 +62,6 @@ def main() -> None:
         sys.exit(f"error: {model} or its metrics.json is missing: run the workflow first")
     if model.stat().st_size > 1 << 20:
         sys.exit(f"error: {model} is over 1 MB; the package ships small models only")
-    config = effective_config(
-        [ROOT / "config" / "config.yaml", *args.configfile], ROOT / "config" / "schema.yaml"
-    )
     models = config["models"]
     if source not in models or models[source] != models[args.variant]:
         sys.exit(

@@ -1,9 +1,9 @@
 """The trained model that ships with the package, so ``robe plan`` works right after install.
 
-``robe/shipped/`` holds the default configuration's ``gnn2d`` (the file the default run
-trained, under 1 MB) as ``gnn2d-<config hash>.pt`` with its ``metrics.json`` beside it; the
-hash is of the configuration that made it (``docs/ship_model.py`` copies it there). A newer
-model is used with ``robe plan --model results/models/gnn2d/model.pt``.
+``robe/shipped/`` holds the default configuration's main model (the file the default run
+trained, under 1 MB) as ``<variant>-<config hash>.pt`` with its ``metrics.json`` beside it;
+the hash is of the configuration that made it (``docs/ship_model.py`` copies it there). A
+newer model is used with ``robe plan --model results/models/<variant>/model.pt``.
 """
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 # The bed-aware model on the paper's protocol, confirmed as the main row (docs/model.md,
-# "Seeing the bed: the main row"). gnn2d_bed is config/bed.yaml's: the default's gnn2d
+# "The main row: gnn2d_bed on every distribution"). gnn2d_bed is config/bed.yaml's: the default's gnn2d
 # (the same 500 training samples, settings and seed) whose nodes also see their signed
 # distance to the mattress's edges. Here it plans on 50 paired scenes of every distribution
 # against geometric, the size an adopted main row is decided at. Run on top of the default

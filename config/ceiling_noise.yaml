@@ -10,6 +10,7 @@
 # again at 4 Gaussian offsets of 1 cm and of 2 cm per coordinate, the same offsets for both.
 evaluate:
   methods: [robe, geometric, ceiling]
+  main_variant: gnn2d  # the model its planned column was measured with
   ceiling:
     readings: [fscore-warm]
     distributions: [training, combo]

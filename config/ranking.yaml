@@ -18,7 +18,6 @@ models:
   gnn2d_combo: {mode: 2d, features: relative, shards_of: {combo: 10}}
   gnn2d_body: {mode: 2d, features: relative, body: true}
   gnn2d_cover: {mode: 2d, features: relative, coverage_weight: 0.2}
-ppo_model: {model: gnn2d}
 evaluate:
   main_variant: gnn2d  # the cloth-only model these were measured beside
   variants: [gnn2d, gnn2d_combo, gnn2d_body, gnn2d_cover]

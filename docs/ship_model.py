@@ -8,10 +8,11 @@ The variant is the configuration's main one (``evaluate.main_variant``) unless n
 The hash (12 hex digits of SHA-256) covers what made the model: the seed and the data, graph,
 train and models.<variant> sections of the configuration in effect (``robe config``), and the
 model file's own checksum goes into the metrics file beside it, with what made the model: the
-commit of the run's checkout (``--workdir``) and the configuration files. Earlier shipped
-models of the variant are removed. ``--trained-as NAME`` ships the file a run trained under
-another variant name (for example the ablation's ``gnn2d_surface``) when that variant's
-settings, defaults filled in, are exactly the shipped variant's; anything else is refused.
+commit of the run's checkout (``--workdir``) and the configuration files. Every earlier
+shipped model is removed: the package ships one, ``robe plan``'s default. ``--trained-as
+NAME`` ships the file a run trained under another variant name (for example the ablation's
+``gnn2d_surface``) when that variant's settings, defaults filled in, are exactly the shipped
+variant's; anything else is refused.
 """
 
 from __future__ import annotations
@@ -70,7 +71,7 @@ def main() -> None:
         )
     stem = f"{args.variant}-{config_hash(config, args.variant)}"
     out = ROOT / "robe" / "shipped"
-    for old in out.glob(f"{args.variant}-*"):
+    for old in [*out.glob("*.pt"), *out.glob("*.metrics.json")]:
         old.unlink()
     write_bytes(out / f"{stem}.pt", model.read_bytes())
     info = json.loads(metrics.read_text())

@@ -13,7 +13,8 @@ from pathlib import Path
 
 
 def shipped_models() -> list[Path]:
-    """The model files shipped with the package, newest name last."""
+    """The model files shipped with the package (one, as ``docs/ship_model.py`` leaves it),
+    sorted by name."""
     folder = Path(str(resources.files("robe") / "shipped"))
     return sorted(folder.glob("*.pt")) if folder.is_dir() else []
 

@@ -68,8 +68,8 @@ train:
 # (config/ablation.yaml, docs/model.md) that planned best off the training distribution.
 # The main model, gnn2d_bed, also gives every node its signed distance to the mattress's
 # edges (bed: true), trained on the same training data as the paper; gnn2d is the cloth-only
-# model the paper describes, a labelled row (docs/model.md, "Seeing the bed"). Every
-# variant listed here is trained.
+# model the paper describes, a labelled row (docs/model.md, "The main row: gnn2d_bed on
+# every distribution"). Every variant listed here is trained.
 models:
   gnn2d_bed: {mode: 2d, features: relative, bed: true}
   gnn2d: {mode: 2d, features: relative}

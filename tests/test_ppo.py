@@ -352,17 +352,22 @@ def test_model_env_passes_check_env_and_is_deterministic() -> None:
     assert rewards[0] == rewards[1]
 
 
-def test_model_env_reward_is_the_objective_of_the_prediction() -> None:
+@pytest.mark.parametrize("bed", [False, True])
+def test_model_env_reward_is_the_objective_of_the_prediction(bed: bool) -> None:
+    """The reward is O of the model's prediction on the graph the planner would build: a
+    bed-aware model gets the mattress's edges as node columns."""
     from robe.baselines.ppo.model_env import ModelBeddingEnv
+    from robe.data.graph import node_context
     from robe.geometry.outcome import Scorer
 
-    model, states = tiny_model(), _states()
+    model, states = tiny_model(bed=bed), _states()
     env = ModelBeddingEnv("left_arm", model, states)
     metric = np.array([-0.3, -0.2, 0.1, -0.3])
     env.reset(options={"scene": 0})
     _, reward, *_, info = env.step(unscale_action(metric))
     scorer = Scorer(states[0].cloud, states[0].pose, states[0].body, "left_arm")
-    graph = build_graph(scorer.nodes_before, metric, 0.06)
+    nodes = scorer.nodes_before
+    graph = build_graph(nodes, metric, 0.06, extra=node_context(nodes[:, :2], bed=bed))
     predicted = scorer.nodes_before + model.predict(graph).numpy()
     want = scorer.score_nodes(predicted, metric)
     assert reward == pytest.approx(want.objective, abs=1e-4)
@@ -373,25 +378,6 @@ def test_model_env_reward_is_the_objective_of_the_prediction() -> None:
     _, reward, *_, info = env.step(unscale_action(off))
     assert not info["grasp_valid"]
     assert reward == pytest.approx(scorer.score_nodes(scorer.nodes_before, off).objective)
-
-
-def test_model_env_gives_a_bed_aware_model_its_columns() -> None:
-    """A model that sees the mattress's edges gets them in the env's graph, as the planner
-    builds it: the reward is the objective of that graph's prediction."""
-    from robe.baselines.ppo.model_env import ModelBeddingEnv
-    from robe.data.graph import node_context
-    from robe.geometry.outcome import Scorer
-
-    model, states = tiny_model(bed=True), _states()
-    env = ModelBeddingEnv("left_arm", model, states)
-    metric = np.array([-0.3, -0.2, 0.1, -0.3])
-    env.reset(options={"scene": 0})
-    _, reward, *_ = env.step(unscale_action(metric))
-    scorer = Scorer(states[0].cloud, states[0].pose, states[0].body, "left_arm")
-    nodes = scorer.nodes_before
-    graph = build_graph(nodes, metric, 0.06, extra=node_context(nodes[:, :2], bed=True))
-    want = scorer.score_nodes(nodes + model.predict(graph).numpy(), metric)
-    assert reward == pytest.approx(want.objective, abs=1e-4)
 
 
 def test_model_env_refuses_what_it_cannot_use() -> None:

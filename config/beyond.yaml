@@ -8,6 +8,7 @@
 #   snakemake --cores 2 --configfile config/full.yaml config/beyond.yaml
 # (lists replace the default's, so they are given whole).
 models:
+  gnn3d: {mode: 3d}  # config/full.yaml's, so that this overlay also runs on the default
   gnn2d_n100: {mode: 2d, features: relative, train_samples: 100}
   gnn2d_ens: {ensemble_of: gnn2d, members: 5}
 evaluate:

@@ -69,12 +69,12 @@ train:
 # The main model, gnn2d_bed, also gives every node its signed distance to the mattress's
 # edges (bed: true), trained on the same training data as the paper; gnn2d is the cloth-only
 # model the paper describes, a labelled row (docs/model.md, "The main row: gnn2d_bed on
-# every distribution"). Every variant listed here is trained.
+# every distribution"). Every variant listed here is trained. The 3D model and the
+# 100-sample row are config/full.yaml's: with them the default does not fit two hours on
+# two cores (docs/scale.md).
 models:
   gnn2d_bed: {mode: 2d, features: relative, bed: true}
   gnn2d: {mode: 2d, features: relative}
-  gnn3d: {mode: 3d}
-  gnn2d_bed_n100: {mode: 2d, features: relative, bed: true, train_samples: 100}
 
 # PPO baseline: one policy per target (paper Sec. IV-B: 1,000,000 timesteps, [100, 100]).
 # One timestep is one simulated pick-and-place, so the default budget (100 timesteps: one
@@ -108,7 +108,7 @@ plan: {}
 # (about 0.4 below the others) on 10; the other variants on training and combo only.
 evaluate:
   methods: [robe, geometric, ppo_sim, ppo_model]
-  variants: [gnn2d_bed, gnn2d, gnn3d, gnn2d_bed_n100]
+  variants: [gnn2d_bed, gnn2d]
   main_variant: gnn2d_bed
   # The main planner plans on the predicted F-score from the geometric action (the reading
   # whose upper bound and model-planned F1 measured best, docs/planning.md); the reference

@@ -12,6 +12,11 @@ train:
   batch_size: 100
   lr: 0.0001
 
+# The variants worth training side by side (2D against 3D, data size), beside the default's.
+models:
+  gnn3d: {mode: 3d}
+  gnn2d_bed_n100: {mode: 2d, features: relative, bed: true, train_samples: 100}
+
 # The reference's PPO budget: 1,000,000 one-step episodes per policy (~700 core-hours each
 # at ~2.5 s per simulated pick-and-place), SB3's default rollout and minibatch sizes.
 ppo:
@@ -23,6 +28,7 @@ ppo:
 # 500 rollouts per method x distribution cell: 10 shards x 50 (250 for the other variants),
 # every row on every scene.
 evaluate:
+  variants: [gnn2d_bed, gnn2d, gnn3d, gnn2d_bed_n100]
   shards: 10
   variant_shards: 5
   row_rollouts: {readings: null, variants: null, ppo_sim: null, ppo_model: null}

@@ -44,9 +44,10 @@ def test_the_default_sizes_each_row_by_what_it_decides():
         assert rollouts_of(cfg, "robe-gnn2d_bed", dist) == {"fscore-warm": n, "reference": 20}
         assert rollouts_of(cfg, "ppo-sim", dist) == rollouts_of(cfg, "ppo-model", dist)
         assert rollouts_of(cfg, "ppo-sim", dist) == {"ppo": 10}
-    for other in ("robe-gnn2d", "robe-gnn3d", "robe-gnn2d_bed_n100"):
-        assert rollouts_of(cfg, other, "combo") == {"fscore-warm": 20}
-        assert grid.group_distributions(cfg, other) == ["training", "combo"]
+    # the paper's cloth-only model, a labelled row
+    assert rollouts_of(cfg, "robe-gnn2d", "combo") == {"fscore-warm": 20}
+    assert grid.group_distributions(cfg, "robe-gnn2d") == ["training", "combo"]
+    assert "robe-gnn3d" not in grid.eval_groups(cfg)
     # every job's scenes come from the distribution's one settled shard
     assert grid.scene_files(cfg, "body") == ["results/scenes/body/shard-0.npz"]
 
@@ -57,8 +58,9 @@ def test_the_full_grid_evaluates_every_row_on_every_scene():
     for group in ("geometric", "robe-gnn2d_bed", "ppo-sim", "ppo-model"):
         assert grid.group_shards(cfg, group) == 10
         assert set(rollouts_of(cfg, group, "pose").values()) == {10}
-    assert grid.group_shards(cfg, "robe-gnn3d") == 5
-    assert set(rollouts_of(cfg, "robe-gnn3d", "training").values()) == {10}
+    for other in ("robe-gnn2d", "robe-gnn3d", "robe-gnn2d_bed_n100"):  # 3D and data size here
+        assert grid.group_shards(cfg, other) == 5
+        assert set(rollouts_of(cfg, other, "training").values()) == {10}
 
 
 def test_a_row_cap_above_the_shard_evaluates_the_whole_shard(tmp_path):

@@ -59,10 +59,10 @@ def test_dry_run_lists_expected_jobs(tmp_path):
     assert counts["demo_rollout"] == 1
     assert counts["collect_shard"] == 6
     assert counts["merge_data"] == 5
-    assert counts["train_model"] == 4
+    assert counts["train_model"] == 2  # the main model and the paper's cloth-only one
     assert counts["train_ppo_sim"] == counts["train_ppo_model"] == 10
-    # (RoBE + 3 baselines) x 5 distributions + 3 other variants x (training, combo)
-    assert counts["evaluate"] == 4 * 5 + 3 * 2
+    # (RoBE + 3 baselines) x 5 distributions + the other variant x (training, combo)
+    assert counts["evaluate"] == 4 * 5 + 1 * 2
     assert counts["tables"] == counts["examples"] == counts["learning_curves"] == 1
     assert counts["all"] == 1
 
@@ -122,7 +122,7 @@ def test_end_to_end_then_nothing_to_do(tmp_path, isolated_mlflow):
     assert (tmp_path / "logs/demo_rollout/demo.log").exists()
     manifest = json.loads((tmp_path / "results/data/training/manifest.json").read_text())
     assert manifest["samples"] == 6
-    for variant in ("gnn2d_bed", "gnn2d", "gnn3d", "gnn2d_bed_n100"):
+    for variant in ("gnn2d_bed", "gnn2d"):
         run = json.loads((tmp_path / f"results/models/{variant}/run.json").read_text())
         assert len(run["run_id"]) == 32
         metrics = json.loads((tmp_path / f"results/models/{variant}/metrics.json").read_text())
@@ -146,7 +146,7 @@ def test_end_to_end_then_nothing_to_do(tmp_path, isolated_mlflow):
 
     # A changed model config reruns that model, its evaluations and the tables, nothing else.
     change = tmp_path / "change.yaml"
-    change.write_text("models:\n  gnn3d: {mode: 3d, hidden: 32}\n")
+    change.write_text("models:\n  gnn2d: {mode: 2d, features: relative, hidden: 32}\n")
     proc = snakemake(tmp_path, "-n", "--configfile", str(CI_CONFIG), str(change))
     counts = job_counts(proc.stdout + proc.stderr)
     assert counts == {"train_model": 1, "evaluate": 2, "tables": 1, "all": 1, "total": 5}
@@ -164,15 +164,15 @@ def test_end_to_end_then_nothing_to_do(tmp_path, isolated_mlflow):
         "collect_shard": 6,
         "merge_data": 5,
         "settle_scenes": 5,
-        "train_model": 4,
+        "train_model": 2,
         "train_ppo_sim": 10,
         "train_ppo_model": 10,
-        "evaluate": 26,
+        "evaluate": 22,
         "tables": 1,
         "examples": 1,
         "learning_curves": 1,
         "all": 1,
-        "total": 71,
+        "total": 65,
     }
     bed.write_text(original[bed])
     edit(tables)  # only the tables (and their figure) read it
@@ -229,22 +229,22 @@ def test_killed_collection_job_is_completed_by_a_rerun(tmp_path):
 
 def test_beyond_adds_the_ensemble_and_the_closed_loop_without_rerunning_the_rest(tmp_path):
     """config/beyond.yaml on top of the CI sizes: the ensemble's four extra members train
-    (gnn2d is its first) beside gnn2d_n100, which the default no longer trains, one job
-    combines them, and two evaluation groups are added."""
+    (gnn2d is its first) beside gnn2d_n100 and gnn3d, which the default does not train, one
+    job combines them, and two evaluation groups are added."""
     beyond = ROOT / "config" / "beyond.yaml"
     base = job_counts(planned(snakemake(tmp_path, "-n")))
     more = job_counts(
         planned(snakemake(tmp_path, "-n", "--configfile", str(CI_CONFIG), str(beyond)))
     )
-    assert more["train_model"] == base["train_model"] + 4 + 1
+    assert more["train_model"] == base["train_model"] + 4 + 2
     assert more["combine_ensemble"] == 1
     # robe_multi-gnn2d where the default evaluates its other variants; its other variants
-    # (gnn3d, gnn2d_n100, gnn2d_ens) are as many as the default's (gnn2d, gnn3d,
-    # gnn2d_bed_n100), and its main row, gnn2d, is the default's gnn2d_bed's
+    # (gnn3d, gnn2d_n100, gnn2d_ens) are two more than the default's (gnn2d), and its main
+    # row, gnn2d, is the default's gnn2d_bed's
     variant_dists = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["evaluate"][
         "variant_distributions"
     ]
-    assert more["evaluate"] == base["evaluate"] + len(variant_dists)
+    assert more["evaluate"] == base["evaluate"] + 3 * len(variant_dists)
 
 
 def test_beyond_small_plans_the_laptop_size_comparison(tmp_path):

@@ -13,7 +13,8 @@ prepare(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
 VARIANTS = list(config["models"])
 ENSEMBLES = [v for v in VARIANTS if "ensemble_of" in config["models"][v]]
 IMPORTED = [v for v in VARIANTS if "file" in config["models"][v]]
-TRAINED = [v for v in VARIANTS if v not in ENSEMBLES + IMPORTED]
+PAIRS = [v for v in VARIANTS if "search_with" in config["models"][v]]
+TRAINED = [v for v in VARIANTS if v not in ENSEMBLES + IMPORTED + PAIRS]
 ROUNDS = grid.round_variants(config)
 EXTRA = grid.extra_variants(config)
 NEAR = grid.near_variants(config)
@@ -60,6 +61,12 @@ def ppo_settings(section):
 def ensemble_members(wildcards):
     """An input function: the model files of an ensemble's members."""
     return [f"results/models/{m}/model.pt" for m in grid.ensemble_members(config, wildcards.variant)]
+
+
+def pair_model(role):
+    """An input function: the model file of a search-and-choose variant's searcher or
+    chooser (role: search_with, choose_with)."""
+    return lambda wildcards: f"results/models/{config['models'][wildcards.variant][role]}/model.pt"
 
 
 def training_manifest(wildcards):

@@ -1,6 +1,7 @@
 # Dynamics models: one tracking store, then one training job per configured variant; an
-# ensemble variant combines its members (ordinary variants, one job each); a variant with a
-# `file` is read from it instead of trained.
+# ensemble variant combines its members (ordinary variants, one job each); a
+# search-and-choose variant joins two trained ones; a variant with a `file` is read from it
+# instead of trained.
 
 
 rule mlflow_setup:
@@ -69,6 +70,30 @@ rule combine_ensemble:
     threads: 1
     script:
         "scripts/combine_ensemble.py"
+
+
+rule combine_pair:
+    wildcard_constraints:
+        variant=constraint(PAIRS),
+    input:
+        searcher=pair_model("search_with"),
+        chooser=pair_model("choose_with"),
+        store="results/mlflow/experiment.json",
+    output:
+        model="results/models/{variant}/model.pt",
+        run="results/models/{variant}/run.json",
+        metrics="results/models/{variant}/metrics.json",
+    log:
+        "logs/combine_pair/{variant}.log",
+    benchmark:
+        "benchmarks/combine_pair/{variant}.tsv"
+    params:
+        spec=lambda wildcards: config["models"][wildcards.variant],
+        tracking=config["mlflow"],
+        code=script_hash("combine_pair"),
+    threads: 1
+    script:
+        "scripts/combine_pair.py"
 
 
 rule import_model:

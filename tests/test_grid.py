@@ -144,6 +144,12 @@ def test_a_variant_trains_on_fresh_shards_of_other_distributions(tmp_path):
         ({"models": {"x": {"shards_of": {"combo": 1}, "near_rule": 2}}}, "near_rule"),
         ({"models": {"x": {"shards_of": {"combo": 1}, "near_sigma": 0.1}}}, "only with near_rule"),
         ({"ranking": {"variants": ["missing"]}}, "ranking.variants"),
+        ({"models": {"x": {"search_with": "gnn2d"}}}, "need both search_with and choose_with"),
+        ({"models": {"x": {"search_with": "gnn2d", "choose_with": "no"}}}, "x.choose_with: 'no'"),
+        (
+            {"models": {"x": {"search_with": "gnn2d", "choose_with": "gnn2d", "file": "m.pt"}}},
+            "trains nothing",
+        ),
     ],
 )
 def test_a_bad_dataset_or_ranking_key_is_named(tmp_path, extra, message):

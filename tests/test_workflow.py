@@ -350,6 +350,19 @@ def test_the_bed_experiment_shares_its_combo_shards_between_its_two_combo_models
     assert counts["ranking_variant"] == 4 * 2
 
 
+def test_the_choice_experiment_joins_trained_models_and_trains_no_pair(tmp_path):
+    """config/choose.yaml on the default: the main model and the combo model train (the
+    combo one on its ten fresh shards), three search-and-choose variants join them, and
+    each of the five RoBE rows plans on training and combo beside geometric."""
+    out = planned_overlay(tmp_path, "results/tables/differences.md", "choose.yaml")
+    counts = job_counts(out)
+    assert counts["collect_shard"] == 10 + 4 + 10
+    assert counts["train_model"] == 2
+    assert counts["combine_pair"] == 3
+    assert counts["evaluate"] == (5 + 1) * 2
+    assert "results/models/gnn2d_bed_chosen/model.pt" in out
+
+
 def test_the_bed_data_experiment_extends_the_bed_experiments_shards(tmp_path):
     """config/bed_more.yaml on config/bed.yaml: the 1,000-sample combo model's 20 combo shards
     include the 500-sample one's 10, and the mixed model's 10 fresh training shards come after

@@ -1,8 +1,9 @@
 """``load_model``: a model file of either kind, told apart by its format tag.
 
 ``robe-gnn-v1`` (``robe.model.files``) is one ``ClothDynamics``; ``robe-ensemble-v1``
-(``robe.model.ensemble``) is an ``Ensemble`` of them. The top floor of ``robe.model``: it
-imports both formats, and neither imports it.
+(``robe.model.ensemble``) is an ``Ensemble`` of them; ``robe-pair-v1`` (``robe.model.pair``)
+a ``SearchChoose`` of two. The top floor of ``robe.model``: it imports every format, and
+none imports it.
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ from robe.model.ensemble import FORMAT as ENSEMBLE_FORMAT
 from robe.model.ensemble import Ensemble, ensemble_from_payload
 from robe.model.files import model_from_payload, read_payload
 from robe.model.network import ClothDynamics
+from robe.model.pair import FORMAT as PAIR_FORMAT
+from robe.model.pair import SearchChoose, pair_from_payload
 
 
 def is_ensemble_payload(payload: Any) -> bool:
@@ -25,13 +28,16 @@ def is_ensemble_payload(payload: Any) -> bool:
 
 def load_model(
     path: str | Path, map_location: str | torch.device = "cpu"
-) -> ClothDynamics | Ensemble:
-    """Read a ``robe.model.files.save_model`` file (a ``ClothDynamics``) or an ensemble file
-    (``robe.model.ensemble.save_ensemble``: an ``Ensemble``) with
-    `torch.load(weights_only=True)`; anything else raises ``ModelFileError`` (naming the
-    file), a missing file `FileNotFoundError`."""
+) -> ClothDynamics | Ensemble | SearchChoose:
+    """Read a ``robe.model.files.save_model`` file (a ``ClothDynamics``), an ensemble file
+    (``robe.model.ensemble.save_ensemble``: an ``Ensemble``) or a search-and-choose file
+    (``robe.model.pair.save_pair``: a ``SearchChoose``) with `torch.load(weights_only=True)`;
+    anything else raises ``ModelFileError`` (naming the file), a missing file
+    `FileNotFoundError`."""
     path = Path(path)
     payload = read_payload(path, map_location)
     if is_ensemble_payload(payload):
         return ensemble_from_payload(payload, path)
+    if isinstance(payload, dict) and payload.get("format") == PAIR_FORMAT:
+        return pair_from_payload(payload, path)
     return model_from_payload(payload, path).to(map_location)

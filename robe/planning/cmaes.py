@@ -240,14 +240,19 @@ def plan(
 ) -> PlanResult:
     """Optimise the action for ``target``; returns the best action found and its prediction.
 
-    ``model`` is a dynamics model or an ensemble (``robe.model.ensemble``); ``covered_before``
-    as ``Problem``'s; ``keep_search`` keeps every candidate tried (``PlanResult.search``)."""
+    ``model`` is a dynamics model, an ensemble (``robe.model.ensemble``) or a searcher with a
+    chooser (``robe.model.pair``: the search runs on the searcher, the chooser picks among
+    its best and reports); ``covered_before`` as ``Problem``'s; ``keep_search`` keeps every
+    candidate tried (``PlanResult.search``)."""
     cfg = cfg or PlanConfig()
     if target not in START_MEANS:
         raise ValueError(f"unknown target {target!r}; choose one of {', '.join(START_MEANS)}")
     t0 = time.perf_counter()
     if cfg.trust > 0:
         cfg = trust_region(cfg, cloud, pose, target)
+    pair = model if hasattr(model, "chooser") else None
+    if pair is not None:
+        model = pair.searcher
     problem = Problem(cloud, pose, body, target, cfg, graph_settings(model), covered_before)
     best: list = [-np.inf, None]
     first: list = []  # the first candidate's prediction: the warm start's
@@ -278,6 +283,12 @@ def plan(
         # Not predicted better than the rule by the margin: keep the rule's action.
         found = replace(found, best=0)
         action, disp = found.actions[0], first[0]
+    if pair is not None:
+        problem = Problem(
+            cloud, pose, body, target, cfg, graph_settings(pair.chooser), covered_before
+        )
+        found, disp = choose(pair, problem, found, cfg, warm, batched)
+        action = found.actions[found.best]
     if disp.ndim == 3:
         report = _members_report(model, problem, action, disp, cfg.risk)
     else:
@@ -302,6 +313,24 @@ def plan(
         search=found if keep_search else None,
         **report,
     )
+
+
+def choose(pair, problem: Problem, found: Search, cfg: PlanConfig, warm: bool, batched: bool):
+    """The chooser's pick among the search's ``pair.among`` best distinct candidates (and the
+    rule's action, the search's first candidate, with the warm start), by ``pair.weight`` x
+    the chooser's objective + (1 - weight) x the searcher's: ``found`` with its ``best`` at
+    the pick, and the chooser's displacement (M, D) for it, which the plan reports (an
+    estimate whose errors the search did not select)."""
+    kept = [int(i) for i in found.top(pair.among)]
+    if warm and 0 not in kept:
+        kept.append(0)
+    kept = np.array(kept, dtype=int)
+    actions = found.actions[kept]
+    disp = predict_population(pair.chooser, problem, actions, batched)
+    theirs = population_objective(problem, actions, disp, cfg.risk)
+    score = pair.weight * theirs + (1.0 - pair.weight) * found.values[kept]
+    k = int(np.argmax(score))  # the first of equals: the searcher's better candidate
+    return replace(found, best=int(kept[k])), disp[k]
 
 
 def _members_report(model, problem: Problem, action: np.ndarray, disp: np.ndarray, risk: float):

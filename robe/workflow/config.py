@@ -181,6 +181,7 @@ def cross_key_problems(config: dict) -> list[str]:
             problems.append(f"models.{name}.near_sigma: only with near_rule")
         if "file" in spec and "ensemble_of" in spec:
             problems.append(f"models.{name}: a variant is read from a file or an ensemble")
+        problems += pair_problems(models, name, spec)
     unknown = [v for v in config["ranking"]["variants"] if v not in models and v not in rounds]
     if unknown:
         problems.append(f"ranking.variants: {unknown} are not model variants (keys of models)")
@@ -207,6 +208,30 @@ def cross_key_problems(config: dict) -> list[str]:
         elif models[ppo_model].get("mode", "2d") != "2d":
             problems.append(f"ppo_model.model: {ppo_model!r} is not a 2D model")
     return problems
+
+
+#: The keys of a search-and-choose variant (robe.model.pair) besides what defaults fill in.
+PAIR_KEYS = {"search_with", "choose_with", "choose_among", "choose_weight"}
+
+
+def pair_problems(models: dict, name: str, spec: dict) -> list[str]:
+    """What is wrong with a search-and-choose variant's keys (nothing for other variants)."""
+    chosen = sorted(k for k in PAIR_KEYS if k in spec)
+    if not chosen:
+        return []
+    if "search_with" not in spec or "choose_with" not in spec:
+        return [f"models.{name}: {chosen} need both search_with and choose_with"]
+    out = []
+    for role in ("search_with", "choose_with"):
+        other = models.get(spec[role])
+        if other is None or PAIR_KEYS & set(other) or "ensemble_of" in other:
+            out.append(f"models.{name}.{role}: {spec[role]!r} is not a single model variant")
+    clash = [
+        k for k in ("file", "ensemble_of", "shards_of", "extra_shards", "data_of") if k in spec
+    ]
+    if clash:
+        out.append(f"models.{name}: a search-and-choose variant trains nothing ({clash})")
+    return out
 
 
 def prepare(config: dict, schema_path: str | Path) -> dict:

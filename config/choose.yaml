@@ -8,8 +8,9 @@
 # - gnn2d_bed_chosen: gnn2d_bed searches, gnn2d_combo_bed chooses among its 8 best;
 # - gnn2d_bed_mean: the same, the pick by the two models' mean objective (weight 0.5);
 # - gnn2d_combo_bed_chosen: the other way round.
-# Each plans on the main row's 50 paired scenes of training and combo, beside both models
-# alone and geometric. Run on top of the default configuration:
+# Each plans on the first 30 of the main row's paired scenes of training and combo (the
+# size a variant is chosen at; 50 to adopt it), beside both models alone and
+# geometric on the same scenes. Run on top of the default configuration:
 #   snakemake results/tables/differences.md --cores 2 \
 #     --configfile config/config.yaml config/choose.yaml
 models:
@@ -24,4 +25,4 @@ evaluate:
   variants: [gnn2d_bed, gnn2d_bed_chosen, gnn2d_bed_mean, gnn2d_combo_bed, gnn2d_combo_bed_chosen]
   distributions: [training, combo]
   rollouts_per_shard: {training: 50, combo: 50}
-  row_rollouts: {variants: 50}
+  row_rollouts: {variants: 30}

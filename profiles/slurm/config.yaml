@@ -23,7 +23,7 @@ default-resources:
   mem_mb: 4000
 # One entry per rule that is submitted (mlflow_setup is a localrule: it runs where
 # Snakemake runs). runtime in minutes at paper scale (config/paper.yaml); the rules without
-# a measured cost (demo_rollout, combine_ensemble, tables, examples, learning_curves,
+# a measured cost (demo_rollout, combine_ensemble, combine_pair, tables, examples, learning_curves,
 # ablation, ranking_*) have generous estimates.
 set-resources:
   demo_rollout:
@@ -53,6 +53,9 @@ set-resources:
   combine_ensemble:
     runtime: 60            # loads the members, scores the held-out sets
     mem_mb: 8000
+  combine_pair:
+    runtime: 10            # loads two model files, writes one and logs it
+    mem_mb: 4000
   import_model:
     runtime: 10            # copies a model file in and logs it
     mem_mb: 2000

@@ -182,6 +182,11 @@ def test_workflow_logs_to_a_tracking_server(server, tmp_path):
         "data:\n"
         "  shards: {training: 2, body: 0, pose: 0, blanket: 0, combo: 0}\n"
         "plan: {iterations: 3, population: 4}\n"
+        # gnn3d is config/full.yaml's, not the default's: defined and evaluated here.
+        "models:\n"
+        "  gnn3d: {mode: 3d}\n"
+        "evaluate:\n"
+        "  variants: [gnn2d_bed, gnn2d, gnn3d]\n"
         "mlflow:\n"
         f"  uri: {server.url}\n"
         # The server's proxied artifact store (--serve-artifacts). Written with an empty host:

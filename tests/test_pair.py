@@ -127,3 +127,15 @@ def test_the_workflow_job_joins_two_trained_models(tmp_path, isolated_mlflow):
     pair = load_model(out / "model.pt")
     assert isinstance(pair, SearchChoose)
     assert pair.chooser.graph["bed"]
+
+
+def test_a_chooser_with_other_graph_settings_scores_on_its_own_graph():
+    scene = World().scene
+    args = (scene.surface, scene.pose, scene.body, TARGET)
+    cfg = PlanConfig(seed=0, start="geometric", iterations=2, population=4)
+    chooser = tiny_model(bed=True)  # its nodes carry the mattress's edges, the searcher's not
+    res = plan(SearchChoose(tiny_model(), chooser, among=3), *args, cfg)
+    problem = Problem(*args, cfg, chooser.graph)
+    disp = predict_population(chooser, problem, res.action[None])
+    _, _, _, after = problem.score(res.action[None], disp)
+    assert res.predicted_f1 == pytest.approx(problem.f1(after[0]))

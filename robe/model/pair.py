@@ -29,6 +29,9 @@ from robe.model.files import ModelFileError, graph_settings, model_from_payload,
 from robe.model.network import ClothDynamics
 
 FORMAT = "robe-pair-v1"
+#: The defaults of a variant's ``choose_among`` and ``choose_weight``.
+AMONG = 8
+WEIGHT = 1.0
 
 
 class SearchChoose:
@@ -40,8 +43,8 @@ class SearchChoose:
         self,
         searcher: ClothDynamics,
         chooser: ClothDynamics,
-        among: int = 8,
-        weight: float = 1.0,
+        among: int = AMONG,
+        weight: float = WEIGHT,
     ) -> None:
         if among < 1:
             raise ValueError(f"the chooser needs at least one candidate, got among={among}")
@@ -92,7 +95,10 @@ def pair_from_payload(payload: dict[str, Any], path: Path) -> SearchChoose:
     chooser = model_from_payload(payload["chooser"], path)
     try:
         return SearchChoose(
-            searcher, chooser, int(payload.get("among", 8)), float(payload.get("weight", 1.0))
+            searcher,
+            chooser,
+            int(payload.get("among", AMONG)),
+            float(payload.get("weight", WEIGHT)),
         ).eval()
     except ValueError as err:
         raise ModelFileError(f"{path}: {err}") from err

@@ -284,9 +284,9 @@ def plan(
         found = replace(found, best=0)
         action, disp = found.actions[0], first[0]
     if pair is not None:
-        problem = Problem(
-            cloud, pose, body, target, cfg, graph_settings(pair.chooser), covered_before
-        )
+        chooser_graph = graph_settings(pair.chooser)
+        if chooser_graph != graph_settings(model):  # else the searcher's graph is the same
+            problem = Problem(cloud, pose, body, target, cfg, chooser_graph, covered_before)
         found, disp = choose(pair, problem, found, cfg, warm, batched)
         action = found.actions[found.best]
     if disp.ndim == 3:

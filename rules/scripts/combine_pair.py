@@ -2,6 +2,7 @@
 
 import logging
 
+from robe.model.pair import AMONG, WEIGHT
 from robe.workflow.combine_pair import combine_pair
 from robe.workflow.tracking import TrackingConfig
 
@@ -11,8 +12,8 @@ combine_pair(
     snakemake.wildcards.variant,
     snakemake.input.searcher,
     snakemake.input.chooser,
-    int(spec.get("choose_among", 8)),
-    float(spec.get("choose_weight", 1.0)),
+    int(spec.get("choose_among", AMONG)),
+    float(spec.get("choose_weight", WEIGHT)),
     TrackingConfig(**snakemake.params.tracking),
     snakemake.output.model,
     snakemake.output.run,

@@ -41,7 +41,7 @@ from pathlib import Path
 #: The workflow's stages in order (a stage's jobs wait for the one before), for the wall-time
 #: estimate; rules not listed count as one last stage.
 STAGES = (
-    ("demo_rollout", "collect_shard", "settle_scenes"),
+    ("demo_rollout", "collect_shard", "settle_scenes", "ppo_first_rollout"),
     ("merge_data", "import_model"),
     ("train_model", "train_ppo_sim"),
     ("combine_ensemble", "train_ppo_model"),

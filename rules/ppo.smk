@@ -2,8 +2,29 @@
 # learned dynamics model.
 
 
+# Every target's policy starts from the same weights on the same pooled scenes, so its
+# rollout before the first update is the same simulation for all targets: simulated once
+# here, read by each training (robe.baselines.ppo.outcomes). The default budget is that one
+# rollout, so the ten trainings simulate nothing of their own.
+rule ppo_first_rollout:
+    output:
+        outcomes="results/ppo/sim/first_rollout.npz",
+    log:
+        "logs/ppo_first_rollout/sim.log",
+    benchmark:
+        "benchmarks/ppo_first_rollout/sim.tsv"
+    params:
+        ppo=ppo_settings("ppo"),
+        sim=config["sim"],
+        code=script_hash("ppo_first_rollout"),
+    threads: 1
+    script:
+        "scripts/ppo_first_rollout.py"
+
+
 rule train_ppo_sim:
     input:
+        outcomes="results/ppo/sim/first_rollout.npz",
         store="results/mlflow/experiment.json",
     output:
         policy="results/ppo/sim/{target}/policy.pt",

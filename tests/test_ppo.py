@@ -167,7 +167,7 @@ def test_pool_is_seeded_lazy_and_reset_picks_reproducibly() -> None:
     other_target = _env("left_arm", pool_size=4, seed=7, build=True)
     other_seed = _env(pool_size=4, seed=8, build=True)
     assert same.scene_seeds == seeds
-    assert other_target.scene_seeds != seeds
+    assert other_target.scene_seeds == seeds  # every target trains on the same scenes
     assert other_seed.scene_seeds != seeds
     for e in (same, other_target, other_seed):
         e.close()
@@ -282,6 +282,66 @@ def test_snapshots_keep_the_policy_before_training_and_after_every_update(tmp_pa
     assert [actors[t].meta["timesteps"] for t in (0, 32, 64)] == [0, 32, 64]
     assert [len(actors[t].meta["history"]) for t in (0, 32, 64)] == [0, 1, 2]
     assert actors[32].action(PaperFoldScene(5).pose).shape == (4,)
+
+
+def _weights(path) -> dict[str, torch.Tensor]:
+    return torch.load(path, weights_only=True)["state_dict"]
+
+
+@pytest.mark.parametrize("n_envs", [1, 2])
+def test_shared_first_rollout_trains_the_same_policies(tmp_path, n_envs: int) -> None:
+    from robe.baselines.ppo.outcomes import Outcomes
+    from robe.baselines.ppo.training import first_rollout
+
+    cfg = PPOConfig(
+        timesteps=16 * n_envs, n_steps=16, batch_size=16, n_epochs=2, pool_size=2, n_envs=n_envs
+    )
+    shared = first_rollout(cfg, {"distribution": "fold"}, scene_factory=PaperFoldScene)
+    assert len(shared) == 16 * n_envs
+    shared.save(tmp_path / "first.npz")
+    for target in ("left_arm", "lower_body"):
+        train_policy(target, cfg, tmp_path / f"{target}.pt", scene_factory=PaperFoldScene)
+        outcomes = Outcomes.load(tmp_path / "first.npz", {"distribution": "fold"})
+        train_policy(
+            target,
+            cfg,
+            tmp_path / f"{target}-shared.pt",
+            scene_factory=PaperFoldScene,
+            outcomes=outcomes,
+        )
+        if n_envs == 1:  # in subprocesses the lookups are counted there
+            assert (outcomes.hits, outcomes.misses) == (16, 0)
+        plain = _weights(tmp_path / f"{target}.pt")
+        read = _weights(tmp_path / f"{target}-shared.pt")
+        for k, v in plain.items():
+            torch.testing.assert_close(read[k], v, rtol=0, atol=0)
+    # The rewards differ by target, so the policies do.
+    assert not torch.equal(
+        _weights(tmp_path / "left_arm.pt")["action_net.weight"],
+        _weights(tmp_path / "lower_body.pt")["action_net.weight"],
+    )
+
+
+def test_outcomes_file_round_trip_and_refusals(tmp_path) -> None:
+    from robe.baselines.ppo.outcomes import Outcomes
+
+    kept = Outcomes({"distribution": "training", "sim": {}})
+    cloth = np.arange(12.0).reshape(4, 3)
+    kept.put(7, np.array([0.1, 0.2, 0.3, 0.4]), cloth, True, False)
+    kept.save(tmp_path / "o.npz")
+    back = Outcomes.load(tmp_path / "o.npz", {"distribution": "training", "sim": {}})
+    got = back.get(7, np.array([0.1, 0.2, 0.3, 0.4]))
+    np.testing.assert_array_equal(got[0], cloth)
+    assert got[1:] == (True, False)
+    assert back.get(7, np.array([0.1, 0.2, 0.3, 0.40001])) is None
+    assert back.get(8, np.array([0.1, 0.2, 0.3, 0.4])) is None
+    assert (back.hits, back.misses) == (1, 2)
+    with pytest.raises(ValueError, match="of scenes"):
+        Outcomes.load(tmp_path / "o.npz", {"distribution": "combo", "sim": {}})
+    (tmp_path / "junk.npz").write_bytes(b"junk")
+    with pytest.raises(ValueError, match="not a readable outcomes file"):
+        Outcomes.load(tmp_path / "junk.npz")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["junk.npz", "o.npz"]
 
 
 def test_load_policy_rejects_other_files(tmp_path) -> None:

@@ -61,6 +61,7 @@ def test_dry_run_lists_expected_jobs(tmp_path):
     assert counts["merge_data"] == 5
     assert counts["train_model"] == 2  # the main model and the paper's cloth-only one
     assert counts["train_ppo_sim"] == counts["train_ppo_model"] == 10
+    assert counts["ppo_first_rollout"] == 1  # simulated once, read by every target's training
     # (RoBE + 3 baselines) x 5 distributions + the other variant x (training, combo)
     assert counts["evaluate"] == 4 * 5 + 1 * 2
     assert counts["tables"] == counts["examples"] == counts["learning_curves"] == 1
@@ -165,6 +166,7 @@ def test_end_to_end_then_nothing_to_do(tmp_path, isolated_mlflow):
         "merge_data": 5,
         "settle_scenes": 5,
         "train_model": 2,
+        "ppo_first_rollout": 1,
         "train_ppo_sim": 10,
         "train_ppo_model": 10,
         "evaluate": 22,
@@ -172,7 +174,7 @@ def test_end_to_end_then_nothing_to_do(tmp_path, isolated_mlflow):
         "examples": 1,
         "learning_curves": 1,
         "all": 1,
-        "total": 65,
+        "total": 66,
     }
     bed.write_text(original[bed])
     edit(tables)  # only the tables (and their figure) read it

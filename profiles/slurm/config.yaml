@@ -59,6 +59,9 @@ set-resources:
   import_model:
     runtime: 10            # copies a model file in and logs it
     mem_mb: 2000
+  ppo_first_rollout:
+    runtime: 240           # one PPO rollout (n_steps x n_envs pick-and-places, ~3.5 s each)
+    mem_mb: 8000
   train_ppo_sim:
     runtime: 2880          # simulator-bound: docs/baselines.md has the core-hours per policy
     mem_mb: 8000

@@ -35,6 +35,22 @@ def model_states(model, manifest: str | Path, pool_size: int) -> list:
     ]
 
 
+def outcome_scenes(cfg: PPOConfig, sim: dict | None) -> dict:
+    """What the scene seeds of the simulator's pool mean: the label of a shared rollout."""
+    return {"distribution": cfg.distribution, "sim": dict(sim or {})}
+
+
+def record_first_rollout(settings: dict, out: str | Path, *, sim: dict | None = None) -> int:
+    """Simulate the rollout that every target's policy collects before its first update
+    (``robe.baselines.ppo.outcomes``) and write its outcomes to ``out``; their number."""
+    from robe.baselines.ppo.training import first_rollout
+
+    cfg = PPOConfig.from_mapping(settings)
+    outcomes = first_rollout(cfg, outcome_scenes(cfg, sim), sim_config=sim or None)
+    outcomes.save(out)
+    return len(outcomes)
+
+
 def train_ppo(
     target: str,
     settings: dict,
@@ -46,10 +62,17 @@ def train_ppo(
     sim: dict | None = None,
     model_path: str | Path | None = None,
     manifest: str | Path | None = None,
+    outcomes: str | Path | None = None,
 ) -> dict:
-    """Train the PPO policy of one target in ``env``, its curves logged to MLflow."""
+    """Train the PPO policy of one target in ``env``, its curves logged to MLflow.
+    ``outcomes``: the shared first rollout's file (``record_first_rollout``), for "sim"."""
     cfg = PPOConfig.from_mapping(settings)
     make_env = None
+    shared = None
+    if outcomes is not None:
+        from robe.baselines.ppo.outcomes import Outcomes
+
+        shared = Outcomes.load(outcomes, outcome_scenes(cfg, sim))
     if env == "model":
         from robe.baselines.ppo.model_env import ModelBeddingEnv
         from robe.planning.methods import load_method
@@ -85,7 +108,13 @@ def train_ppo(
             )
 
         summary = train_policy(
-            target, cfg, out_policy, on_update, sim_config=sim or None, make_env=make_env
+            target,
+            cfg,
+            out_policy,
+            on_update,
+            sim_config=sim or None,
+            make_env=make_env,
+            outcomes=shared,
         )
         mlflow.log_artifact(str(out_policy))
         run_id = active.info.run_id

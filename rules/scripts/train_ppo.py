@@ -17,4 +17,5 @@ train_ppo(
     sim=dict(snakemake.params.sim),
     model_path=snakemake.input.get("model"),
     manifest=snakemake.input.get("manifest"),
+    outcomes=snakemake.input.get("outcomes"),
 )

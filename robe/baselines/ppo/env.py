@@ -74,9 +74,11 @@ def pick_slot(env: gym.Env, options: dict | None, pool_size: int) -> int:
     return int(env.np_random.integers(pool_size))
 
 
-def pool_seed_sequence(seed: int, target: str, slot: int, stream: int = 0):
-    """The seed sequence of pool slot ``slot``: a function of (seed, target, stream, slot)."""
-    return np.random.SeedSequence([int(seed), _target_index(target), int(stream), int(slot)])
+def pool_seed_sequence(seed: int, slot: int, stream: int = 0):
+    """The seed sequence of pool slot ``slot``: a function of (seed, stream, slot). Not of
+    the target: every target's policy trains on the same scenes, so the first rollout's
+    simulations can be shared (``robe.baselines.ppo.outcomes``)."""
+    return np.random.SeedSequence([int(seed), int(stream), int(slot)])
 
 
 class BeddingEnv(gym.Env):
@@ -89,7 +91,7 @@ class BeddingEnv(gym.Env):
     the single step; another step needs a ``reset``.
 
     Scenes: the env holds a pool of ``pool_size`` settled scenes. Slot k's scene seed is
-    drawn from ``pool_seed_sequence(seed, target, k, stream)`` (a slot whose settle explodes
+    drawn from ``pool_seed_sequence(seed, k, stream)`` (a slot whose settle explodes
     draws again from the same stream); scenes are built on first use, or all at once with
     ``build_pool``. ``reset`` picks a slot with the env's seeded RNG (``options={"scene": k}``
     picks slot k), and ``step`` applies the action to that scene by fork, which leaves the
@@ -101,6 +103,8 @@ class BeddingEnv(gym.Env):
 
     ``scene_factory(seed) -> scene`` replaces ``robe.sim.make_scene(distribution, seed,
     sim_config)`` (e.g. ``PaperFoldScene`` for tests). ``close`` closes every pooled scene.
+    ``outcomes`` (``robe.baselines.ppo.outcomes.Outcomes``): a step whose (scene, action) it
+    holds is read from it instead of simulated, and every simulated step is added to it.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
@@ -120,6 +124,7 @@ class BeddingEnv(gym.Env):
         cover_radius: float = COVER_RADIUS,
         voxel: float = 0.05,
         build: bool = False,
+        outcomes: Any = None,
     ) -> None:
         super().__init__()
         check_episode(target, action_space_name, reading)
@@ -147,6 +152,7 @@ class BeddingEnv(gym.Env):
         self.cover_radius = float(cover_radius)
         self.voxel = float(voxel)
         self._factory = scene_factory
+        self.outcomes = outcomes
         self._pool: list[_Pooled | None] = [None] * self.pool_size
         self._current: int | None = None
         self.observation_space, self.action_space = spaces()
@@ -173,7 +179,7 @@ class BeddingEnv(gym.Env):
     def _build(self, k: int) -> _Pooled:
         from robe.sim.scene import ClothExplodedError
 
-        rng = np.random.default_rng(pool_seed_sequence(self.base_seed, self.target, k, self.stream))
+        rng = np.random.default_rng(pool_seed_sequence(self.base_seed, k, self.stream))
         for _ in range(MAX_SCENE_ATTEMPTS):
             scene_seed = int(rng.integers(0, 2**31 - 1))
             t0 = time.perf_counter()
@@ -221,10 +227,21 @@ class BeddingEnv(gym.Env):
         k, self._current = self._current, None
         pooled = self._entry(k)
         metric = scale_action(action, self.action_space_name)
-        final, valid, exploded = self._simulate(pooled, metric)
+        final, valid, exploded = self._outcome(pooled, metric)
         info = self._score(pooled, metric, final)
         info.update(scene=k, scene_seed=pooled.seed, grasp_valid=valid, exploded=exploded)
         return pooled.obs.copy(), info.pop("reward"), True, False, info
+
+    def _outcome(self, pooled: _Pooled, metric: np.ndarray) -> tuple[np.ndarray, bool, bool]:
+        """``_simulate``'s result, read from ``outcomes`` where they hold it."""
+        if self.outcomes is None:
+            return self._simulate(pooled, metric)
+        kept = self.outcomes.get(pooled.seed, metric)
+        if kept is not None:
+            return kept
+        final, valid, exploded = self._simulate(pooled, metric)
+        self.outcomes.put(pooled.seed, metric, final, valid, exploded)
+        return final, valid, exploded
 
     def _simulate(self, pooled: _Pooled, metric: np.ndarray) -> tuple[np.ndarray, bool, bool]:
         """(final full-resolution cloth, grasp valid, exploded) of one action on a pooled scene."""

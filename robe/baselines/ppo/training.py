@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import logging
 import math
+import tempfile
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +21,9 @@ import numpy as np
 
 from robe.baselines.ppo.config import PPOConfig
 from robe.baselines.ppo.env import BeddingEnv, SceneFactory, _target_index
+from robe.baselines.ppo.outcomes import Outcomes
 from robe.baselines.ppo.policy import POLICY_FORMAT, activation, save_policy
+from robe.geometry.body import TARGETS
 
 log = logging.getLogger(__name__)
 
@@ -125,6 +129,8 @@ def train_policy(
     sim_config: Any = None,
     make_env: Callable[[int], Any] | None = None,
     snapshots: str | Path | None = None,
+    outcomes: Any = None,
+    in_process: bool = False,
 ) -> dict[str, Any]:
     """Train the PPO policy of ``target``; save it to ``out_path``; return a summary.
 
@@ -137,6 +143,9 @@ def train_policy(
     ``make_env(stream)`` replaces the simulator's environment (e.g. ``ModelBeddingEnv``).
     ``snapshots``: a folder that gets the policy as it was before training and after every
     update (``policy-<timesteps>.pt``), to measure what a smaller budget would have given.
+    ``outcomes`` (``robe.baselines.ppo.outcomes.Outcomes``) go to every simulator
+    environment: steps they hold are read, not simulated (a forked subprocess reads its copy;
+    ``in_process`` keeps every environment in this process, so that what they add stays).
     """
     import stable_baselines3
     import torch
@@ -161,6 +170,7 @@ def train_policy(
                 scene_factory=scene_factory,
                 sim_config=sim_config,
                 reading=cfg.reading,
+                outcomes=outcomes,
             )
 
         return make
@@ -169,7 +179,8 @@ def train_policy(
     if cfg.torch_threads is not None:
         torch.set_num_threads(cfg.torch_threads)
     fns = [env_fn(i) for i in range(cfg.n_envs)]
-    venv = SubprocVecEnv(fns, start_method="fork") if cfg.n_envs > 1 else DummyVecEnv(fns)
+    subprocesses = cfg.n_envs > 1 and not in_process
+    venv = SubprocVecEnv(fns, start_method="fork") if subprocesses else DummyVecEnv(fns)
     history: list[dict[str, Any]] = []
     t0 = time.perf_counter()
 
@@ -225,6 +236,13 @@ def train_policy(
     finally:
         venv.close()
         torch.set_num_threads(threads)
+    if outcomes is not None and not subprocesses:
+        log.info(
+            "ppo %s: %d steps read from the shared outcomes, %d simulated",
+            target,
+            outcomes.hits,
+            outcomes.misses,
+        )
     log.info("ppo %s: %d timesteps in %.0f s, saved %s", target, meta["timesteps"], seconds, out)
     return {
         "path": str(out),
@@ -234,3 +252,30 @@ def train_policy(
         "config": cfg.as_dict(),
         "history": history,
     }
+
+
+def first_rollout(
+    cfg: PPOConfig,
+    scene: dict[str, Any],
+    *,
+    scene_factory: SceneFactory | None = None,
+    sim_config: Any = None,
+) -> Outcomes:
+    """The simulated outcomes of the rollout every target's policy collects before its first
+    update (``robe.baselines.ppo.outcomes``): the actions depend on the shared seed and
+    scenes, not on the target, so any target's training draws them; the update that follows
+    is thrown away. ``scene`` labels what the scene seeds mean (distribution, simulator)."""
+    outcomes = Outcomes(scene)
+    first = replace(cfg, timesteps=cfg.n_steps * cfg.n_envs)
+    with tempfile.TemporaryDirectory() as tmp:
+        train_policy(
+            TARGETS[0],
+            first,
+            Path(tmp) / "policy.pt",
+            scene_factory=scene_factory,
+            sim_config=sim_config,
+            outcomes=outcomes,
+            in_process=True,
+        )
+    log.info("first rollout: %d simulated outcomes", len(outcomes))
+    return outcomes

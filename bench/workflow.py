@@ -144,6 +144,7 @@ def rollout_costs(records: Path, core_s: float, exclude: Sequence[str] = ()) -> 
 def work(config: dict) -> dict[str, dict[str, float]]:
     """RULE -> {JOB: units of work} of a configuration's jobs (the units ``--project``
     scales by; a job whose time does not scale with the configuration counts 1)."""
+    from robe.baselines.ppo.config import PPOConfig
     from robe.data.dataset import SplitSettings, split_indices
     from robe.geometry.body import TARGETS
     from robe.workflow import grid
@@ -166,9 +167,21 @@ def work(config: dict) -> dict[str, dict[str, float]]:
         out["train_model"][v] = samples * spec.get("epochs", config["train"]["epochs"])
     methods = ev["methods"]
     for env in grid.PPO_ENVS:
-        if f"ppo_{env}" in methods:
-            steps = config["ppo" if env == "sim" else "ppo_model"]["timesteps"]
-            out[f"train_ppo_{env}"] = dict.fromkeys(TARGETS, steps)
+        if f"ppo_{env}" not in methods:
+            continue
+        section = config["ppo" if env == "sim" else "ppo_model"]
+        steps = section.get("timesteps", PPOConfig.timesteps)
+        if env == "model":
+            out["train_ppo_model"] = dict.fromkeys(TARGETS, steps)
+            continue
+        # In the simulator a pool settle costs about what a step does (~3 s each). The first
+        # rollout is simulated once for every target (rule ppo_first_rollout); a training
+        # settles its pool and simulates the steps after it.
+        envs = section.get("n_envs", PPOConfig.n_envs)
+        first = section.get("n_steps", PPOConfig.n_steps) * envs
+        settles = section.get("pool_size", PPOConfig.pool_size) * envs
+        out["ppo_first_rollout"] = {"sim": settles + first}
+        out["train_ppo_sim"] = dict.fromkeys(TARGETS, settles + max(steps - first, 0))
     out["settle_scenes"] = {
         f"{d}-{k}": grid.shard_rollouts(config, d)
         for d in ev["distributions"]

@@ -10,6 +10,7 @@
 #   results/mlflow/mlflow.db, results/mlflow/experiment.json  the tracking store
 #   results/models/{variant}/model.pt|run.json|metrics.json   trained dynamics models
 #   results/ppo/{env}/{target}/policy.pt|run.json             PPO policies (env: sim, model)
+#   results/ppo/sim/first_rollout.npz                         the rollout every policy shares
 #   results/eval/{group}/{distribution}/shard-{shard}.parquet per-rollout records
 #   results/tables/table1|table2|differences.{csv,md,tex}     the paper's tables, ours beside
 #   results/tables/readings.{csv,md}                          objective readings vs their ceiling

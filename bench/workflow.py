@@ -15,8 +15,9 @@ share the directory (say the ablation's variants: ``--exclude '*gnn2d_relative*'
 ``--project FILE ...`` projects another configuration (files overlaid on the default, as
 ``--configfile`` would) from this run's jobs (the run's configuration: ``--run-config``):
 each job's time scales with its work (collection per sample, settling per scene, an
-evaluation group per method-rollout, training per training sample x epoch, PPO per
-timestep; the other jobs as they took), then sums and spreads over ``--cores`` as above.
+evaluation group per method-rollout, training per training sample x epoch, PPO on the
+model per timestep, PPO in the simulator per pool settle and simulated step, the shared first
+rollout once; the other jobs as they took), then sums and spreads over ``--cores`` as above.
 It is a projection, not a measurement: a job kind the run did not have is listed as missing.
 
     .venv/bin/python bench/workflow.py [--dir benchmarks] [--threads train_model=2]
@@ -181,7 +182,8 @@ def work(config: dict) -> dict[str, dict[str, float]]:
         first = section.get("n_steps", PPOConfig.n_steps) * envs
         settles = section.get("pool_size", PPOConfig.pool_size) * envs
         out["ppo_first_rollout"] = {"sim": settles + first}
-        out["train_ppo_sim"] = dict.fromkeys(TARGETS, settles + max(steps - first, 0))
+        later = -(-steps // first) * first - first  # PPO collects whole rollouts
+        out["train_ppo_sim"] = dict.fromkeys(TARGETS, settles + max(later, 0))
     out["settle_scenes"] = {
         f"{d}-{k}": grid.shard_rollouts(config, d)
         for d in ev["distributions"]

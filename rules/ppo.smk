@@ -14,7 +14,8 @@ rule ppo_first_rollout:
     benchmark:
         "benchmarks/ppo_first_rollout/sim.tsv"
     params:
-        ppo=ppo_settings("ppo"),
+        # the budget decides how many rollouts follow, not what the first one holds
+        ppo={k: v for k, v in ppo_settings("ppo").items() if k != "timesteps"},
         sim=config["sim"],
         code=script_hash("ppo_first_rollout"),
     threads: 1

@@ -288,29 +288,40 @@ def _weights(path) -> dict[str, torch.Tensor]:
     return torch.load(path, weights_only=True)["state_dict"]
 
 
-@pytest.mark.parametrize("n_envs", [1, 2])
-def test_shared_first_rollout_trains_the_same_policies(tmp_path, n_envs: int) -> None:
+@pytest.mark.parametrize(("n_envs", "rollouts"), [(1, 1), (2, 1), (1, 2)])
+def test_shared_first_rollout_trains_the_same_policies(tmp_path, n_envs, rollouts) -> None:
     from robe.baselines.ppo.outcomes import Outcomes
     from robe.baselines.ppo.training import first_rollout
 
+    first = 16 * n_envs
     cfg = PPOConfig(
-        timesteps=16 * n_envs, n_steps=16, batch_size=16, n_epochs=2, pool_size=2, n_envs=n_envs
+        timesteps=first * rollouts,
+        n_steps=16,
+        batch_size=16,
+        n_epochs=2,
+        pool_size=2,
+        n_envs=n_envs,
     )
     shared = first_rollout(cfg, {"distribution": "fold"}, scene_factory=PaperFoldScene)
-    assert len(shared) == 16 * n_envs
+    assert len(shared) == first
     shared.save(tmp_path / "first.npz")
     for target in ("left_arm", "lower_body"):
         train_policy(target, cfg, tmp_path / f"{target}.pt", scene_factory=PaperFoldScene)
         outcomes = Outcomes.load(tmp_path / "first.npz", {"distribution": "fold"})
-        train_policy(
+        summary = train_policy(
             target,
             cfg,
             tmp_path / f"{target}-shared.pt",
             scene_factory=PaperFoldScene,
             outcomes=outcomes,
         )
-        if n_envs == 1:  # in subprocesses the lookups are counted there
-            assert (outcomes.hits, outcomes.misses) == (16, 0)
+        # The first rollout is read (in subprocesses too), the later ones simulated and
+        # not kept.
+        assert (summary["shared_steps"], summary["simulated_steps"]) == (
+            first,
+            first * (rollouts - 1),
+        )
+        assert len(outcomes) == first
         plain = _weights(tmp_path / f"{target}.pt")
         read = _weights(tmp_path / f"{target}-shared.pt")
         for k, v in plain.items():
@@ -341,7 +352,34 @@ def test_outcomes_file_round_trip_and_refusals(tmp_path) -> None:
     (tmp_path / "junk.npz").write_bytes(b"junk")
     with pytest.raises(ValueError, match="not a readable outcomes file"):
         Outcomes.load(tmp_path / "junk.npz")
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["junk.npz", "o.npz"]
+    cut = tmp_path / "cut.npz"
+    cut.write_bytes((tmp_path / "o.npz").read_bytes()[:200])
+    with pytest.raises(ValueError, match="not a readable outcomes file"):
+        Outcomes.load(cut)
+    np.savez(
+        tmp_path / "other.npz",
+        header=np.array('["a list"]'),
+        seeds=np.zeros(1),
+        actions=np.zeros((1, 4)),
+        cloth=np.zeros((1, 4, 3)),
+        valid=np.zeros(1, bool),
+        exploded=np.zeros(1, bool),
+    )
+    with pytest.raises(ValueError, match="not a robe-ppo-outcomes-v1 file"):
+        Outcomes.load(tmp_path / "other.npz")
+    header = '{"format": "robe-ppo-outcomes-v1", "scene": {}}'
+    np.savez(
+        tmp_path / "short.npz",
+        header=np.array(header),
+        seeds=np.zeros(2),
+        actions=np.zeros((1, 4)),
+        cloth=np.zeros((2, 4, 3)),
+        valid=np.zeros(2, bool),
+        exploded=np.zeros(2, bool),
+    )
+    with pytest.raises(ValueError, match="do not hold 2 outcomes"):
+        Outcomes.load(tmp_path / "short.npz")
+    assert not list(tmp_path.glob("tmp*"))  # nothing half-written
 
 
 def test_load_policy_rejects_other_files(tmp_path) -> None:

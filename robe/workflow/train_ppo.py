@@ -116,6 +116,20 @@ def train_ppo(
             make_env=make_env,
             outcomes=shared,
         )
+        if shared is not None:
+            counts = {k: summary[k] for k in ("shared_steps", "simulated_steps")}
+            mlflow.log_metrics({k: float(v) for k, v in counts.items()})
+            expected = min(cfg.n_steps * cfg.n_envs, cfg.timesteps)
+            if counts["shared_steps"] < expected:
+                log.warning(
+                    "ppo %s: only %d of the first rollout's %d steps were in %s: the shared "
+                    "rollout was made with other settings (or on a machine that rounds "
+                    "differently); the rest were simulated here",
+                    target,
+                    counts["shared_steps"],
+                    expected,
+                    outcomes,
+                )
         mlflow.log_artifact(str(out_policy))
         run_id = active.info.run_id
     write_json(
@@ -126,6 +140,7 @@ def train_ppo(
             "env": env,
             "run_name": name,
             "seconds": summary.get("seconds"),
+            **{k: summary[k] for k in ("shared_steps", "simulated_steps") if k in summary},
         },
     )
     return summary

@@ -104,7 +104,7 @@ class BeddingEnv(gym.Env):
     ``scene_factory(seed) -> scene`` replaces ``robe.sim.make_scene(distribution, seed,
     sim_config)`` (e.g. ``PaperFoldScene`` for tests). ``close`` closes every pooled scene.
     ``outcomes`` (``robe.baselines.ppo.outcomes.Outcomes``): a step whose (scene, action) it
-    holds is read from it instead of simulated, and every simulated step is added to it.
+    holds is read from it instead of simulated; a simulated step is added if it records.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
@@ -240,7 +240,8 @@ class BeddingEnv(gym.Env):
         if kept is not None:
             return kept
         final, valid, exploded = self._simulate(pooled, metric)
-        self.outcomes.put(pooled.seed, metric, final, valid, exploded)
+        if self.outcomes.record:
+            self.outcomes.put(pooled.seed, metric, final, valid, exploded)
         return final, valid, exploded
 
     def _simulate(self, pooled: _Pooled, metric: np.ndarray) -> tuple[np.ndarray, bool, bool]:

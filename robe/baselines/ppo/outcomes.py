@@ -12,6 +12,7 @@ A policy trained so equals, weight for weight, one trained without the shared ou
 from __future__ import annotations
 
 import json
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -31,11 +32,14 @@ class Outcomes:
 
     ``scene`` describes what a scene seed means (the distribution and the simulator's
     settings); a file made for another ``scene`` is refused on load. ``hits`` and ``misses``
-    count the lookups.
+    count the lookups. ``record``: whether the environment adds what it simulates (on for
+    the shared rollout; off in a training, whose later steps are never asked for again and
+    would only grow its memory).
     """
 
-    def __init__(self, scene: dict[str, Any] | None = None) -> None:
+    def __init__(self, scene: dict[str, Any] | None = None, *, record: bool = False) -> None:
         self.scene = dict(scene or {})
+        self.record = bool(record)
         self._kept: dict[tuple[int, bytes], tuple[np.ndarray, bool, bool]] = {}
         self.hits = 0
         self.misses = 0
@@ -83,23 +87,30 @@ class Outcomes:
     def load(cls, path: str | Path, scene: dict[str, Any] | None = None) -> Outcomes:
         """The outcomes in ``path``; ``ValueError`` for another file or another ``scene``."""
         try:
-            with np.load(path, allow_pickle=False) as f:
+            # Our own handle: numpy leaves its own open when the zip is truncated.
+            with Path(path).open("rb") as fh, np.load(fh, allow_pickle=False) as f:
                 header = json.loads(str(f["header"]))
                 arrays = {k: f[k] for k in ("seeds", "actions", "cloth", "valid", "exploded")}
-        except (OSError, ValueError, KeyError) as err:
+        except (OSError, ValueError, KeyError, zipfile.BadZipFile) as err:
             raise ValueError(f"{path}: not a readable outcomes file ({err})") from err
-        if header.get("format") != FORMAT:
+        if not isinstance(header, dict) or header.get("format") != FORMAT:
             raise ValueError(f"{path}: not a {FORMAT} file")
         if scene is not None and header.get("scene") != dict(scene):
             raise ValueError(
                 f"{path}: its outcomes are of scenes {header.get('scene')}, not {dict(scene)}"
             )
+        n = len(arrays["seeds"])
+        shapes_ok = (
+            arrays["actions"].shape == (n, 4)
+            and (n == 0 or (arrays["cloth"].ndim == 3 and arrays["cloth"].shape[::2] == (n, 3)))
+            and arrays["valid"].shape == arrays["exploded"].shape == (n,)
+        )
+        if not shapes_ok:
+            raise ValueError(f"{path}: its arrays do not hold {n} outcomes of one shape")
         out = cls(header.get("scene"))
         for i, seed in enumerate(arrays["seeds"]):
-            out.put(
-                int(seed),
-                arrays["actions"][i],
-                arrays["cloth"][i],
+            out._kept[_key(int(seed), arrays["actions"][i])] = (
+                np.array(arrays["cloth"][i], dtype=np.float64),
                 bool(arrays["valid"][i]),
                 bool(arrays["exploded"][i]),
             )

@@ -233,15 +233,16 @@ def train_policy(
         seconds = time.perf_counter() - t0
         meta = _meta(model, seconds)
         save_policy(out, meta, model.policy.state_dict())
+        shared = _shared_counts(venv) if outcomes is not None else None
     finally:
         venv.close()
         torch.set_num_threads(threads)
-    if outcomes is not None and not subprocesses:
+    if shared is not None:
         log.info(
             "ppo %s: %d steps read from the shared outcomes, %d simulated",
             target,
-            outcomes.hits,
-            outcomes.misses,
+            shared["shared_steps"],
+            shared["simulated_steps"],
         )
     log.info("ppo %s: %d timesteps in %.0f s, saved %s", target, meta["timesteps"], seconds, out)
     return {
@@ -251,6 +252,17 @@ def train_policy(
         "seconds": seconds,
         "config": cfg.as_dict(),
         "history": history,
+        **(shared or {}),
+    }
+
+
+def _shared_counts(venv: Any) -> dict[str, int]:
+    """Steps the environments read from shared outcomes and steps they simulated. Each
+    subprocess counts on its own copy; environments in this process share one object."""
+    held = {id(o): o for o in venv.get_attr("outcomes")}.values()
+    return {
+        "shared_steps": sum(o.hits for o in held),
+        "simulated_steps": sum(o.misses for o in held),
     }
 
 
@@ -265,7 +277,7 @@ def first_rollout(
     update (``robe.baselines.ppo.outcomes``): the actions depend on the shared seed and
     scenes, not on the target, so any target's training draws them; the update that follows
     is thrown away. ``scene`` labels what the scene seeds mean (distribution, simulator)."""
-    outcomes = Outcomes(scene)
+    outcomes = Outcomes(scene, record=True)
     first = replace(cfg, timesteps=cfg.n_steps * cfg.n_envs)
     with tempfile.TemporaryDirectory() as tmp:
         train_policy(

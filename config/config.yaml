@@ -6,10 +6,9 @@
 # robe.baselines.ppo.config, robe.model.settings); `robe config` prints every value in effect.
 
 # What a run costs, as measured (docs/scale.md has the stage table): `time make run` from a
-# fresh clone took 128.5 min on the 2-core development machine (AMD EPYC), venv included,
-# on a day its jobs ran 20-30% slower than the 106.8 min run before (at three trainings):
-# past the two hours this default is meant to fit.
-cost: "128.5 min wall for `make run` from a fresh clone on 2 cores (AMD EPYC, venv included); 4.15 core-hours of jobs; about 0.57 h on 16 cores (bench/workflow.py)"
+# fresh clone took 82.8 min on the 2-core development machine (AMD EPYC), venv included.
+# On a day its jobs ran 20-30% slower the same work would take about 105 min (estimated).
+cost: "82.8 min wall for `make run` from a fresh clone on 2 cores (AMD EPYC, venv included); 2.64 core-hours of jobs; about 0.45 h on 16 cores (bench/workflow.py)"
 
 # Base seed: every random draw of the workflow derives from it.
 seed: 0

@@ -6,9 +6,9 @@
 #   snakemake --cores 16 --configfile config/full.yaml
 #
 # Projected from the default run's jobs (bench/workflow.py --project config/full.yaml), not
-# measured: 10.2 core-hours, about 5.1 h on 2 cores and 1.1 h on 16, without the two models
+# measured: 7.4 core-hours, about 3.7 h on 2 cores and 0.85 h on 16, without the two models
 # the default does not train (gnn3d, gnn2d_bed_n100: no job of its run to scale them from).
-cost: "projected 10.2 core-hours without gnn3d and gnn2d_bed_n100: about 5.1 h on 2 cores, 1.1 h on 16 (bench/workflow.py --project, from the default run's jobs)"
+cost: "projected 7.4 core-hours without gnn3d and gnn2d_bed_n100: about 3.7 h on 2 cores, 0.85 h on 16 (bench/workflow.py --project, from the default run's jobs)"
 data:
   shards: {training: 24}
 train:

@@ -71,8 +71,8 @@ train:
 # edges (bed: true), trained on the same training data as the paper; gnn2d is the cloth-only
 # model the paper describes, a labelled row (docs/model.md, "The main row: gnn2d_bed on
 # every distribution"). Every variant listed here is trained. The 3D model and the
-# 100-sample row are config/full.yaml's: with them the default does not fit two hours on
-# two cores (docs/scale.md).
+# 100-sample row are config/full.yaml's: they were cut when the default ran past two hours
+# on two cores, and are left out to keep it well inside (docs/scale.md).
 models:
   gnn2d_bed: {mode: 2d, features: relative, bed: true}
   gnn2d: {mode: 2d, features: relative}

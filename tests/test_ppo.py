@@ -356,27 +356,22 @@ def test_outcomes_file_round_trip_and_refusals(tmp_path) -> None:
     cut.write_bytes((tmp_path / "o.npz").read_bytes()[:200])
     with pytest.raises(ValueError, match="not a readable outcomes file"):
         Outcomes.load(cut)
-    np.savez(
-        tmp_path / "other.npz",
-        header=np.array('["a list"]'),
-        seeds=np.zeros(1),
-        actions=np.zeros((1, 4)),
-        cloth=np.zeros((1, 4, 3)),
-        valid=np.zeros(1, bool),
-        exploded=np.zeros(1, bool),
-    )
+
+    def arrays(path, header: str, n: int, actions: int) -> None:
+        np.savez(
+            path,
+            header=np.array(header),
+            seeds=np.zeros(n),
+            actions=np.zeros((actions, 4)),
+            cloth=np.zeros((n, 4, 3)),
+            valid=np.zeros(n, bool),
+            exploded=np.zeros(n, bool),
+        )
+
+    arrays(tmp_path / "other.npz", '["a list"]', 1, 1)
     with pytest.raises(ValueError, match="not a robe-ppo-outcomes-v1 file"):
         Outcomes.load(tmp_path / "other.npz")
-    header = '{"format": "robe-ppo-outcomes-v1", "scene": {}}'
-    np.savez(
-        tmp_path / "short.npz",
-        header=np.array(header),
-        seeds=np.zeros(2),
-        actions=np.zeros((1, 4)),
-        cloth=np.zeros((2, 4, 3)),
-        valid=np.zeros(2, bool),
-        exploded=np.zeros(2, bool),
-    )
+    arrays(tmp_path / "short.npz", '{"format": "robe-ppo-outcomes-v1", "scene": {}}', 2, 1)
     with pytest.raises(ValueError, match="do not hold 2 outcomes"):
         Outcomes.load(tmp_path / "short.npz")
     assert not list(tmp_path.glob("tmp*"))  # nothing half-written

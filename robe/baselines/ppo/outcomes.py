@@ -109,9 +109,11 @@ class Outcomes:
             raise ValueError(f"{path}: its arrays do not hold {n} outcomes of one shape")
         out = cls(header.get("scene"))
         for i, seed in enumerate(arrays["seeds"]):
-            out._kept[_key(int(seed), arrays["actions"][i])] = (
-                np.array(arrays["cloth"][i], dtype=np.float64),
-                bool(arrays["valid"][i]),
-                bool(arrays["exploded"][i]),
+            out.put(
+                seed,
+                arrays["actions"][i],
+                arrays["cloth"][i],
+                arrays["valid"][i],
+                arrays["exploded"][i],
             )
         return out

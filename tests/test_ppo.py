@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import logging
 import tempfile
 
 import numpy as np
@@ -289,7 +290,7 @@ def _weights(path) -> dict[str, torch.Tensor]:
 
 
 @pytest.mark.parametrize(("n_envs", "rollouts"), [(1, 1), (2, 1), (1, 2)])
-def test_shared_first_rollout_trains_the_same_policies(tmp_path, n_envs, rollouts) -> None:
+def test_shared_first_rollout_trains_the_same_policies(tmp_path, caplog, n_envs, rollouts) -> None:
     from robe.baselines.ppo.outcomes import Outcomes
     from robe.baselines.ppo.training import first_rollout
 
@@ -308,13 +309,20 @@ def test_shared_first_rollout_trains_the_same_policies(tmp_path, n_envs, rollout
     for target in ("left_arm", "lower_body"):
         train_policy(target, cfg, tmp_path / f"{target}.pt", scene_factory=PaperFoldScene)
         outcomes = Outcomes.load(tmp_path / "first.npz", {"distribution": "fold"})
-        summary = train_policy(
-            target,
-            cfg,
-            tmp_path / f"{target}-shared.pt",
-            scene_factory=PaperFoldScene,
-            outcomes=outcomes,
-        )
+        caplog.clear()
+        with caplog.at_level(logging.INFO, logger="robe.baselines.ppo.training"):
+            summary = train_policy(
+                target,
+                cfg,
+                tmp_path / f"{target}-shared.pt",
+                scene_factory=PaperFoldScene,
+                outcomes=outcomes,
+            )
+        # Read steps take no time: the pace is timed on simulated steps alone.
+        updates = [r.getMessage() for r in caplog.records if "timesteps, mean reward" in r.message]
+        assert len(updates) == rollouts
+        assert updates[0].endswith("no step simulated yet")
+        assert all("s/step" in u for u in updates[1:])
         # The first rollout is read (in subprocesses too), the later ones simulated and
         # not kept.
         assert (summary["shared_steps"], summary["simulated_steps"]) == (

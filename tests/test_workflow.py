@@ -352,6 +352,22 @@ def test_the_bed_experiment_shares_its_combo_shards_between_its_two_combo_models
     assert counts["ranking_variant"] == 4 * 2
 
 
+def test_the_drape_experiment_trains_two_3d_models_beside_the_2d_twins(tmp_path):
+    """config/bed3d.yaml on the default: the 3D bed-aware models train on the main row's
+    training data and on the combo model's ten fresh shards (collected once for the 2D and
+    the 3D combo model), four trainings, each ranked and planned with on training and combo."""
+    out = planned_overlay(tmp_path, "results/tables/differences.md", "bed3d.yaml")
+    counts = job_counts(out)
+    assert counts["collect_shard"] == 10 + 4 + 10
+    assert counts["merge_round"] == 2
+    assert counts["train_model"] == 4
+    assert counts["evaluate"] == (4 + 1) * 2
+    assert "results/models/gnn3d_combo_bed/model.pt" in out
+    assert "results/models/gnn2d/model.pt" not in out
+    ranked = job_counts(planned_overlay(tmp_path, "results/tables/ranking.md", "bed3d.yaml"))
+    assert ranked["ranking_variant"] == 4 * 2
+
+
 def test_the_choice_experiment_joins_trained_models_and_trains_no_pair(tmp_path):
     """config/choose.yaml on the default: the main model and the combo model train (the
     combo one on its ten fresh shards), three search-and-choose variants join them, and

@@ -47,7 +47,11 @@ def _make_callback(
     on_update: UpdateHook | None,
     history: list,
     snapshot: Callable[[Any], None] | None = None,
+    simulated: Callable[[], int] | None = None,
 ):
+    """``simulated``: how many steps so far were simulated rather than read from shared
+    outcomes. Read steps take no time, so the estimate of what is left counts only the
+    simulated ones (the steps still to come are all simulated)."""
     from stable_baselines3.common.callbacks import BaseCallback
 
     class ReportUpdates(BaseCallback):
@@ -98,18 +102,22 @@ def _make_callback(
             stats["elapsed_s"] = elapsed
             history.append(stats)
             done = stats["timesteps"]
-            left = elapsed / max(done, 1) * max(total - done, 0)
+            timed = done if simulated is None else simulated()
+            rate = elapsed / timed if timed else None
+            pace = (
+                f"{rate:.2f} s/step, ~{rate * max(total - done, 0):.0f} s left"
+                if rate is not None
+                else "no step simulated yet"
+            )
             log.info(
-                "ppo %s: %d/%d timesteps, mean reward %.1f, mean F1 %.3f, valid grasps %.0f%%, "
-                "%.2f s/step, ~%.0f s left",
+                "ppo %s: %d/%d timesteps, mean reward %.1f, mean F1 %.3f, valid grasps %.0f%%, %s",
                 target,
                 done,
                 total,
                 stats["mean_reward"],
                 stats["mean_f1"],
                 100 * stats["grasp_valid_rate"],
-                elapsed / max(done, 1),
-                left,
+                pace,
             )
             if on_update is not None:
                 on_update(dict(stats))
@@ -227,7 +235,12 @@ def train_policy(
         model.learn(
             total_timesteps=cfg.timesteps,
             callback=_make_callback(
-                cfg.timesteps, target, on_update, history, snapshot if snapshots else None
+                cfg.timesteps,
+                target,
+                on_update,
+                history,
+                snapshot if snapshots else None,
+                (lambda: _shared_counts(venv)["simulated_steps"]) if outcomes is not None else None,
             ),
         )
         seconds = time.perf_counter() - t0

@@ -258,7 +258,7 @@ properties:
         description: "RoBE's planners, evaluated on the main variant without retraining: an objective reading (robe.geometry.objective: reference, paper, fscore), optionally with -warm (CMA-ES starts from the geometric action, scored first), -margin<m> after it (keep the rule's action unless a candidate's objective beats it by m), -trust<r> (search only within r metres of the rule's action, per coordinate), -jitter<s> (each candidate scored as its mean over jittered copies, s metres) and -cloth (grasps moved to the nearest observed cloth point); the first is the main RoBE row, and the only one for the other variants."
         type: array
         minItems: 1
-        items: &planner {type: string, pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?(-trust[0-9.]+)?)?(-jitter[0-9.]+)?(-cloth)?$"}
+        items: &planner {type: string, pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?(-trust[0-9.]+)?)?(-jitter[0-9.]+)?(-iterations[1-9][0-9]*)?(-cloth)?$"}
         default: [fscore-warm, reference]
       variant_readings:
         description: "Planners of a variant other than the main one, by variant (default: the first of readings), e.g. the paper's recipe {gnn2d: [reference]} beside an aggregated main variant."

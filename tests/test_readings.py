@@ -226,6 +226,7 @@ def test_a_margin_keeps_the_rule_unless_the_model_predicts_a_bigger_gain():
         ("margin", 5.0, "RoBE (margin 5)"),
         ("trust", 0.1, "RoBE (trust 0.1 m)"),
         ("jitter", 0.03, "RoBE (jitter 0.03 m)"),
+        ("iterations", 6, "RoBE (iterations 6)"),
     ],
 )
 def test_a_numbered_planner_setting_round_trips_through_its_name(name, value, label):
@@ -286,6 +287,10 @@ def test_a_planner_is_planned_as_named_whatever_the_base_settings(tmp_path):
     cfg = replace(base, **planner_settings("reference"))
     assert (cfg.start, cfg.trust, cfg.grasp, cfg.margin) == ("reference", 0.0, "any", 0.0)
     assert cfg.iterations == base.iterations
+    # The search's budget is set only where the name gives it.
+    assert replace(base, **planner_settings("fscore-warm-iterations6")).iterations == 6
+    with pytest.raises(ValueError, match="1 iteration"):
+        planner_settings("fscore-warm-iterations0")
     # ... so the config's plan section may not set them: they would be overridden silently.
     config = tmp_path / "warm.yaml"
     config.write_text("plan: {start: geometric}\n")

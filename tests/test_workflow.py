@@ -368,6 +368,16 @@ def test_the_drape_experiment_trains_two_3d_models_beside_the_2d_twins(tmp_path)
     assert ranked["ranking_variant"] == 4 * 2
 
 
+def test_the_budget_experiment_plans_each_model_under_every_budget_in_one_job(tmp_path):
+    """config/budget.yaml on the default: the two bed-aware models train, and each plans
+    under its four budgets in one job per distribution, beside geometric."""
+    out = planned_overlay(tmp_path, "results/tables/differences.md", "budget.yaml")
+    counts = job_counts(out)
+    assert counts["train_model"] == 2
+    assert counts["evaluate"] == (2 + 1) * 2
+    assert "results/eval/robe-gnn2d_combo_bed/combo/shard-0.parquet" in out
+
+
 def test_the_choice_experiment_joins_trained_models_and_trains_no_pair(tmp_path):
     """config/choose.yaml on the default: the main model and the combo model train (the
     combo one on its ten fresh shards), three search-and-choose variants join them, and

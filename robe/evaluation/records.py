@@ -213,12 +213,13 @@ def planner_parts(planner: str) -> tuple[str, str, bool, bool]:
 
 
 #: The numbered planner-name parts a label shows (besides risk), with their unit.
-_SETTINGS = (("margin", ""), ("trust", " m"), ("jitter", " m"))
+_SETTINGS = (("margin", ""), ("trust", " m"), ("jitter", " m"), ("iterations", ""))
 
 
 def _setting(planner: str, name: str) -> str:
     """A numbered part of a planner name, as written ("" for none): the warm start's
-    acceptance "margin", its "trust" region, the candidates' "jitter"."""
+    acceptance "margin", its "trust" region, the candidates' "jitter", the search's
+    "iterations"."""
     tokens = planner.split("-")[1:]
     return next((t.removeprefix(name) for t in tokens if t.startswith(name)), "")
 

@@ -17,6 +17,9 @@ GRASPS = ("any", "cloth")
 WARM = "warm"
 #: The planner-name parts that carry a number ("-margin5"), each a PlanConfig field.
 NUMBERED = ("risk", "margin", "trust", "jitter")
+#: The search's budget as a planner-name part ("-iterations6"). Unlike ``NUMBERED`` a name
+#: without it keeps the base settings' ``iterations`` (the paper's 38 by default).
+BUDGET = "iterations"
 
 
 @dataclass(frozen=True)
@@ -101,23 +104,27 @@ def planner_name(
     margin: float = 0.0,
     trust: float = 0.0,
     jitter: float = 0.0,
+    iterations: int | None = None,
 ) -> str:
     """A record's planner: the objective reading, with "-risk<k>" for an ensemble planner
     that scores the members' mean O minus k times their spread, "-warm" for CMA-ES started
     from the geometric action, "-margin<m>" for the warm start's acceptance margin,
     "-trust<r>" for its trust region (m), "-jitter<s>" for candidates scored over
-    jittered copies (m) and "-cloth" for grasps kept on the cloth."""
+    jittered copies (m), "-iterations<n>" for a search of n CMA-ES generations and "-cloth"
+    for grasps kept on the cloth."""
     name = reading if risk == 0 else f"{reading}-risk{risk:g}"
     name += f"-{WARM}" if start == "geometric" else ""
     name += f"-margin{margin:g}" if margin else ""
     name += f"-trust{trust:g}" if trust else ""
     name += f"-jitter{jitter:g}" if jitter else ""
+    name += f"-{BUDGET}{iterations}" if iterations is not None else ""
     return name + ("-cloth" if grasp == "cloth" else "")
 
 
 def planner_settings(planner: str) -> dict:
     """PlanConfig overrides of a planner name (``planner_name``'s inverse): the reading and
-    every field of ``NAMED``, at its value without a part where the name has none."""
+    every field of ``NAMED``, at its value without a part where the name has none, and
+    ``iterations`` where the name sets it."""
     reading, *tokens = planner.split("-")
     out: dict = {"reading": reading, **NAMED}
     for token in tokens:
@@ -125,6 +132,10 @@ def planner_settings(planner: str) -> dict:
             out["start"] = "geometric"
         elif token == "cloth":
             out["grasp"] = "cloth"
+        elif token.startswith(BUDGET) and token.removeprefix(BUDGET).isdigit():
+            out[BUDGET] = int(token.removeprefix(BUDGET))
+            if out[BUDGET] < 1:
+                raise ValueError(f"planner {planner!r}: a search needs 1 iteration or more")
         elif name := next((n for n in NUMBERED if token.startswith(n)), None):
             out[name] = float(token.removeprefix(name))
         else:

@@ -59,9 +59,16 @@ def cmd_plan(args: argparse.Namespace) -> int:
     from robe.planning.settings import PlanConfig, planner_settings
 
     try:
-        planner = PlanConfig(**planner_settings(args.planner))
+        settings = planner_settings(args.planner)
+        planner = PlanConfig(**settings)
     except (ValueError, TypeError) as err:
         raise UsageError(f"--planner {args.planner}: {err}") from err
+    named = settings.get("iterations")
+    if named is not None and args.iterations is not None and args.iterations != named:
+        raise UsageError(
+            f"--iterations {args.iterations} and --planner {args.planner} ({named} iterations) "
+            "disagree; give the budget once"
+        )
     result = plan_with(
         args.method,
         model,
@@ -157,11 +164,17 @@ def build_parser() -> argparse.ArgumentParser:
         "--planner",
         default="fscore-warm",
         help="RoBE's planner: an objective reading (fscore, reference, paper) with optional "
-        "-warm (start from the geometric action), -margin<m>, -trust<r>, -jitter<s>, -cloth "
+        "-warm (start from the geometric action), -margin<m>, -trust<r>, -jitter<s>, "
+        "-iterations<n>, -cloth "
         "(default fscore-warm, which measured best; reference is the paper's code)",
     )
     pl.add_argument("--seed", type=int, default=0, help="CMA-ES seed (default 0)")
-    pl.add_argument("--iterations", type=int, default=38, help="CMA-ES iterations (38)")
+    pl.add_argument(
+        "--iterations",
+        type=int,
+        default=None,
+        help="CMA-ES iterations (default the planner's: 38, or its -iterations<n>)",
+    )
     pl.add_argument("--png", help="optional picture of the predicted outcome")
     pl.set_defaults(func=cmd_plan)
 

@@ -167,6 +167,12 @@ def test_plan_cli(tmp_path, model, capsys):
     assert len(result["action"]) == 4
     assert result["evaluations"] == 1 + 16  # the geometric start, then 2 generations of 8
     assert (tmp_path / "plan.png").stat().st_size > 5000
+    # The budget may come with the planner's name instead; given twice it must agree.
+    named = ["--target", "right_arm", "--model", str(tmp_path / "m.pt")]
+    short = _cli(*base, *named, "--planner", "fscore-warm-iterations2")
+    assert json.loads(short.stdout)["evaluations"] == 1 + 16
+    both = [*named, "--planner", "fscore-warm-iterations2"]
+    assert _cli(*base, *both, "--iterations", "2").returncode == 0
     geo = _cli(*base, "--target", "upper_body", "--method", "geometric")
     assert json.loads(geo.stdout)["strategy"] == "upper_body"
     for args in (
@@ -175,6 +181,8 @@ def test_plan_cli(tmp_path, model, capsys):
         ["--target", "right_arm", "--model", str(tmp_path / "p.json")],
         ["--target", "right_arm", "--model", str(tmp_path / "none.pt")],
         ["--target", "upper_body", "--method", "ppo"],
+        [*named, "--planner", "fscore-warm-iterations2", "--iterations", "3"],
+        [*named, "--planner", "fscore-warm-iterations0"],
     ):
         bad = _cli(*base, *args)
         assert bad.returncode == 2, (args, bad.stderr)

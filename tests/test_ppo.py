@@ -319,7 +319,8 @@ def test_shared_first_rollout_trains_the_same_policies(tmp_path, caplog, n_envs,
                 outcomes=outcomes,
             )
         # Read steps take no time: the pace is timed on simulated steps alone.
-        updates = [r.getMessage() for r in caplog.records if "timesteps, mean reward" in r.message]
+        logged = [r.getMessage() for r in caplog.records]
+        updates = [m for m in logged if "timesteps, mean reward" in m]
         assert len(updates) == rollouts
         assert updates[0].endswith("no step simulated yet")
         assert all("s/step" in u for u in updates[1:])

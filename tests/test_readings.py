@@ -235,7 +235,8 @@ def test_a_numbered_planner_setting_round_trips_through_its_name(name, value, la
     assert planner_settings(planner) == want
     assert planner_name("fscore", start="geometric", **{name: value}) == planner
     assert method_label("robe", "g", planner, "g", "fscore-warm") == label
-    assert method_label("robe", "g", "fscore-warm", "g", planner) == f"RoBE (no {name})"
+    off = "base iterations" if name == "iterations" else f"no {name}"
+    assert method_label("robe", "g", "fscore-warm", "g", planner) == f"RoBE ({off})"
 
 
 def test_a_trust_region_searches_only_near_the_rule():
@@ -291,6 +292,13 @@ def test_a_planner_is_planned_as_named_whatever_the_base_settings(tmp_path):
     assert replace(base, **planner_settings("fscore-warm-iterations6")).iterations == 6
     with pytest.raises(ValueError, match="1 iteration"):
         planner_settings("fscore-warm-iterations0")
+    # A ceiling's search has a budget of its own; a name may not pretend to set it.
+    ceiling = tmp_path / "ceiling.yaml"
+    ceiling.write_text("evaluate: {ceiling: {readings: [fscore-warm-iterations3]}}\n")
+    with pytest.raises(ConfigError, match=r"evaluate\.ceiling\.readings: .*ceiling\.iterations"):
+        effective_config(
+            [ROOT / "config" / "config.yaml", ceiling], ROOT / "config" / "schema.yaml"
+        )
     # ... so the config's plan section may not set them: they would be overridden silently.
     config = tmp_path / "warm.yaml"
     config.write_text("plan: {start: geometric}\n")

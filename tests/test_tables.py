@@ -336,6 +336,18 @@ def test_a_risk_averse_ensemble_row_is_set_against_the_same_ensemble_planned_wit
     assert (gain["n"] == N_SEEDS).all()
 
 
+def test_another_models_other_planner_is_set_against_the_same_model_under_the_main_one(records):
+    base = records[(records["method"] == "robe") & (records["variant"] == "gnn3d")]
+    short = base.assign(planner="reference-iterations6", f1=np.clip(base["f1"] - 0.1, 0, 1))
+    diffs = all_paired_differences(pd.concat([records, short]), MAIN, n_boot=100)
+    pairs = list(dict.fromkeys(zip(diffs["a"], diffs["b"], strict=True)))
+    pair = ("RoBE (gnn3d, iterations 6)", "RoBE (gnn3d)")
+    assert pair in pairs
+    gain = diffs[(diffs["a"] == pair[0]) & (diffs["b"] == pair[1])]
+    assert (gain["mean_diff"] < 0).all()
+    assert (gain["n"] == N_SEEDS).all()
+
+
 def test_grasp_figures_count_the_actions_executed_and_nothing_else(tmp_path):
     """A failed plan made no grasp (it used to count as a missed one); a closed loop's every
     action counts once."""

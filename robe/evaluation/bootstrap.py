@@ -191,6 +191,24 @@ def _risk_pairs(df: pd.DataFrame, main_variant: str, main_planner: str) -> list[
     return pairs
 
 
+def _planner_pairs(df: pd.DataFrame, main_variant: str, main_planner: str) -> list[tuple[str, str]]:
+    """(row, the same model's row under the main planner), per other planner of a model
+    other than the main one (the main variant's are set against "RoBE" already; an
+    ensemble's risk planners against its mean by ``_risk_pairs``)."""
+    keys = ["method", "variant", "planner"]
+    robe = df.loc[(df["method"] == "robe") & (df["variant"] != main_variant), keys]
+    planned = set(robe.drop_duplicates().itertuples(index=False))
+    pairs = []
+    for method, variant, planner in sorted(planned):
+        if planner == main_planner or "-risk" in planner:
+            continue
+        if (method, variant, main_planner) in planned:
+            row = method_label(method, variant, planner, main_variant, main_planner)
+            base = method_label(method, variant, main_planner, main_variant, main_planner)
+            pairs.append((row, base))
+    return pairs
+
+
 def all_paired_differences(
     df: pd.DataFrame,
     main_variant: str,
@@ -205,7 +223,8 @@ def all_paired_differences(
     baseline is asked of that setting, not only of the main row. Last, each baseline against
     the ones before it in the table (Geometric minus PPO), for the paper's ordering of the
     baselines. An ensemble's risk-averse planner (mean - k x spread) is also set against the
-    same ensemble planned with the members' mean.
+    same ensemble planned with the members' mean, and another model's other planners (say a
+    shorter search) against the same model under the main planner.
 
     Columns: ``COLUMNS`` and p_holm, the p-values Holm-adjusted over every row returned."""
     df = with_labels(df, main_variant, main_planner)
@@ -225,6 +244,7 @@ def all_paired_differences(
     pairs += [(a, "Geometric") for a in others if "Geometric" in baselines]
     pairs += [(b, earlier) for i, b in enumerate(baselines) for earlier in baselines[:i]]
     pairs += [p for p in _risk_pairs(df, main_variant, main_planner) if p[1] in labels]
+    pairs += _planner_pairs(df, main_variant, main_planner)
     parts = [paired_differences(df, a, b, n_boot, seed) for a, b in pairs]
     parts = [p for p in parts if len(p)]
     if not parts:

@@ -242,7 +242,9 @@ def _planner_label(planner: str, main_planner: str) -> list[str]:
     for name, unit in _SETTINGS:
         value, main_value = _setting(planner, name), _setting(main_planner, name)
         if reading and value != main_value:
-            parts.append(f"{name} {value}{unit}" if value else f"no {name}")
+            # Without the part a search keeps the base budget; the other parts are off.
+            off = "base iterations" if name == "iterations" else f"no {name}"
+            parts.append(f"{name} {value}{unit}" if value else off)
     if reading and cloth != main_cloth:
         parts.append("grasps on cloth" if cloth else "grasps anywhere")
     return parts

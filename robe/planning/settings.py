@@ -92,7 +92,8 @@ class PlanConfig:
 
 
 #: The PlanConfig fields a planner name sets, at their defaults (what a name without their
-#: part means): a named planner is planned exactly as named, whatever the base settings hold.
+#: part means): a named planner is planned exactly as named, whatever the base settings hold
+#: (its budget, ``BUDGET``, is the base settings' unless the name gives it).
 NAMED = {f.name: f.default for f in fields(PlanConfig) if f.name in ("start", "grasp", *NUMBERED)}
 
 
@@ -132,7 +133,7 @@ def planner_settings(planner: str) -> dict:
             out["start"] = "geometric"
         elif token == "cloth":
             out["grasp"] = "cloth"
-        elif token.startswith(BUDGET) and token.removeprefix(BUDGET).isdigit():
+        elif token.startswith(BUDGET) and token.removeprefix(BUDGET).isdecimal():
             out[BUDGET] = int(token.removeprefix(BUDGET))
             if out[BUDGET] < 1:
                 raise ValueError(f"planner {planner!r}: a search needs 1 iteration or more")

@@ -29,7 +29,7 @@ from robe.geometry.body import TARGETS
 from robe.geometry.objective import READINGS
 from robe.model.settings import DEVICES, SELECTIONS, TrainConfig
 from robe.planning.methods import METHODS
-from robe.planning.settings import NAMED, PlanConfig
+from robe.planning.settings import BUDGET, NAMED, PlanConfig
 from robe.sim.distributions import DISTRIBUTIONS
 from robe.workflow.grid import (
     EVAL_METHODS,
@@ -192,6 +192,12 @@ def cross_key_problems(config: dict) -> list[str]:
                 f"plan.{key}: set by the planner's name (evaluate.readings, for example "
                 "'fscore-warm-cloth'; aggregation.planner), not in plan"
             )
+    budgeted = [p for p in ev["ceiling"]["readings"] if f"-{BUDGET}" in p]
+    if budgeted:  # the ceiling's search is sized by evaluate.ceiling.iterations alone
+        problems.append(
+            f"evaluate.ceiling.readings: {budgeted}: the ceiling's budget is "
+            "evaluate.ceiling.iterations, not the planner's name"
+        )
     levels = [round(s * 1000) for s in ev["ceiling"]["noise"]]
     if len(set(levels)) < len(levels):  # each level names its columns in whole millimetres
         problems.append(f"evaluate.ceiling.noise: {levels} mm: levels must differ by whole mm")

@@ -56,14 +56,14 @@ def cmd_plan(args: argparse.Namespace) -> int:
     except FileNotFoundError as err:
         raise UsageError(f"{args.model}: no such file") from err
 
-    from robe.planning.settings import PlanConfig, planner_settings
+    from robe.planning.settings import BUDGET, PlanConfig, planner_settings
 
     try:
         settings = planner_settings(args.planner)
         planner = PlanConfig(**settings)
     except (ValueError, TypeError) as err:
         raise UsageError(f"--planner {args.planner}: {err}") from err
-    named = settings.get("iterations")
+    named = settings.get(BUDGET)
     if named is not None and args.iterations is not None and args.iterations != named:
         raise UsageError(
             f"--iterations {args.iterations} and --planner {args.planner} ({named} iterations) "

@@ -29,7 +29,7 @@ from robe.geometry.body import TARGETS
 from robe.geometry.objective import READINGS
 from robe.model.settings import DEVICES, SELECTIONS, TrainConfig
 from robe.planning.methods import METHODS
-from robe.planning.settings import BUDGET, NAMED, PlanConfig
+from robe.planning.settings import BUDGET, NAMED, PlanConfig, planner_settings
 from robe.sim.distributions import DISTRIBUTIONS
 from robe.workflow.grid import (
     EVAL_METHODS,
@@ -192,7 +192,7 @@ def cross_key_problems(config: dict) -> list[str]:
                 f"plan.{key}: set by the planner's name (evaluate.readings, for example "
                 "'fscore-warm-cloth'; aggregation.planner), not in plan"
             )
-    budgeted = [p for p in ev["ceiling"]["readings"] if f"-{BUDGET}" in p]
+    budgeted = [p for p in ev["ceiling"]["readings"] if BUDGET in planner_settings(p)]
     if budgeted:  # the ceiling's search is sized by evaluate.ceiling.iterations alone
         problems.append(
             f"evaluate.ceiling.readings: {budgeted}: the ceiling's budget is "

@@ -227,22 +227,27 @@ class BeddingEnv(gym.Env):
         k, self._current = self._current, None
         pooled = self._entry(k)
         metric = scale_action(action, self.action_space_name)
-        final, valid, exploded = self._outcome(pooled, metric)
+        final, valid, exploded, simulated = self._outcome(pooled, metric)
         info = self._score(pooled, metric, final)
-        info.update(scene=k, scene_seed=pooled.seed, grasp_valid=valid, exploded=exploded)
+        info.update(
+            scene=k,
+            scene_seed=pooled.seed,
+            grasp_valid=valid,
+            exploded=exploded,
+            simulated=simulated,
+        )
         return pooled.obs.copy(), info.pop("reward"), True, False, info
 
-    def _outcome(self, pooled: _Pooled, metric: np.ndarray) -> tuple[np.ndarray, bool, bool]:
-        """``_simulate``'s result, read from ``outcomes`` where they hold it."""
-        if self.outcomes is None:
-            return self._simulate(pooled, metric)
-        kept = self.outcomes.get(pooled.seed, metric)
+    def _outcome(self, pooled: _Pooled, metric: np.ndarray) -> tuple[np.ndarray, bool, bool, bool]:
+        """``_simulate``'s result, read from ``outcomes`` where they hold it, and whether it
+        was simulated (the training log times its pace on those steps alone)."""
+        kept = None if self.outcomes is None else self.outcomes.get(pooled.seed, metric)
         if kept is not None:
-            return kept
+            return (*kept, False)
         final, valid, exploded = self._simulate(pooled, metric)
-        if self.outcomes.record:
+        if self.outcomes is not None and self.outcomes.record:
             self.outcomes.put(pooled.seed, metric, final, valid, exploded)
-        return final, valid, exploded
+        return final, valid, exploded, True
 
     def _simulate(self, pooled: _Pooled, metric: np.ndarray) -> tuple[np.ndarray, bool, bool]:
         """(final full-resolution cloth, grasp valid, exploded) of one action on a pooled scene."""

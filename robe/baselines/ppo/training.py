@@ -47,11 +47,7 @@ def _make_callback(
     on_update: UpdateHook | None,
     history: list,
     snapshot: Callable[[Any], None] | None = None,
-    simulated: Callable[[], int] | None = None,
 ):
-    """``simulated``: how many steps so far were simulated rather than read from shared
-    outcomes. Read steps take no time, so the estimate of what is left counts only the
-    simulated ones (the steps still to come are all simulated)."""
     from stable_baselines3.common.callbacks import BaseCallback
 
     class ReportUpdates(BaseCallback):
@@ -62,6 +58,7 @@ def _make_callback(
             self._rewards: list[float] = []
             self._f1: list[float] = []
             self._valid: list[bool] = []
+            self._simulated: int | None = None
             self._pending: dict[str, Any] | None = None
             if snapshot is not None:
                 snapshot(self.model)
@@ -71,6 +68,8 @@ def _make_callback(
 
         def _on_step(self) -> bool:
             for info in self.locals["infos"]:
+                if "simulated" in info:  # a simulator's step, or one read from shared outcomes
+                    self._simulated = (self._simulated or 0) + bool(info["simulated"])
                 if "f1" in info:
                     self._f1.append(float(info["f1"]))
                     self._valid.append(bool(info["grasp_valid"]))
@@ -102,7 +101,9 @@ def _make_callback(
             stats["elapsed_s"] = elapsed
             history.append(stats)
             done = stats["timesteps"]
-            timed = done if simulated is None else simulated()
+            # Read steps take no time: the pace is timed on simulated steps alone (the steps
+            # still to come are all simulated).
+            timed = done if self._simulated is None else self._simulated
             rate = elapsed / timed if timed else None
             pace = (
                 f"{rate:.2f} s/step, ~{rate * max(total - done, 0):.0f} s left"
@@ -235,12 +236,7 @@ def train_policy(
         model.learn(
             total_timesteps=cfg.timesteps,
             callback=_make_callback(
-                cfg.timesteps,
-                target,
-                on_update,
-                history,
-                snapshot if snapshots else None,
-                (lambda: _shared_counts(venv)["simulated_steps"]) if outcomes is not None else None,
+                cfg.timesteps, target, on_update, history, snapshot if snapshots else None
             ),
         )
         seconds = time.perf_counter() - t0

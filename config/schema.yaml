@@ -211,7 +211,7 @@ properties:
       rounds: {type: integer, minimum: 0, default: 0, description: "Rounds R (0: no aggregation); adds the variants <base>_r1 .. <base>_rR."}
       base: {type: string, pattern: "^[A-Za-z0-9_]+$", default: gnn2d, description: "The trained variant of round 0; every round trains on its dataset (the random training data, or its shards_of or extra_shards) and the rounds so far."}
       distribution: {type: string, enum: [training, body, pose, blanket, combo], default: training, description: "The distribution of the rounds' fresh scenes (the paper's protocol: training; combo, where plans are over-rated most)."}
-      planner: {type: [string, "null"], pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?(-trust[0-9.]+)?)?(-jitter[0-9.]+)?(-iterations[1-9][0-9]*)?(-cloth)?$", default: null, description: "The planner that collects (null: evaluate.readings[0], the main planner)."}
+      planner: {type: [string, "null"], x-robe-pattern: planners, default: null, description: "The planner that collects (null: evaluate.readings[0], the main planner)."}
       shards: {type: integer, minimum: 1, default: 4, description: Collection jobs per round.}
       scenes_per_shard: {type: integer, minimum: 1, default: 10, description: Fresh scenes per job.}
       actions_per_scene: {type: integer, minimum: 1, default: 4, description: "Actions executed per scene: the plan, then the search's next-best distinct candidates (exploration)."}
@@ -255,10 +255,10 @@ properties:
         default: [gnn2d]
       main_variant: {type: string, default: gnn2d, description: The variant reported as "RoBE" in the tables.}
       readings:
-        description: "RoBE's planners, evaluated on the main variant without retraining: an objective reading (robe.geometry.objective: reference, paper, fscore), optionally with -warm (CMA-ES starts from the geometric action, scored first), -margin<m> after it (keep the rule's action unless a candidate's objective beats it by m), -trust<r> (search only within r metres of the rule's action, per coordinate), -jitter<s> (each candidate scored as its mean over jittered copies, s metres), -iterations<n> (n CMA-ES generations instead of plan.iterations) and -cloth (grasps moved to the nearest observed cloth point); the first is the main RoBE row, and the only one for the other variants."
+        description: "RoBE's planners, evaluated on the main variant without retraining. Each is a planner's name (robe.planning.spec, whose PATTERN is the names' pattern here; `robe plan --help` lists the parts): an objective reading with optional parts, for example fscore-warm-margin10. The first is the main planner: the main RoBE row's, and the only one for the other variants."
         type: array
         minItems: 1
-        items: &planner {type: string, pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?(-trust[0-9.]+)?)?(-jitter[0-9.]+)?(-iterations[1-9][0-9]*)?(-cloth)?$"}
+        items: &planner {type: string, x-robe-pattern: planners}
         default: [fscore-warm, reference]
       variant_readings:
         description: "Planners of a variant other than the main one, by variant (default: the first of readings), e.g. the paper's recipe {gnn2d: [reference]} beside an aggregated main variant."

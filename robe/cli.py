@@ -56,14 +56,14 @@ def cmd_plan(args: argparse.Namespace) -> int:
     except FileNotFoundError as err:
         raise UsageError(f"{args.model}: no such file") from err
 
-    from robe.planning.settings import BUDGET, PlanConfig, planner_settings
+    from robe.planning.settings import PlanConfig, planner_settings
+    from robe.planning.spec import parse
 
     try:
-        settings = planner_settings(args.planner)
-        planner = PlanConfig(**settings)
+        planner = PlanConfig(**planner_settings(args.planner))
     except (ValueError, TypeError) as err:
         raise UsageError(f"--planner {args.planner}: {err}") from err
-    named = settings.get(BUDGET)
+    named = parse(args.planner).iterations
     if named is not None and args.iterations is not None and args.iterations != named:
         raise UsageError(
             f"--iterations {args.iterations} and --planner {args.planner} ({named} iterations) "
@@ -108,6 +108,9 @@ def cmd_config(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from robe.geometry.objective import DEFAULT_READING
+    from robe.planning import spec
+
     parser = argparse.ArgumentParser(prog="robe", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -162,11 +165,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     pl.add_argument(
         "--planner",
-        default="fscore-warm",
-        help="RoBE's planner: an objective reading (fscore, reference, paper) with optional "
-        "-warm (start from the geometric action), -margin<m>, -trust<r>, -jitter<s>, "
-        "-iterations<n>, -cloth "
-        "(default fscore-warm, which measured best; reference is the paper's code)",
+        default=spec.DEFAULT_PLANNER,
+        help=f"RoBE's planner (default {spec.DEFAULT_PLANNER}, which measured best; "
+        f"{DEFAULT_READING} is the paper's objective): {spec.grammar()}",
     )
     pl.add_argument("--seed", type=int, default=0, help="CMA-ES seed (default 0)")
     pl.add_argument(

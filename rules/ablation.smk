@@ -14,7 +14,7 @@ rule ablation:
         "logs/ablation/ablation.log",
     params:
         baseline=config["evaluate"]["main_variant"],
-        planner=config["evaluate"]["readings"][0],
+        planner=main_planner(config),
         seed=config["seed"],
         code=script_hash("ablation"),
     threads: 1

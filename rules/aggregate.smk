@@ -24,7 +24,7 @@ rule collect_round:
         distribution=config["aggregation"]["distribution"],
         scenes=config["aggregation"]["scenes_per_shard"],
         actions_per_scene=config["aggregation"]["actions_per_scene"],
-        planner=config["aggregation"]["planner"] or config["evaluate"]["readings"][0],
+        planner=round_planner(config),
         action_space=config["evaluate"]["action_space"],
         plan=config["plan"],
         sim=config["sim"],

@@ -6,6 +6,7 @@ from robe.sim.distributions import DISTRIBUTIONS
 from robe.workflow import grid
 from robe.workflow.codehash import code_hash
 from robe.workflow.config import prepare
+from robe.workflow.planners import main_planner, round_planner
 
 # Short messages for the user, the defaults filled in (from the schema and the code).
 prepare(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
@@ -123,7 +124,7 @@ def ranking_params(wildcards):
     return {
         "distribution": wildcards.distribution,
         **{k: rk[k] for k in keys},
-        "planner": config["evaluate"]["readings"][0],
+        "planner": main_planner(config),
         "base_seed": config["seed"],
         "plan": config["plan"],
         "sim": config["sim"],

@@ -24,7 +24,7 @@ rule tables:
         "logs/tables/tables.log",
     params:
         main_variant=config["evaluate"]["main_variant"],
-        main_planner=config["evaluate"]["readings"][0],
+        main_planner=main_planner(config),
         seed=config["seed"],
         code=script_hash("tables"),
     threads: 1
@@ -42,7 +42,7 @@ rule examples:
         "logs/tables/examples.log",
     params:
         main_variant=config["evaluate"]["main_variant"],
-        main_planner=config["evaluate"]["readings"][0],
+        main_planner=main_planner(config),
         distribution=grid.example_distribution(config),
         sim=config["sim"],
         code=script_hash("examples"),
@@ -75,7 +75,7 @@ rule readings:
         "logs/tables/readings.log",
     params:
         main_variant=config["evaluate"]["main_variant"],
-        main_planner=config["evaluate"]["readings"][0],
+        main_planner=main_planner(config),
         seed=config["seed"],
         code=script_hash("readings"),
     threads: 1

@@ -107,7 +107,7 @@ def test_rounds_on_combo_train_on_the_bases_own_shards_and_the_rounds():
     bad["models"][base]["data_of"] = f"{base}_random"
     assert any("aggregation.base" in p and "data_of" in p for p in cross_key_problems(bad))
     with pytest.raises(ValueError, match="'moon' is not one of"):
-        RoundParams(round=1, shard=0, scenes=1, distribution="moon")
+        RoundParams(round=1, shard=0, scenes=1, planner="fscore-warm", distribution="moon")
 
 
 @pytest.mark.slow

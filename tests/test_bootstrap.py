@@ -50,7 +50,9 @@ def balanced_targets(n: int) -> list[str]:
 
 
 def diff(df: pd.DataFrame, n_boot: int = 2000, seed: int = 0) -> pd.Series:
-    out = paired_differences(df, "RoBE", "Geometric", n_boot, seed, main_variant=MAIN)
+    out = paired_differences(
+        df, "RoBE", "Geometric", n_boot, seed, main_variant=MAIN, main_planner="reference"
+    )
     assert len(out) == 1
     return out.iloc[0]
 

@@ -79,7 +79,7 @@ def test_pick_examples_takes_scenes_every_row_shares_one_per_target_first():
             (method, variant, 3, "upper_body"),
         ]
     rows += [("robe", "gnn2d", 4, "entire_body"), ("geometric", "", 5, "entire_body")]
-    labels, scenes = pick_examples(synthetic(rows), "gnn2d", columns=3)
+    labels, scenes = pick_examples(synthetic(rows), "gnn2d", columns=3, main_planner="reference")
     assert labels == ["RoBE", "Geometric"]  # other RoBE variants are not drawn
     # scene 4 and 5 are not shared by both rows; distinct targets first, then in order
     assert scenes == [(1, "left_arm"), (3, "upper_body"), (2, "left_arm")]
@@ -88,7 +88,7 @@ def test_pick_examples_takes_scenes_every_row_shares_one_per_target_first():
 def test_pick_examples_without_records_of_the_distribution_is_an_error():
     df = synthetic([("geometric", "", 1, "left_arm")])
     with pytest.raises(ValueError, match="no records of distribution 'pose'"):
-        pick_examples(df, "gnn2d", distribution="pose")
+        pick_examples(df, "gnn2d", distribution="pose", main_planner="reference")
 
 
 @pytest.mark.slow
@@ -139,7 +139,9 @@ def test_shard_records_reproduce_when_resimulated(tmp_path):
     path = write_records(records, tmp_path / "shard-0.parquet")
     df = load_records([path])
     assert len(df) == 2
-    grid = figure_examples(df, "gnn2d", tmp_path / "examples.png", columns=2)
+    grid = figure_examples(
+        df, "gnn2d", tmp_path / "examples.png", columns=2, main_planner="reference"
+    )
     assert (tmp_path / "examples.png").stat().st_size > 10_000
     assert not list(tmp_path.glob(".*tmp*"))
     assert [p.label for p in grid[0]] == ["Geometric", "Geometric"]

@@ -340,7 +340,7 @@ def test_the_fallbacks_reach_the_records_and_the_diagnostics(monkeypatch, tmp_pa
     records = rollouts.evaluate_shard(params)
     assert [r["fallback"] for r in records] == ["edge", "snapped"]
     df = load_records(rollouts.write_records(records, tmp_path / "shard.parquet"))
-    long = tables.table1_long(df, "gnn2d")
+    long = tables.table1_long(df, "gnn2d", "fscore-warm")
     cell = long[(long["distribution"] == "training") & (long["label"] == "Geometric")].iloc[0]
     assert (cell["fallback_edge"], cell["fallback_snapped"]) == (1, 1)
     header, rows = tables._diagnostics_display(long)

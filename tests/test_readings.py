@@ -21,7 +21,8 @@ from robe.model.files import graph_settings
 from robe.model.network import ClothDynamics, ModelConfig
 from robe.planning.cmaes import Search, jitter_offsets, plan, start_point
 from robe.planning.problem import Problem, predict_population
-from robe.planning.settings import NAMED, PlanConfig, planner_name, planner_settings
+from robe.planning.settings import NAMED, PlanConfig, planner_settings
+from robe.planning.spec import planner_name
 from robe.workflow import grid
 from robe.workflow.config import ConfigError, effective_config
 

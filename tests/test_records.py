@@ -21,6 +21,8 @@ from robe.evaluation.rollouts import write_records
 from robe.geometry.body import TARGETS
 
 MAIN = "gnn2d"
+#: The records' main planner (the rows planned otherwise are labelled by what differs).
+PLANNER = "reference"
 
 
 def record(method: str, variant: str = "", planner: str = "", **over) -> dict:
@@ -202,26 +204,26 @@ def test_same_seed_in_different_cells_is_not_a_duplicate(tmp_path):
 
 
 def test_method_label_readings():
-    assert method_label("robe", MAIN, "reference", MAIN) == "RoBE"
-    assert method_label("robe", MAIN, "", MAIN) == "RoBE"
-    assert method_label("robe", MAIN, "paper", MAIN) == "RoBE (paper objective)"
+    assert method_label("robe", MAIN, "reference", MAIN, PLANNER) == "RoBE"
+    assert method_label("robe", MAIN, "", MAIN, PLANNER) == "RoBE"
+    assert method_label("robe", MAIN, "paper", MAIN, PLANNER) == "RoBE (paper objective)"
     assert method_label("robe", MAIN, "paper", MAIN, main_planner="paper") == "RoBE"
     assert (
         method_label("robe", MAIN, "reference", MAIN, main_planner="paper")
         == "RoBE (reference objective)"
     )
-    assert method_label("robe", "gnn3d", "reference", MAIN) == "RoBE (gnn3d)"
-    assert method_label("robe", "gnn3d", "paper", MAIN) == "RoBE (gnn3d, paper objective)"
-    assert method_label("ppo", "sim", "", MAIN) == "PPO (sim)"
-    assert method_label("ppo", "model", "", MAIN) == "PPO (model)"
-    assert method_label("geometric", "", "", MAIN) == "Geometric"
+    assert method_label("robe", "gnn3d", "reference", MAIN, PLANNER) == "RoBE (gnn3d)"
+    assert method_label("robe", "gnn3d", "paper", MAIN, PLANNER) == "RoBE (gnn3d, paper objective)"
+    assert method_label("ppo", "sim", "", MAIN, PLANNER) == "PPO (sim)"
+    assert method_label("ppo", "model", "", MAIN, PLANNER) == "PPO (model)"
+    assert method_label("geometric", "", "", MAIN, PLANNER) == "Geometric"
 
 
 def test_method_label_rejects_bad_input():
     with pytest.raises(ValueError, match="variant"):
-        method_label("robe", "", "reference", MAIN)
+        method_label("robe", "", "reference", MAIN, PLANNER)
     with pytest.raises(ValueError, match="unknown method"):
-        method_label("random", "", "", MAIN)
+        method_label("random", "", "", MAIN, PLANNER)
 
 
 def test_with_labels_adds_a_label_per_row(tmp_path):
@@ -233,7 +235,7 @@ def test_with_labels_adds_a_label_per_row(tmp_path):
         *records_of("geometric", variant=None, planner=None),
     ]
     df = load_records(write_records(rows, tmp_path / "all.parquet"))
-    labelled = with_labels(df, MAIN)
+    labelled = with_labels(df, MAIN, PLANNER)
     assert "label" not in df.columns  # a copy
     assert len(labelled) == len(df)
     counts = labelled["label"].value_counts().to_dict()
@@ -255,7 +257,7 @@ def test_with_labels_normalises_null_baseline_columns():
         [record("geometric", None, None), record("ppo", "sim", None, scene_seed=7)],
         columns=list(RECORD_COLUMNS),
     )
-    labelled = with_labels(df, MAIN)
+    labelled = with_labels(df, MAIN, PLANNER)
     assert labelled["label"].tolist() == ["Geometric", "PPO (sim)"]
     assert labelled["variant"].tolist() == ["", "sim"]
     assert labelled["planner"].tolist() == ["", ""]
@@ -264,7 +266,7 @@ def test_with_labels_normalises_null_baseline_columns():
 def test_with_labels_needs_the_table_columns():
     df = pd.DataFrame({"method": ["geometric"], "variant": [""]})
     with pytest.raises(ValueError, match="missing columns"):
-        with_labels(df, MAIN)
+        with_labels(df, MAIN, PLANNER)
 
 
 def test_label_order():

@@ -133,7 +133,12 @@ def test_groups_restoring_one_scenes_file_pair_row_for_row_and_replay_exactly(tm
     ]
     df = load_records([write_records(first, tmp_path / "geometric.parquet")])
     grid = figure_examples(
-        df, "gnn2d", tmp_path / "examples.png", columns=1, scenes={0: str(scenes)}
+        df,
+        "gnn2d",
+        tmp_path / "examples.png",
+        columns=1,
+        main_planner="fscore-warm",
+        scenes={0: str(scenes)},
     )
     (panel,) = grid[0]
     assert panel.f1 == first[0]["f1"]  # exactly: the scene restored, the action replayed

@@ -28,6 +28,8 @@ from robe.geometry.body import TARGETS
 from robe.sim.distributions import DISTRIBUTIONS
 
 MAIN = "gnn2d"
+#: The records' main planner (the rows planned otherwise are labelled by what differs).
+PLANNER = "reference"
 DISTS = ("training", "combo")
 N_SEEDS = 20
 METHODS = (("robe", MAIN), ("robe", "gnn3d"), ("ppo", "sim"), ("geometric", ""))
@@ -118,15 +120,15 @@ def test_load_records_rejects_duplicates_and_bad_f1(tmp_path, records):
 
 
 def test_method_label():
-    assert method_label("robe", MAIN, "reference", MAIN) == "RoBE"
-    assert method_label("robe", "gnn3d", "reference", MAIN) == "RoBE (gnn3d)"
-    assert method_label("robe", MAIN, "paper", MAIN) == "RoBE (paper objective)"
-    assert method_label("robe", "gnn3d", "paper", MAIN) == "RoBE (gnn3d, paper objective)"
-    assert method_label("ppo", "sim", "", MAIN) == "PPO (sim)"
-    assert method_label("ppo", "model", "", MAIN) == "PPO (model)"
-    assert method_label("geometric", "", "", MAIN) == "Geometric"
+    assert method_label("robe", MAIN, "reference", MAIN, PLANNER) == "RoBE"
+    assert method_label("robe", "gnn3d", "reference", MAIN, PLANNER) == "RoBE (gnn3d)"
+    assert method_label("robe", MAIN, "paper", MAIN, PLANNER) == "RoBE (paper objective)"
+    assert method_label("robe", "gnn3d", "paper", MAIN, PLANNER) == "RoBE (gnn3d, paper objective)"
+    assert method_label("ppo", "sim", "", MAIN, PLANNER) == "PPO (sim)"
+    assert method_label("ppo", "model", "", MAIN, PLANNER) == "PPO (model)"
+    assert method_label("geometric", "", "", MAIN, PLANNER) == "Geometric"
     with pytest.raises(ValueError, match="unknown method"):
-        method_label("oracle", "", "", MAIN)
+        method_label("oracle", "", "", MAIN, PLANNER)
 
 
 def test_paper_constants_match_spec():
@@ -152,8 +154,8 @@ def test_paper_constants_match_spec():
 
 
 def test_table1_matches_pandas(records):
-    long = table1_long(records, MAIN)
-    labelled = with_labels(records, MAIN)
+    long = table1_long(records, MAIN, PLANNER)
+    labelled = with_labels(records, MAIN, PLANNER)
     expected = labelled.groupby(["distribution", "label"])["f1"].agg(["mean", "std", "count"])
     have = long[long["n"] > 0].set_index(["distribution", "label"])
     assert len(have) == len(expected) == len(DISTS) * len(METHODS)
@@ -166,7 +168,7 @@ def test_table1_matches_pandas(records):
     assert list(dict.fromkeys(long["distribution"])) == list(DISTRIBUTIONS)
     assert (long.loc[long["distribution"] == "body", "n"] == 0).all()
 
-    wide = table1(records, MAIN)
+    wide = table1(records, MAIN, PLANNER)
     assert list(wide.index) == list(DISTRIBUTIONS)
     assert list(wide.columns) == [
         "RoBE",
@@ -184,7 +186,7 @@ def test_table1_matches_pandas(records):
 
 
 def test_table2_per_target(records):
-    long = table2_long(records, MAIN).set_index("target")
+    long = table2_long(records, MAIN, main_planner=PLANNER).set_index("target")
     robe = records[(records["variant"] == MAIN) & (records["distribution"] == "combo")]
     for target, f1 in robe.groupby("target")["f1"]:
         assert long.loc[target, "mean"] == pytest.approx(f1.mean(), abs=1e-12)
@@ -193,7 +195,7 @@ def test_table2_per_target(records):
     assert long.loc["overall", "n"] == N_SEEDS
     assert long.loc["upper_body", "paper_mean"] == 0.87
     assert math.isnan(long.loc["left_arm", "paper_mean"])
-    wide = table2(records, MAIN)
+    wide = table2(records, MAIN, main_planner=PLANNER)
     assert list(wide.columns) == ["RoBE", "RoBE (paper's table)"]
     assert wide.index[-1] == "overall"
     assert wide.loc["entire_body", "RoBE (paper's table)"] == "0.96 ± 0.09"
@@ -203,14 +205,14 @@ def test_table2_per_target(records):
 def test_table_functions_require_columns(records):
     for fn in (table1, table2, table1_long, all_paired_differences):
         with pytest.raises(ValueError, match="missing columns f1"):
-            fn(records.drop(columns="f1"), MAIN)
+            fn(records.drop(columns="f1"), MAIN, main_planner=PLANNER)
 
 
 # --------------------------------------------------------------------------- differences
 
 
 def test_paired_differences_mean_and_interval(records):
-    labelled = with_labels(records, MAIN)
+    labelled = with_labels(records, MAIN, PLANNER)
     diffs = paired_differences(labelled, "RoBE", "PPO (sim)", n_boot=500, seed=3)
     assert list(diffs["distribution"]) == list(DISTS)
     for row in diffs.itertuples():
@@ -228,7 +230,9 @@ def test_paired_differences_mean_and_interval(records):
     assert not np.array_equal(other["ci_low"], diffs["ci_low"])
     np.testing.assert_array_equal(other["mean_diff"], diffs["mean_diff"])
     # main_variant instead of a label column gives the same
-    same = paired_differences(records, "RoBE", "PPO (sim)", n_boot=500, seed=3, main_variant=MAIN)
+    same = paired_differences(
+        records, "RoBE", "PPO (sim)", n_boot=500, seed=3, main_variant=MAIN, main_planner=PLANNER
+    )
     pd.testing.assert_frame_equal(diffs, same)
 
 
@@ -240,7 +244,9 @@ def test_paired_differences_excludes_unpaired(records):
     extra["scene_seed"] += 5000
     extra["f1"] = 0.0
     df = pd.concat([records[~ppo_gone], extra], ignore_index=True)
-    diffs = paired_differences(df, "RoBE", "PPO (sim)", n_boot=200, main_variant=MAIN)
+    diffs = paired_differences(
+        df, "RoBE", "PPO (sim)", n_boot=200, main_variant=MAIN, main_planner=PLANNER
+    )
     combo = diffs.set_index("distribution").loc["combo"]
     assert combo["n"] == N_SEEDS - 5
     a = records[(records["variant"] == MAIN) & (records["distribution"] == "combo")]
@@ -255,18 +261,18 @@ def test_paired_differences_errors(records):
     with pytest.raises(ValueError, match="label"):
         paired_differences(records, "RoBE", "PPO (sim)")
     with pytest.raises(ValueError, match="no records labelled 'Oracle'"):
-        paired_differences(records, "RoBE", "Oracle", main_variant=MAIN)
+        paired_differences(records, "RoBE", "Oracle", main_variant=MAIN, main_planner=PLANNER)
     clash = records.copy()
     ppo = clash["method"] == "ppo"
     clash.loc[ppo, "target"] = clash.loc[ppo, "target"].map(
         lambda t: "entire_body" if t != "entire_body" else "right_arm"
     )
     with pytest.raises(ValueError, match="not paired"):
-        paired_differences(clash, "RoBE", "PPO (sim)", main_variant=MAIN)
+        paired_differences(clash, "RoBE", "PPO (sim)", main_variant=MAIN, main_planner=PLANNER)
 
 
 def test_all_paired_differences(records):
-    diffs = all_paired_differences(records, MAIN, n_boot=100)
+    diffs = all_paired_differences(records, MAIN, n_boot=100, main_planner=PLANNER)
     pairs = list(dict.fromkeys(zip(diffs["a"], diffs["b"], strict=True)))
     assert pairs == [
         ("RoBE", "PPO (sim)"),
@@ -279,7 +285,7 @@ def test_all_paired_differences(records):
 
 
 def test_all_paired_differences_holm_adjusts_over_every_row(records):
-    diffs = all_paired_differences(records, MAIN, n_boot=100)
+    diffs = all_paired_differences(records, MAIN, n_boot=100, main_planner=PLANNER)
     assert list(diffs.columns[-2:]) == ["p_value", "p_holm"]
     np.testing.assert_allclose(diffs["p_holm"], holm(diffs["p_value"]))
     assert (diffs["p_holm"] >= diffs["p_value"]).all()
@@ -293,7 +299,9 @@ def test_all_paired_differences_holm_adjusts_over_every_row(records):
 def test_other_readings_of_the_main_model_meet_the_baselines_too(records):
     paper = records[(records["method"] == "robe") & (records["variant"] == MAIN)].copy()
     paper["planner"] = "paper"
-    diffs = all_paired_differences(pd.concat([records, paper]), MAIN, n_boot=100)
+    diffs = all_paired_differences(
+        pd.concat([records, paper]), MAIN, n_boot=100, main_planner=PLANNER
+    )
     pairs = list(dict.fromkeys(zip(diffs["a"], diffs["b"], strict=True)))
     assert pairs == [
         ("RoBE", "PPO (sim)"),
@@ -314,7 +322,9 @@ def test_the_multi_step_row_is_given_as_its_gain_over_single_step_robe(records):
     multi = records[(records["method"] == "robe") & (records["variant"] == MAIN)].copy()
     multi["method"] = "robe_multi"
     multi["f1"] = np.clip(multi["f1"] + 0.1, 0.0, 1.0)
-    diffs = all_paired_differences(pd.concat([records, multi]), MAIN, n_boot=100)
+    diffs = all_paired_differences(
+        pd.concat([records, multi]), MAIN, n_boot=100, main_planner=PLANNER
+    )
     pairs = list(dict.fromkeys(zip(diffs["a"], diffs["b"], strict=True)))
     assert ("RoBE multi-step", "RoBE") in pairs
     assert ("RoBE", "RoBE multi-step") not in pairs
@@ -328,7 +338,9 @@ def test_a_risk_averse_ensemble_row_is_set_against_the_same_ensemble_planned_wit
     mean = records[(records["method"] == "robe") & (records["variant"] == "gnn3d")].copy()
     mean["variant"] = "gnn2d_ens"
     risky = mean.assign(planner="reference-risk1", f1=np.clip(mean["f1"] - 0.1, 0.0, 1.0))
-    diffs = all_paired_differences(pd.concat([records, mean, risky]), MAIN, n_boot=100)
+    diffs = all_paired_differences(
+        pd.concat([records, mean, risky]), MAIN, n_boot=100, main_planner=PLANNER
+    )
     pair = ("RoBE (gnn2d_ens, mean - 1 x spread)", "RoBE (gnn2d_ens)")
     assert pair in set(zip(diffs["a"], diffs["b"], strict=True))
     gain = diffs[(diffs["a"] == pair[0]) & (diffs["b"] == pair[1])]
@@ -339,7 +351,9 @@ def test_a_risk_averse_ensemble_row_is_set_against_the_same_ensemble_planned_wit
 def test_another_models_other_planner_is_set_against_the_same_model_under_the_main_one(records):
     base = records[(records["method"] == "robe") & (records["variant"] == "gnn3d")]
     short = base.assign(planner="reference-iterations6", f1=np.clip(base["f1"] - 0.1, 0, 1))
-    diffs = all_paired_differences(pd.concat([records, short]), MAIN, n_boot=100)
+    diffs = all_paired_differences(
+        pd.concat([records, short]), MAIN, n_boot=100, main_planner=PLANNER
+    )
     pairs = list(dict.fromkeys(zip(diffs["a"], diffs["b"], strict=True)))
     pair = ("RoBE (gnn3d, iterations 6)", "RoBE (gnn3d)")
     assert pair in pairs
@@ -374,7 +388,7 @@ def test_grasp_figures_count_the_actions_executed_and_nothing_else(tmp_path):
     ]
     df = load_records(write_records(rows, tmp_path / "r.parquet"))
     assert df["grasp_valid"].dtype == float
-    long = table1_long(df, MAIN).set_index(["distribution", "label"])
+    long = table1_long(df, MAIN, PLANNER).set_index(["distribution", "label"])
     geo, loop = long.loc[("training", "Geometric")], long.loc[("training", "RoBE multi-step")]
     assert (geo["grasps"], geo["grasp_valid"]) == (2, 0.5)
     assert (loop["grasps"], loop["grasp_valid"]) == (3, pytest.approx(2 / 3))
@@ -389,9 +403,13 @@ def test_grasp_figures_count_the_actions_executed_and_nothing_else(tmp_path):
 
 
 def test_write_tables_deterministic(tmp_path, records):
-    first = write_tables(records, MAIN, tmp_path / "a", n_boot=200)
+    first = write_tables(records, MAIN, tmp_path / "a", n_boot=200, main_planner=PLANNER)
     second = write_tables(
-        records.sample(frac=1.0, random_state=1), MAIN, tmp_path / "b", n_boot=200
+        records.sample(frac=1.0, random_state=1),
+        MAIN,
+        tmp_path / "b",
+        n_boot=200,
+        main_planner=PLANNER,
     )
     names = {
         "table1.csv",
@@ -436,7 +454,7 @@ def test_differences_say_how_many_intervals_they_show(tmp_path, records):
     that the p (Holm) column adjusts over all of them."""
     one_dist = records[records["distribution"] == "combo"]
     for df, m, comparisons in ((records, 10, 5), (one_dist, 5, 5)):
-        out = write_tables(df, MAIN, tmp_path / str(m), n_boot=50)
+        out = write_tables(df, MAIN, tmp_path / str(m), n_boot=50, main_planner=PLANNER)
         assert len(pd.read_csv(out["differences.csv"])) == m
         md = out["differences.md"].read_text(encoding="utf-8")
         heading = md.splitlines()[0]
@@ -451,16 +469,18 @@ def test_differences_say_how_many_intervals_they_show(tmp_path, records):
 
 def test_write_tables_overwrites_atomically(tmp_path, records):
     out = tmp_path / "t"
-    write_tables(records, MAIN, out, n_boot=50)
+    write_tables(records, MAIN, out, n_boot=50, main_planner=PLANNER)
     (out / "table1.md").write_text("stale")
-    write_tables(records, MAIN, out, n_boot=50)
+    write_tables(records, MAIN, out, n_boot=50, main_planner=PLANNER)
     assert (out / "table1.md").read_text(encoding="utf-8").startswith("Table I")
 
 
 def test_latex_escapes_variant_names(tmp_path, records):
     df = records.copy()
     df.loc[df["variant"] == "gnn3d", "variant"] = "gnn_3d&x"
-    tex = write_tables(df, MAIN, tmp_path, n_boot=20)["table1.tex"].read_text(encoding="utf-8")
+    tex = write_tables(df, MAIN, tmp_path, n_boot=20, main_planner=PLANNER)["table1.tex"].read_text(
+        encoding="utf-8"
+    )
     assert r"RoBE (gnn\_3d\&x)" in tex
     md = (tmp_path / "table1.md").read_text(encoding="utf-8")
     assert "RoBE (gnn_3d&x)" in md
@@ -472,11 +492,11 @@ def test_markdown_writer_escapes_pipes():
 
 
 def test_figure_f1_by_method(tmp_path, records):
-    path = figure_f1_by_method(records, MAIN, tmp_path / "f1.png")
+    path = figure_f1_by_method(records, MAIN, tmp_path / "f1.png", PLANNER)
     assert path.is_file()
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert path.stat().st_mode & 0o044 == 0o044  # readable by others, not mkstemp's 0600
-    again = figure_f1_by_method(records, MAIN, tmp_path / "f1b.png")
+    again = figure_f1_by_method(records, MAIN, tmp_path / "f1b.png", PLANNER)
     assert again.read_bytes() == path.read_bytes()
 
 
@@ -488,8 +508,8 @@ def test_distribution_shift_is_the_unpaired_difference_to_training(records):
     df.loc[df["distribution"] == "combo", "f1"] = (
         df.loc[df["distribution"] == "combo", "f1"] - 0.2
     ).clip(lower=0.0)
-    shift = distribution_shift(df, MAIN, n_boot=400)
-    labelled = with_labels(df, MAIN)
+    shift = distribution_shift(df, MAIN, n_boot=400, main_planner=PLANNER)
+    labelled = with_labels(df, MAIN, PLANNER)
     assert len(shift) == labelled["label"].nunique()  # one other distribution per row
     for row in shift.itertuples(index=False):
         cells = labelled[labelled["label"] == row.label]
@@ -500,12 +520,12 @@ def test_distribution_shift_is_the_unpaired_difference_to_training(records):
         assert row.ci_low < row.mean_diff < row.ci_high
     assert (shift["p_holm"] >= shift["p_value"]).all()
     assert (shift["mean_diff"] < -0.1).all()
-    again = distribution_shift(df, MAIN, n_boot=400)
+    again = distribution_shift(df, MAIN, n_boot=400, main_planner=PLANNER)
     pd.testing.assert_frame_equal(shift, again)
 
 
 def test_write_tables_writes_the_shift_table(tmp_path, records):
-    out = write_tables(records, MAIN, tmp_path, n_boot=50)
+    out = write_tables(records, MAIN, tmp_path, n_boot=50, main_planner=PLANNER)
     text = out["shift.md"].read_text()
     assert "minus on the training distribution" in text
     assert "Combo. Dist." in text

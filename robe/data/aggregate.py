@@ -52,8 +52,9 @@ class RoundParams:
     round: int
     shard: int
     scenes: int
+    #: The planner's name (robe.planning.spec; the workflow's aggregation.planner).
+    planner: str
     actions_per_scene: int = 4
-    planner: str = "reference"
     base_seed: int = 0
     action_space: str = "sim"
     plan: dict = field(default_factory=dict)

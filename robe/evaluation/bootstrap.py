@@ -30,8 +30,8 @@ from robe.evaluation.records import (
     labels_of,
     method_label,
     with_labels,
-    without_risk,
 )
+from robe.planning.spec import RISK, parse, without_risk
 
 _KEY = ["distribution", "scene_seed"]
 #: F1 differences lie in [-1, 1]: below this, a spread or a mean is rounding.
@@ -119,6 +119,7 @@ def paired_differences(
     seed: int = 0,
     *,
     main_variant: str | None = None,
+    main_planner: str | None = None,
 ) -> pd.DataFrame:
     """Per distribution, the mean paired F1 difference a - b over the rollouts both methods ran
     (joined on distribution + scene_seed), with a percentile bootstrap 95% interval: pairs
@@ -126,13 +127,14 @@ def paired_differences(
     (``stratified_means``), ``n_boot`` times, from a seeded numpy Generator.
 
     Labels as in ``method_label``; ``df`` needs a ``label`` column (``with_labels``) unless
-    ``main_variant`` is given. Columns (``COLUMNS``): a, b, distribution, n (pairs), mean_a,
-    mean_b, mean_diff, ci_low, ci_high, p_value (``bootstrap_p_value`` from the same
-    resamples; not adjusted for multiplicity). Distributions without pairs are left out.
+    ``main_variant`` and ``main_planner`` are given. Columns (``COLUMNS``): a, b,
+    distribution, n (pairs), mean_a, mean_b, mean_diff, ci_low, ci_high, p_value
+    (``bootstrap_p_value`` from the same resamples; not adjusted for multiplicity).
+    Distributions without pairs are left out.
     """
     if n_boot < 1:
         raise ValueError("n_boot must be >= 1")
-    df = labels_of(df, main_variant)
+    df = labels_of(df, main_variant, main_planner)
     sides = []
     for label in (a_label, b_label):
         part = df.loc[df["label"] == label, [*_KEY, "target", "f1"]].dropna(subset=["f1"])
@@ -181,14 +183,18 @@ def paired_differences(
 def _risk_pairs(df: pd.DataFrame, main_variant: str, main_planner: str) -> list[tuple[str, str]]:
     """(risk-averse row, the same model's row under the plain reading), per risk planner."""
     keys = ["method", "variant", "planner"]
-    risky = df.loc[df["planner"].str.contains("-risk", regex=False), keys].drop_duplicates()
+    planned = df.loc[df["planner"] != "", keys].drop_duplicates().itertuples(index=False)
     pairs = []
-    for method, variant, planner in sorted(risky.itertuples(index=False)):
+    for method, variant, planner in sorted(p for p in planned if _risky(p.planner)):
         plain = without_risk(planner)
         risk_row = method_label(method, variant, planner, main_variant, main_planner)
         mean_row = method_label(method, variant, plain, main_variant, main_planner)
         pairs.append((risk_row, mean_row))
     return pairs
+
+
+def _risky(planner: str) -> bool:
+    return parse(planner).get(RISK) is not None
 
 
 def _planner_pairs(df: pd.DataFrame, main_variant: str, main_planner: str) -> list[tuple[str, str]]:
@@ -200,7 +206,7 @@ def _planner_pairs(df: pd.DataFrame, main_variant: str, main_planner: str) -> li
     planned = set(robe.drop_duplicates().itertuples(index=False))
     pairs = []
     for method, variant, planner in sorted(planned):
-        if planner == main_planner or "-risk" in planner:
+        if planner == main_planner or _risky(planner):
             continue
         if (method, variant, main_planner) in planned:
             row = method_label(method, variant, planner, main_variant, main_planner)
@@ -214,7 +220,8 @@ def all_paired_differences(
     main_variant: str,
     n_boot: int = 2000,
     seed: int = 0,
-    main_planner: str = "reference",
+    *,
+    main_planner: str,
 ) -> pd.DataFrame:
     """RoBE against every other row present (the baselines first, then the other RoBE
     rows; a multi-step row is given as its gain over RoBE), then each other row of the
@@ -258,7 +265,8 @@ def distribution_shift(
     main_variant: str,
     n_boot: int = 2000,
     seed: int = 0,
-    main_planner: str = "reference",
+    *,
+    main_planner: str,
     reference: str = "training",
 ) -> pd.DataFrame:
     """Per row of Table I and distribution, its mean F1 there minus on ``reference`` (the

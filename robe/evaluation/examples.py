@@ -37,7 +37,8 @@ def pick_examples(
     main_variant: str,
     distribution: str = "combo",
     columns: int = 4,
-    main_planner: str = "reference",
+    *,
+    main_planner: str,
 ) -> tuple[list[str], list[tuple[int, str]]]:
     """(row labels, [(scene seed, target)] columns): the first ``columns`` scenes of
     ``distribution`` in (shard, rollout) order that every row method was evaluated on, one per
@@ -100,12 +101,15 @@ def build_panels(
     distribution: str = "combo",
     columns: int = 4,
     sim: dict | None = None,
-    main_planner: str = "reference",
+    *,
+    main_planner: str,
     scene_files: dict[int, str] | None = None,
 ) -> list[list[Panel]]:
     """Re-simulate the chosen rollouts (``scene_files`` as ``resimulate``'s ``scenes``): rows
     of panels (see ``pick_examples``)."""
-    labels, scenes = pick_examples(df, main_variant, distribution, columns, main_planner)
+    labels, scenes = pick_examples(
+        df, main_variant, distribution, columns, main_planner=main_planner
+    )
     df = with_labels(df, main_variant, main_planner)
     df = df[df["distribution"] == distribution]
     grid = []
@@ -140,7 +144,8 @@ def figure_examples(
     distribution: str = "combo",
     columns: int = 4,
     sim: dict | None = None,
-    main_planner: str = "reference",
+    *,
+    main_planner: str,
     scenes: dict[int, str] | None = None,
 ) -> list[list[Panel]]:
     """Draw the grid of example rollouts to ``path`` (written atomically); return it."""
@@ -149,7 +154,9 @@ def figure_examples(
 
     from robe.geometry.picture import draw_outcome
 
-    grid = build_panels(df, main_variant, distribution, columns, sim, main_planner, scenes)
+    grid = build_panels(
+        df, main_variant, distribution, columns, sim, main_planner=main_planner, scene_files=scenes
+    )
     n_rows, n_cols = len(grid), len(grid[0])
     fig = Figure(figsize=(2.3 * n_cols, 3.6 * n_rows))
     FigureCanvasAgg(fig)

@@ -14,7 +14,7 @@ from robe.files import write_figure
 
 
 def figure_f1_by_method(
-    df: pd.DataFrame, main_variant: str, path: str | os.PathLike, main_planner: str = "reference"
+    df: pd.DataFrame, main_variant: str, path: str | os.PathLike, main_planner: str
 ) -> Path:
     """Grouped bars: mean F1 (error bar: std) per distribution x method, with the paper's
     Table I means marked; written atomically to ``path`` (format from its suffix)."""

@@ -35,6 +35,7 @@ import pandas as pd
 from robe.files import write_parquet
 from robe.geometry.body import TARGETS
 from robe.geometry.outcome import Scorer
+from robe.planning.spec import DEFAULT_PLANNER
 from robe.sim.distributions import DISTRIBUTIONS, make_scene
 from robe.sim.scene import ClothExplodedError
 
@@ -86,7 +87,7 @@ class RankingParams:
     directions: int = 2
     random: int = 4
     candidates: int = 3
-    planner: str = "fscore-warm"
+    planner: str = DEFAULT_PLANNER
     base_seed: int = 0
     plan: dict = field(default_factory=dict)
     sim: dict = field(default_factory=dict)

@@ -109,7 +109,7 @@ def _noise_columns(rows: pd.DataFrame, levels: list[str], n_boot: int, seed: int
 def readings_long(
     df: pd.DataFrame,
     main_variant: str,
-    main_planner: str = "reference",
+    main_planner: str,
     n_boot: int = 2000,
     seed: int = 0,
 ) -> pd.DataFrame:
@@ -247,7 +247,7 @@ def write_readings(
     main_variant: str,
     out_md: str | Path,
     out_csv: str | Path,
-    main_planner: str = "reference",
+    main_planner: str,
     seed: int = 0,
 ) -> pd.DataFrame:
     """Write the readings table as Markdown and CSV (atomically, byte-identical on reruns)."""

@@ -17,6 +17,8 @@ import numpy as np
 import pandas as pd
 
 from robe.geometry.body import TARGETS
+from robe.planning.spec import bound_label
+from robe.planning.spec import label as planner_label
 from robe.sim.distributions import DISTRIBUTIONS
 
 _NAN = float("nan")
@@ -194,73 +196,20 @@ def load_records(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> pd.D
 
 #: Display names of the PPO policies' training environments.
 PPO_ENVIRONMENTS = {"sim": "PPO (sim)", "model": "PPO (model)"}
-#: Display suffixes of RoBE's planner readings other than the main one.
-PLANNER_NAMES = {
-    "paper": "paper objective",
-    "reference": "reference objective",
-    "fscore": "F-score objective",
-}
-
-
-def planner_parts(planner: str) -> tuple[str, str, bool, bool]:
-    """(objective reading, risk weight as written or "", warm start, grasps on the cloth) of
-    a record's planner name, the "<reading>[-risk<k>][-warm][-cloth]" of
-    ``robe.planning.settings.planner_name``; read here so that the tables need no planner
-    code."""
-    reading, *tokens = planner.split("-")
-    risk = next((t.removeprefix("risk") for t in tokens if t.startswith("risk")), "")
-    return reading, risk, "warm" in tokens, "cloth" in tokens
-
-
-#: The numbered planner-name parts a label shows (besides risk), with their unit.
-_SETTINGS = (("margin", ""), ("trust", " m"), ("jitter", " m"), ("iterations", ""))
-
-
-def _setting(planner: str, name: str) -> str:
-    """A numbered part of a planner name, as written ("" for none): the warm start's
-    acceptance "margin", its "trust" region, the candidates' "jitter", the search's
-    "iterations"."""
-    tokens = planner.split("-")[1:]
-    return next((t.removeprefix(name) for t in tokens if t.startswith(name)), "")
-
-
-def without_risk(planner: str) -> str:
-    """The planner name with its ensemble risk weight taken out: the same planner scoring the
-    members' mean."""
-    return "-".join(t for t in planner.split("-") if not t.startswith("risk"))
-
-
-def _planner_label(planner: str, main_planner: str) -> list[str]:
-    """Label parts of a planner name ("reference", "paper-risk1", "fscore-warm"), where it
-    differs from the main planner: the reading, the ensemble's risk weight, the start."""
-    reading, risk, warm, cloth = planner_parts(planner)
-    main_reading, _, main_warm, main_cloth = planner_parts(main_planner)
-    parts = [PLANNER_NAMES.get(reading, reading)] if reading and reading != main_reading else []
-    parts += [f"mean - {risk} x spread"] if risk else []
-    if reading and warm != main_warm:
-        parts.append("warm start" if warm else "reference start")
-    for name, unit in _SETTINGS:
-        value, main_value = _setting(planner, name), _setting(main_planner, name)
-        if reading and value != main_value:
-            # Without the part a search keeps the base budget; the other parts are off.
-            off = "base iterations" if name == "iterations" else f"no {name}"
-            parts.append(f"{name} {value}{unit}" if value else off)
-    if reading and cloth != main_cloth:
-        parts.append("grasps on cloth" if cloth else "grasps anywhere")
-    return parts
 
 
 def method_label(
-    method: str, variant: str, planner: str, main_variant: str, main_planner: str = "reference"
+    method: str, variant: str, planner: str, main_variant: str, main_planner: str
 ) -> str:
-    """Display label: "RoBE" (main variant, main planner reading), "RoBE (<variant>)",
-    "RoBE (paper objective)", "RoBE multi-step", "PPO (sim)", "PPO (model)", "Geometric", or
-    an upper bound's "Ceiling (simulator, <reading>)" / "Headroom (<variant>, <reading>)"."""
+    """Display label: "RoBE" (main variant, main planner), "RoBE (<variant>)", "RoBE (paper
+    objective)" (what its planner changes, ``robe.planning.spec.label``), "RoBE multi-step",
+    "PPO (sim)", "PPO (model)", "Geometric", or an upper bound's "Ceiling (simulator,
+    <planner>)" / "Headroom (<variant>, <planner>)"."""
     if method in ("robe", "robe_multi"):
         if not variant:
             raise ValueError("a RoBE record needs a variant name")
         parts = [] if variant == main_variant else [variant]
-        parts += _planner_label(planner, main_planner)
+        parts += planner_label(planner, main_planner)
         name = "RoBE multi-step" if method == "robe_multi" else "RoBE"
         return f"{name} ({', '.join(parts)})" if parts else name
     if method == "ppo":
@@ -268,18 +217,12 @@ def method_label(
     if method == "geometric":
         return "Geometric"
     if method in UPPER_BOUNDS:
-        reading, _, warm, cloth = planner_parts(planner)
-        parts = [PLANNER_NAMES.get(reading, reading)] + (["warm start"] if warm else [])
-        for name, unit in _SETTINGS:
-            value = _setting(planner, name)
-            parts += [f"{name} {value}{unit}"] if value else []
-        parts += ["grasps on cloth"] if cloth else []
         what = "Ceiling (simulator" if method == "ceiling" else f"Headroom ({variant}"
-        return f"{what}, {', '.join(parts)})"
+        return f"{what}, {', '.join(bound_label(planner))})"
     raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
 
 
-def with_labels(df: pd.DataFrame, main_variant: str, main_planner: str = "reference"):
+def with_labels(df: pd.DataFrame, main_variant: str, main_planner: str):
     """A copy of ``df`` with a ``label`` column (see ``method_label``)."""
     _require(df, TABLE_COLUMNS, "records")
     df = _normalise(df)
@@ -290,13 +233,19 @@ def with_labels(df: pd.DataFrame, main_variant: str, main_planner: str = "refere
     return df
 
 
-def labels_of(df: pd.DataFrame, main_variant: str | None) -> pd.DataFrame:
+def labels_of(df: pd.DataFrame, main_variant: str | None, main_planner: str | None):
+    """``df`` with labels: made from the main variant and planner where given, else its own
+    ``label`` column."""
     if main_variant is not None:
-        return with_labels(df, main_variant)
+        if main_planner is None:
+            raise ValueError("labelling records needs the main planner with the main variant")
+        return with_labels(df, main_variant, main_planner)
     if "label" in df.columns:
         _require(df, TABLE_COLUMNS, "records")
         return _normalise(df)
-    raise ValueError("records have no 'label' column: pass main_variant or use with_labels()")
+    raise ValueError(
+        "records have no 'label' column: pass main_variant and main_planner or use with_labels()"
+    )
 
 
 def label_order(labels: Iterable[str]) -> list[str]:

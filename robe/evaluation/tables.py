@@ -155,7 +155,7 @@ def _cell_stats(cell: pd.DataFrame) -> dict:
     return out
 
 
-def table1_long(df: pd.DataFrame, main_variant: str, main_planner: str = "reference"):
+def table1_long(df: pd.DataFrame, main_variant: str, main_planner: str):
     """Tidy Table I: one row per (distribution, label) with n, F1 mean and std, the paper's
     mean and std, the formatted cell, and the diagnostics of ``_cell_stats``. Every paper
     distribution and paper method appears (n = 0, NaN where the data has none); the other
@@ -218,7 +218,7 @@ def _wide(long: pd.DataFrame, row: str) -> pd.DataFrame:
     return wide
 
 
-def table1(df: pd.DataFrame, main_variant: str, main_planner: str = "reference") -> pd.DataFrame:
+def table1(df: pd.DataFrame, main_variant: str, main_planner: str) -> pd.DataFrame:
     """Table I: index = distribution (paper order), columns "RoBE", "RoBE (paper's table)",
     other RoBE variants, "PPO", "PPO (paper's table)", "Geometric", "Geometric (paper's
     table)"; our cells read "mean ± std (n=N)". Numeric values: ``table1_long``."""
@@ -232,7 +232,8 @@ def table2_long(
     df: pd.DataFrame,
     main_variant: str,
     distribution: str = "combo",
-    main_planner: str = "reference",
+    *,
+    main_planner: str,
 ) -> pd.DataFrame:
     """Tidy Table II: main-variant RoBE F1 per target on ``distribution`` (n, mean, std,
     paper_mean, paper_std, formatted), rows in ``TABLE2_ROWS`` order ending with "overall"
@@ -251,10 +252,12 @@ def table2_long(
     return pd.DataFrame(rows).astype({"n": "int64"})
 
 
-def table2(df: pd.DataFrame, main_variant: str, distribution: str = "combo") -> pd.DataFrame:
+def table2(
+    df: pd.DataFrame, main_variant: str, distribution: str = "combo", *, main_planner: str
+) -> pd.DataFrame:
     """Table II: index = target (paper's seven, the other three, "overall"), columns "RoBE"
     ("mean ± std (n=N)") and "RoBE (paper's table)" ("—" where the paper has no value)."""
-    return _wide(table2_long(df, main_variant, distribution), "target")
+    return _wide(table2_long(df, main_variant, distribution, main_planner=main_planner), "target")
 
 
 def _display_tables(long: pd.DataFrame, row: str, names: Mapping[str, str]):
@@ -368,7 +371,8 @@ def write_tables(
     out_dir: str | os.PathLike,
     n_boot: int = 2000,
     seed: int = 0,
-    main_planner: str = "reference",
+    *,
+    main_planner: str,
 ) -> dict[str, Path]:
     """Write into ``out_dir``: table1 and table2 (.csv tidy numbers with every diagnostic,
     .md, .tex), table1_paper_f1.md (the paper-text F-score), diagnostics.md, differences
@@ -426,7 +430,7 @@ def write_tables(
     note = _differences_note(diffs, n_boot, seed)
     put("differences.md", f"{note}\n\n" + to_markdown(header, md_rows, left=2))
     put("differences.tex", to_latex([tex_escape(h) for h in header], tex_rows, note + "."))
-    shift = distribution_shift(df, main_variant, n_boot, seed, main_planner)
+    shift = distribution_shift(df, main_variant, n_boot, seed, main_planner=main_planner)
     header, md_rows, _ = _differences_display(shift.assign(a=shift["label"], b="Training Dist."))
     put("shift.csv", to_csv(shift))
     put(

@@ -8,18 +8,12 @@ import numpy as np
 
 from robe.geometry.bed import action_space_bounds
 from robe.geometry.objective import ALPHA, COVER_RADIUS, DEFAULT_READING, PHI
+from robe.planning.spec import BUDGET, PARTS, parse
 
 #: CMA-ES starting points (``PlanConfig.start``).
 STARTS = ("reference", "geometric")
 #: Grasps the planner searches (``PlanConfig.grasp``).
 GRASPS = ("any", "cloth")
-#: The planner-name token of the geometric start.
-WARM = "warm"
-#: The planner-name parts that carry a number ("-margin5"), each a PlanConfig field.
-NUMBERED = ("risk", "margin", "trust", "jitter")
-#: The search's budget as a planner-name part ("-iterations6"). Unlike ``NUMBERED`` a name
-#: without it keeps the base settings' ``iterations`` (the paper's 38 by default).
-BUDGET = "iterations"
 
 
 @dataclass(frozen=True)
@@ -93,52 +87,17 @@ class PlanConfig:
 
 #: The PlanConfig fields a planner name sets, at their defaults (what a name without their
 #: part means): a named planner is planned exactly as named, whatever the base settings hold
-#: (its budget, ``BUDGET``, is the base settings' unless the name gives it).
-NAMED = {f.name: f.default for f in fields(PlanConfig) if f.name in ("start", "grasp", *NUMBERED)}
-
-
-def planner_name(
-    reading: str,
-    risk: float = 0.0,
-    start: str = "reference",
-    grasp: str = "any",
-    margin: float = 0.0,
-    trust: float = 0.0,
-    jitter: float = 0.0,
-    iterations: int | None = None,
-) -> str:
-    """A record's planner: the objective reading, with "-risk<k>" for an ensemble planner
-    that scores the members' mean O minus k times their spread, "-warm" for CMA-ES started
-    from the geometric action, "-margin<m>" for the warm start's acceptance margin,
-    "-trust<r>" for its trust region (m), "-jitter<s>" for candidates scored over
-    jittered copies (m), "-iterations<n>" for a search of n CMA-ES generations and "-cloth"
-    for grasps kept on the cloth."""
-    name = reading if risk == 0 else f"{reading}-risk{risk:g}"
-    name += f"-{WARM}" if start == "geometric" else ""
-    name += f"-margin{margin:g}" if margin else ""
-    name += f"-trust{trust:g}" if trust else ""
-    name += f"-jitter{jitter:g}" if jitter else ""
-    name += f"-{BUDGET}{iterations}" if iterations is not None else ""
-    return name + ("-cloth" if grasp == "cloth" else "")
+#: (its budget, ``robe.planning.spec.BUDGET``, is the base settings' unless the name gives it).
+NAMED = {
+    f.name: f.default
+    for f in fields(PlanConfig)
+    if f.name in {p.field for p in PARTS if p.token != BUDGET}
+}
 
 
 def planner_settings(planner: str) -> dict:
-    """PlanConfig overrides of a planner name (``planner_name``'s inverse): the reading and
-    every field of ``NAMED``, at its value without a part where the name has none, and
-    ``iterations`` where the name sets it."""
-    reading, *tokens = planner.split("-")
-    out: dict = {"reading": reading, **NAMED}
-    for token in tokens:
-        if token == WARM:
-            out["start"] = "geometric"
-        elif token == "cloth":
-            out["grasp"] = "cloth"
-        elif token.startswith(BUDGET) and token.removeprefix(BUDGET).isdecimal():
-            out[BUDGET] = int(token.removeprefix(BUDGET))
-            if out[BUDGET] < 1:
-                raise ValueError(f"planner {planner!r}: a search needs 1 iteration or more")
-        elif name := next((n for n in NUMBERED if token.startswith(n)), None):
-            out[name] = float(token.removeprefix(name))
-        else:
-            raise ValueError(f"planner {planner!r}: unknown part {token!r}")
-    return out
+    """PlanConfig overrides of a planner name (``robe.planning.spec.planner_name``'s
+    inverse): the reading and every field of ``NAMED``, at its value without a part where
+    the name has none, and ``iterations`` where the name sets it."""
+    named = parse(planner).settings()
+    return {"reading": named.pop("reading"), **NAMED, **named}

@@ -4,8 +4,9 @@
 written there but taken from the code, so that each has one home:
 
 * names: a schema node ``{x-robe-names: distributions}`` becomes ``enum: [...]`` of the
-  simulator's distributions (likewise targets, methods, readings, devices, selections), and
-  ``x-robe-default: distributions`` a default listing them all;
+  simulator's distributions (likewise targets, methods, readings, devices, selections),
+  ``x-robe-default: distributions`` a default listing them all, and
+  ``x-robe-pattern: planners`` the ``pattern`` of a planner's name (``PATTERNS``);
 * defaults of the sections that configure a dataclass (``plan``: ``PlanConfig``, ``ppo``:
   ``PPOConfig``, ``train``: ``TrainConfig``): each property's default is the dataclass
   field's default.
@@ -29,7 +30,8 @@ from robe.geometry.body import TARGETS
 from robe.geometry.objective import READINGS
 from robe.model.settings import DEVICES, SELECTIONS, TrainConfig
 from robe.planning.methods import METHODS
-from robe.planning.settings import BUDGET, NAMED, PlanConfig, planner_settings
+from robe.planning.settings import NAMED, PlanConfig
+from robe.planning.spec import PATTERN, parse
 from robe.sim.distributions import DISTRIBUTIONS
 from robe.workflow.grid import (
     EVAL_METHODS,
@@ -49,6 +51,7 @@ NAMES: dict[str, tuple[str, ...]] = {
     "devices": DEVICES,
     "selections": SELECTIONS,
 }
+PATTERNS: dict[str, str] = {"planners": PATTERN}
 SECTIONS: dict[str, type] = {
     "plan": PlanConfig,
     "ppo": PPOConfig,
@@ -74,6 +77,9 @@ def _resolve_names(node: Any) -> Any:
         name = node.pop("x-robe-default", None)
         if name is not None:
             node["default"] = list(NAMES[name])
+        name = node.pop("x-robe-pattern", None)
+        if name is not None:
+            node["pattern"] = PATTERNS[name]
         return node
     if isinstance(node, list):
         return [_resolve_names(v) for v in node]
@@ -192,7 +198,7 @@ def cross_key_problems(config: dict) -> list[str]:
                 f"plan.{key}: set by the planner's name (evaluate.readings, for example "
                 "'fscore-warm-cloth'; aggregation.planner), not in plan"
             )
-    budgeted = [p for p in ev["ceiling"]["readings"] if BUDGET in planner_settings(p)]
+    budgeted = [p for p in ev["ceiling"]["readings"] if parse(p).iterations is not None]
     if budgeted:  # the ceiling's search is sized by evaluate.ceiling.iterations alone
         problems.append(
             f"evaluate.ceiling.readings: {budgeted}: the ceiling's budget is "

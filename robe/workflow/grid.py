@@ -13,8 +13,10 @@ model. Each is its own job, so adding or changing one reruns nothing else.
 from __future__ import annotations
 
 from robe.geometry.body import TARGETS
-from robe.planning.settings import PlanConfig, planner_name
+from robe.planning.settings import PlanConfig
+from robe.planning.spec import with_risk
 from robe.sim.distributions import DISTRIBUTIONS
+from robe.workflow.planners import main_planner
 
 #: Names of ``evaluate.methods``: robe_multi is RoBE in a closed loop of up to three actions,
 #: on the main variant; ceiling and headroom are upper bounds measured in the simulator
@@ -206,7 +208,7 @@ def group_methods(config: dict, group: str) -> list[dict]:
     kind, _, variant = group.partition("-")
     if kind == "robe":
         main = variant == ev["main_variant"]
-        readings = ev["readings"] if main else ev["readings"][:1]
+        readings = ev["readings"] if main else [main_planner(config)]
         readings = ev["variant_readings"].get(variant, readings)
         out = [{"method": "robe", "variant": variant, "planner": r} for r in readings]
         cap = ev["row_rollouts"].get("readings")
@@ -214,13 +216,13 @@ def group_methods(config: dict, group: str) -> list[dict]:
             spec["rollouts"] = int(cap)  # the main reading's scenes, first N of each shard
         if "ensemble_of" in config["models"].get(variant, {}):
             out += [
-                {"method": "robe", "variant": variant, "planner": planner_name(readings[0], k)}
+                {"method": "robe", "variant": variant, "planner": with_risk(readings[0], k)}
                 for k in ev["risks"]
                 if k > 0
             ]
         return out
     if kind == "robe_multi":
-        return [{"method": "robe_multi", "variant": variant, "planner": ev["readings"][0]}]
+        return [{"method": "robe_multi", "variant": variant, "planner": main_planner(config)}]
     if kind == "ppo":
         return [{"method": "ppo", "variant": variant, "planner": ""}]
     if kind == "ceiling":

@@ -48,7 +48,10 @@ def test_names_a_package_exports_lazily_are_in_the_closure(tmp_path) -> None:
 def test_tables_do_not_depend_on_the_model_or_the_planner() -> None:
     files = rel(module_closure(SCRIPTS / "tables.py", ROOT))
     assert "robe/evaluation/tables.py" in files
-    assert not any(f.startswith(("robe/model/", "robe/planning/")) for f in files)
+    # Of the planner the tables read only its names' grammar, for their labels.
+    grammar = {"robe/planning/__init__.py", "robe/planning/spec.py"}
+    assert grammar <= files
+    assert not any(f.startswith(("robe/model/", "robe/planning/")) for f in files - grammar)
 
 
 def test_every_script_hash_changes_only_with_its_closure(tmp_path) -> None:

@@ -114,6 +114,11 @@ properties:
       coverage_weight: {type: number, minimum: 0, description: "Weight of a loss on the body points' coverage after the pull (soft coverage under the predicted nodes against the simulated coverage, robe.model.coverage) beside the displacement loss; 0 = the paper's loss alone."}
       pair_weight: {type: number, minimum: 0, description: "Weight of a loss on the change in the body points' coverage between two pulls of one settled scene (the squared difference of their coverage errors, robe.model.coverage); training batches then hold whole scenes; 0 = off."}
       select: {type: string, x-robe-names: selections, description: "Which epoch's weights a training keeps: the lowest validation loss (the paper's), or the lowest F1 error on the validation split (mean |predicted - simulated| F1 over every target, what the planner ranks actions by; both are logged every epoch)."}
+  recipes:
+    description: "Named model recipes added to config/recipes.yaml's (a name here wins): name -> the keys of a model variant, which a variant takes with recipe: <name>."
+    type: object
+    propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+    additionalProperties: {type: object}
   models:
     description: Model variants, by name (the name becomes a wildcard and a run name).
     type: object
@@ -126,6 +131,7 @@ properties:
       properties:
         mode: {type: string, enum: [2d, 3d], default: 2d, description: 2D graphs (the paper's main model) or 3D.}
         observation: {type: string, enum: [surface, vertices], default: surface, description: "What the model observes of the blanket: its surface points (as a depth camera) or the simulator's mesh vertices (the reference's way)."}
+        recipe: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "A named recipe (config/recipes.yaml, or this config's recipes section) whose keys the variant takes before its own; expanded before the config is checked."}
         file: {type: string, description: "A model file (robe plan's format; a relative path is relative to the repository) to evaluate instead of training one: copied in and logged as its own run, with the metrics.json beside it if there is one."}
         heldout: {type: boolean, description: "With file: also measure the model on this run's held-out distributions, as a trained variant is."}
         ensemble_of: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "An ensemble variant: the base variant whose settings its members share (the base, then the base with seeds train.seed + 1, ...); no other keys."}

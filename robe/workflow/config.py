@@ -39,6 +39,7 @@ from robe.workflow.grid import (
     extra_variants,
     round_variants,
 )
+from robe.workflow.recipes import expand_recipes
 
 NAMES: dict[str, tuple[str, ...]] = {
     "distributions": DISTRIBUTIONS,
@@ -243,6 +244,7 @@ def pair_problems(models: dict, name: str, spec: dict) -> list[str]:
 def prepare(config: dict, schema_path: str | Path) -> dict:
     """Validate ``config``, fill in the defaults in place, check the cross-key rules; raise
     ``ConfigError`` listing every problem."""
+    expand_recipes(config, Path(schema_path).with_name("recipes.yaml"))
     schema = load_schema(schema_path)
     problems = schema_problems(config, schema)
     if not problems:

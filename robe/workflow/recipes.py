@@ -43,9 +43,7 @@ def expand_recipes(config: dict, recipes_file: str | Path) -> dict:
         name = spec["recipe"]
         if not isinstance(name, str) or name not in recipes:
             known = ", ".join(sorted(recipes)) or "none"
-            raise RecipeError(
-                f"models.{variant}.recipe: unknown recipe {name!r} (known: {known})"
-            )
+            raise RecipeError(f"models.{variant}.recipe: unknown recipe {name!r} (known: {known})")
         own = {k: v for k, v in spec.items() if k != "recipe"}
         models[variant] = {**copy.deepcopy(recipes[name]), **own}
     return config

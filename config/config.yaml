@@ -5,9 +5,8 @@
 # The planner, PPO and training settings default to the code's (robe.planning.settings,
 # robe.baselines.ppo.config, robe.model.settings); `robe config` prints every value in effect.
 
-# What a run costs, as measured (docs/scale.md has the stage table): `time make run` from a
-# fresh clone took 82.8 min on the 2-core development machine (AMD EPYC), venv included.
-# On a day its jobs ran 20-30% slower the same work would take about 105 min (estimated).
+# What a run costs: the `cost` entry, from the default run's `time make run` and benchmark
+# files (experiments/default_run/README.md has the stage table and the machine).
 cost: "82.8 min wall for `make run` from a fresh clone on 2 cores (AMD EPYC, venv included); 2.64 core-hours of jobs; about 0.45 h on 16 cores (bench/workflow.py)"
 
 # Base seed: every random draw of the workflow derives from it.
@@ -24,11 +23,10 @@ demo:
 
 # Random-interaction data (paper Sec. III-A): per distribution, shards x samples_per_shard
 # samples. Training uses the "training" distribution: 500 samples, 400 of them in the training
-# split, where the measured data-size curve stops rising (planned F1 flat from 400 training
-# samples on, docs/data.md). The small held-out sets of the others measure how the model
-# generalises. Four pulls per settled scene (each on a fork of it) pay a quarter of the
-# settles; measured against one pull at the same size and training, the model agrees and
-# plans the same (docs/data.md).
+# split, where the measured data-size curve stops rising (experiments/datasize). The small
+# held-out sets of the others measure how the model generalises. Four pulls per settled scene
+# (each on a fork of it) pay a quarter of the settles; measured against one pull at the same
+# size and training, the model agrees and plans the same (experiments/datasize).
 data:
   shards:
     training: 10
@@ -58,7 +56,7 @@ mlflow:
 # Dynamics-model training, shared by every variant (a variant may override any key);
 # threads = CPU threads of a training job (and its Snakemake threads). One thread: on two
 # cores a two-thread training waits for both to be free while one-core jobs keep coming,
-# and one thread per job keeps both cores busy (docs/scale.md).
+# and one thread per job keeps both cores busy (experiments/run_cost).
 train:
   threads: 1
 
@@ -66,30 +64,27 @@ train:
 # mode (2d/3d), observation (surface/vertices), features (absolute/relative), train_samples
 # (null = all), hidden, steps (message passing), and any key of `train` to override it.
 # The 2D models see nodes from the grasp (features: relative): in the model ablation
-# (config/ablation.yaml, docs/model.md) that planned best off the training distribution.
+# (experiments/ablation) that planned best off the training distribution.
 # The main model, gnn2d_bed, also gives every node its signed distance to the mattress's
 # edges (bed: true), trained on the same training data as the paper; gnn2d is the cloth-only
-# model the paper describes, a labelled row (docs/model.md, "The main row: gnn2d_bed on
-# every distribution"). Every variant listed here is trained. The 3D model and the
-# 100-sample row are config/full.yaml's: they were cut when the default ran past two hours
-# on two cores, and are left out to keep it well inside (docs/scale.md).
+# model the paper describes, a labelled row (experiments/bed_main). Every variant listed
+# here is trained. The 3D model and the 100-sample row are config/full.yaml's, left out to
+# keep the default within one sitting on two cores (docs/scale.md).
 models:
   gnn2d_bed: {mode: 2d, features: relative, bed: true}
   gnn2d: {mode: 2d, features: relative}
 
 # PPO baseline: one policy per target (paper Sec. IV-B: 1,000,000 timesteps, [100, 100]).
 # One timestep is one simulated pick-and-place, so the default budget (100 timesteps: one
-# PPO update) is sized to finish on a laptop, not to converge. Measured with
-# bench/ppo_budget.py, a policy scores the same after 100 timesteps as after 200 (F1 within
-# 0.001 on 20 paired scenes, two targets), so the second update is not paid for; an update
-# of 50 scores less (upper body -0.04 on the same scenes), so the update keeps 100.
+# PPO update) is sized to finish on a laptop, not to converge. Sized with
+# bench/ppo_budget.py (experiments/ppo_budget): a second update does not change the score,
+# so it is not paid for; a smaller update scores less, so the update keeps 100.
 ppo: {}
 
 # PPO on the learned dynamics model (an extra row): one model prediction per timestep, so
 # the policies can train to a plateau; the pool is settled training scenes from the data.
-# Measured with bench/ppo_budget.py --env model (two targets, 20 paired scenes), every
-# snapshot from 5,000 timesteps on scores what 100,000 do, and from 30,000 on the actions
-# stay within 2-7 cm of the 100,000's (docs/baselines.md).
+# Sized with bench/ppo_budget.py --env model (experiments/ppo_budget): the snapshots score
+# what the longest training does well before 30,000 timesteps, and the actions settle there.
 ppo_model:
   model: gnn2d_bed
   timesteps: 30000
@@ -106,13 +101,13 @@ plan: {}
 # row against geometric needs the most paired scenes: 50 on training and combo, 30
 # elsewhere. The rows whose gaps are wide decide on the first scenes of the same shards
 # (row_rollouts): the reference objective and the other model variants on 20, the PPO rows
-# (about 0.4 below the others) on 10; the other variants on training and combo only.
+# (far below the others) on 10; the other variants on training and combo only.
 evaluate:
   methods: [robe, geometric, ppo_sim, ppo_model]
   variants: [gnn2d_bed, gnn2d]
   main_variant: gnn2d_bed
   # The main planner plans on the predicted F-score from the geometric action (the reading
-  # whose upper bound and model-planned F1 measured best, docs/planning.md); the reference
+  # whose upper bound and model-planned F1 measured best, experiments/objective); the reference
   # code's objective stays as a labelled row.
   readings: [fscore-warm, reference]
   distributions: [training, body, pose, blanket, combo]

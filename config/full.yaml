@@ -5,9 +5,9 @@
 #
 #   snakemake --cores 16 --configfile config/full.yaml
 #
-# Projected from the default run's jobs (bench/workflow.py --project config/full.yaml), not
-# measured: 7.4 core-hours, about 3.7 h on 2 cores and 0.85 h on 16, without the two models
-# the default does not train (gnn3d, gnn2d_bed_n100: no job of its run to scale them from).
+# Its `cost` is projected from the default run's jobs (bench/workflow.py --project
+# config/full.yaml), without the two models the default does not train (gnn3d,
+# gnn2d_bed_n100: no job of its run to scale them from).
 cost: "projected 7.4 core-hours without gnn3d and gnn2d_bed_n100: about 3.7 h on 2 cores, 0.85 h on 16 (bench/workflow.py --project, from the default run's jobs)"
 data:
   shards: {training: 24}
@@ -16,7 +16,7 @@ train:
 # Trained beside the default's gnn2d_bed and gnn2d (dicts merge with the default's).
 models:
   gnn3d: {mode: 3d}
-  gnn2d_bed_n100: {mode: 2d, features: relative, bed: true, train_samples: 100}
+  gnn2d_bed_n100: {recipe: gnn2d_bed, train_samples: 100}
 ppo:
   timesteps: 100
   n_steps: 100

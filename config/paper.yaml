@@ -15,10 +15,10 @@ train:
 # The variants worth training side by side (2D against 3D, data size), beside the default's.
 models:
   gnn3d: {mode: 3d}
-  gnn2d_bed_n100: {mode: 2d, features: relative, bed: true, train_samples: 100}
+  gnn2d_bed_n100: {recipe: gnn2d_bed, train_samples: 100}
 
-# The reference's PPO budget: 1,000,000 one-step episodes per policy (~700 core-hours each
-# at ~2.5 s per simulated pick-and-place), SB3's default rollout and minibatch sizes.
+# The reference's PPO budget: 1,000,000 one-step episodes per policy (one simulated
+# pick-and-place each), SB3's default rollout and minibatch sizes.
 ppo:
   timesteps: 1000000
   n_steps: 2048

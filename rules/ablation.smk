@@ -1,5 +1,6 @@
 # The model ablation (not part of `all`): held-out agreement and planned-rollout F1 of every
-# evaluated model variant: `snakemake results/ablation/ablation.md --configfile config/ablation.yaml`.
+# evaluated model variant:
+#   snakemake results/ablation/ablation.md --configfile experiments/ablation/ablation.yaml
 
 
 rule ablation:

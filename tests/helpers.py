@@ -225,12 +225,26 @@ def workflow_cmd(work: Path, *args: str) -> list[str]:
     return [*cmd, "--configfile", str(CI_CONFIG), *args]
 
 
-def load_docs_script(name: str):
-    """docs/<name>.py as a module (the docs scripts are scripts, not package modules)."""
-    spec = importlib.util.spec_from_file_location(name, ROOT / "docs" / f"{name}.py")
+def load_script(path: Path):
+    """A script (docs/*.py, experiments/*.py) as a module: scripts, not package modules."""
+    spec = importlib.util.spec_from_file_location(path.stem, path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def load_docs_script(name: str):
+    """docs/<name>.py as a module."""
+    return load_script(ROOT / "docs" / f"{name}.py")
+
+
+def overlay(name: str) -> Path:
+    """A configuration file by name: config/<name>, or an experiment's overlay
+    experiments/<experiment>/<name> (overlay names are unique across experiments)."""
+    found = [p for p in (ROOT / "config" / name, *ROOT.glob(f"experiments/*/{name}")) if p.exists()]
+    if len(found) != 1:
+        raise FileNotFoundError(f"{name}: {len(found)} configuration files of that name")
+    return found[0]
 
 
 def load_screenshots():

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import overlay
 
 from robe.data.aggregate import RoundParams, collect_round_shard, round_seeds
 from robe.data.collect import SHARD_KEYS, CollectParams, collect_shard, load_shard
@@ -33,7 +34,7 @@ def test_round_seeds_are_a_stream_of_their_own():
 
 def test_rounds_train_on_the_random_data_and_every_round_so_far():
     config = effective_config(
-        [ROOT / "config" / "config.yaml", ROOT / "config" / "aggregate.yaml"],
+        [overlay("config.yaml"), overlay("aggregate.yaml")],
         ROOT / "config" / "schema.yaml",
     )
     assert grid.round_variants(config) == ["gnn2d_r1", "gnn2d_r2"]
@@ -60,7 +61,7 @@ def test_rounds_train_on_the_random_data_and_every_round_so_far():
 
 def test_a_variant_can_train_on_a_rounds_dataset_with_its_own_settings():
     files = ["config.yaml", "aggregate.yaml", "aggregate_small.yaml", "datasize_small.yaml"]
-    config = effective_config([ROOT / "config" / f for f in files], ROOT / "config" / "schema.yaml")
+    config = effective_config([overlay(f) for f in files], ROOT / "config" / "schema.yaml")
     rounds = "results/data/rounds"
     assert grid.training_manifest(config, "gnn2d_r2_e60") == f"{rounds}/gnn2d_r2/manifest.json"
     assert grid.training_manifest(config, "gnn2d_n1216_e60") == (
@@ -75,7 +76,7 @@ def test_a_variant_can_train_on_a_rounds_dataset_with_its_own_settings():
 
 def test_rounds_on_combo_train_on_the_bases_own_shards_and_the_rounds():
     config = effective_config(
-        [ROOT / "config" / f for f in ("config.yaml", "bed.yaml", "bed_aggregate.yaml")],
+        [overlay(f) for f in ("config.yaml", "bed.yaml", "bed_aggregate.yaml")],
         ROOT / "config" / "schema.yaml",
     )
     base = "gnn2d_combo_bed"

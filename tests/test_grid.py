@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from helpers import overlay
 
 from robe.evaluation.rollouts import EvalParams, MethodSpec, evaluate_shard
 from robe.workflow import grid
@@ -18,7 +19,7 @@ DEFAULT = ROOT / "config" / "config.yaml"
 
 
 def config(*more: Path | str, extra: dict | None = None, tmp_path: Path | None = None) -> dict:
-    files = [DEFAULT, *(ROOT / "config" / m for m in more)]
+    files = [DEFAULT, *(overlay(m) if isinstance(m, str) else m for m in more)]
     if extra is not None:
         path = tmp_path / "extra.yaml"
         path.write_text(yaml.safe_dump(extra))

@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from helpers import overlay
 
 from robe.data.collect import CollectParams, collect_shard
 
@@ -104,9 +105,8 @@ def planned(proc: subprocess.CompletedProcess) -> str:
 
 
 def planned_overlay(tmp_path: Path, target: str, *overlays: str) -> str:
-    """The dry run's plan for ``target`` with config/<overlays> on the default configuration."""
-    config = ROOT / "config"
-    files = [str(config / name) for name in ("config.yaml", *overlays)]
+    """The dry run's plan for ``target`` with the named overlays on the default configuration."""
+    files = [str(overlay(name)) for name in ("config.yaml", *overlays)]
     return planned(snakemake(tmp_path, "-n", target, "--configfile", *files))
 
 
@@ -230,10 +230,10 @@ def test_killed_collection_job_is_completed_by_a_rerun(tmp_path):
 
 
 def test_beyond_adds_the_ensemble_and_the_closed_loop_without_rerunning_the_rest(tmp_path):
-    """config/beyond.yaml on top of the CI sizes: the ensemble's four extra members train
+    """beyond.yaml on top of the CI sizes: the ensemble's four extra members train
     (gnn2d is its first) beside gnn2d_n100 and gnn3d, which the default does not train, one
     job combines them, and two evaluation groups are added."""
-    beyond = ROOT / "config" / "beyond.yaml"
+    beyond = overlay("beyond.yaml")
     base = job_counts(planned(snakemake(tmp_path, "-n")))
     more = job_counts(
         planned(snakemake(tmp_path, "-n", "--configfile", str(CI_CONFIG), str(beyond)))
@@ -250,18 +250,17 @@ def test_beyond_adds_the_ensemble_and_the_closed_loop_without_rerunning_the_rest
 
 
 def test_beyond_small_plans_the_laptop_size_comparison(tmp_path):
-    """config/beyond_small.yaml on top of beyond.yaml (as its header runs it): 8 + 4 data
+    """beyond_small.yaml on top of beyond.yaml (as its header runs it): 8 + 4 data
     shards, the five ensemble members and their combination, and three RoBE groups of two
     shards per distribution; no baseline, no other model variant."""
-    config = ROOT / "config"
     proc = snakemake(
         tmp_path,
         "-n",
         "results/tables/table1.md",
         "results/models/gnn2d_ens/model.pt",
         "--configfile",
-        str(config / "beyond.yaml"),
-        str(config / "beyond_small.yaml"),
+        str(overlay("beyond.yaml")),
+        str(overlay("beyond_small.yaml")),
     )
     counts = job_counts(planned(proc))
     assert counts["collect_shard"] == 8 + 4
@@ -273,14 +272,14 @@ def test_beyond_small_plans_the_laptop_size_comparison(tmp_path):
 
 
 def test_the_objective_experiment_plans_no_data_and_no_training(tmp_path):
-    """config/objective.yaml (as its header runs it): the shipped model is read in, the
+    """objective.yaml (as its header runs it): the shipped model is read in, the
     scenes of two shards per distribution settled once, and the ceilings run on the first."""
     proc = snakemake(
         tmp_path,
         "-n",
         "results/tables/readings.md",
         "--configfile",
-        str(ROOT / "config" / "objective.yaml"),
+        str(overlay("objective.yaml")),
     )
     counts = job_counts(planned(proc))
     assert counts["import_model"] == 1
@@ -290,7 +289,7 @@ def test_the_objective_experiment_plans_no_data_and_no_training(tmp_path):
 
 
 def test_the_aggregation_experiment_plans_rounds_and_the_equal_budget_control(tmp_path):
-    """config/aggregate.yaml: 30 + 8 random training shards and 2 per held-out distribution;
+    """aggregate.yaml: 30 + 8 random training shards and 2 per held-out distribution;
     two rounds of four collection jobs, each round's dataset and the control's merged; the
     base, two data sizes, two rounds and the control trained; the shipped model read in."""
     proc = snakemake(
@@ -299,7 +298,7 @@ def test_the_aggregation_experiment_plans_rounds_and_the_equal_budget_control(tm
         "results/ablation/ablation.md",
         "results/tables/readings.md",
         "--configfile",
-        str(ROOT / "config" / "aggregate.yaml"),
+        str(overlay("aggregate.yaml")),
     )
     out = planned(proc)
     counts = job_counts(out)
@@ -315,19 +314,19 @@ def test_the_aggregation_experiment_plans_rounds_and_the_equal_budget_control(tm
 
 def test_the_ablation_reads_the_geometric_records_where_the_grid_has_them(tmp_path):
     """The ablation's columns against geometric need the geometric group's records as
-    inputs: asked for the ablation table alone, config/aggregate.yaml plans them."""
+    inputs: asked for the ablation table alone, aggregate.yaml plans them."""
     proc = snakemake(
         tmp_path,
         "-n",
         "results/ablation/ablation.md",
         "--configfile",
-        str(ROOT / "config" / "aggregate.yaml"),
+        str(overlay("aggregate.yaml")),
     )
     assert re.search(r"results/eval/geometric/\w+/shard-\d+\.parquet", planned(proc))
 
 
 def test_the_ranking_experiment_collects_fresh_combo_shards_and_ranks_every_model(tmp_path):
-    """config/ranking.yaml on the default: ten combo shards after the held-out one, their own
+    """ranking.yaml on the default: ten combo shards after the held-out one, their own
     dataset, four trainings; the ranking's scenes
     and fixed actions once per distribution, each model ranked on each."""
     out = planned_overlay(tmp_path, "results/tables/ranking.md", "ranking.yaml")
@@ -342,7 +341,7 @@ def test_the_ranking_experiment_collects_fresh_combo_shards_and_ranks_every_mode
 
 
 def test_the_bed_experiment_shares_its_combo_shards_between_its_two_combo_models(tmp_path):
-    """config/bed.yaml on the default: the ten fresh combo shards are collected once for
+    """bed.yaml on the default: the ten fresh combo shards are collected once for
     the two bed-aware models trained on combo draws (a dataset each), four trainings, each
     model ranked on training and combo."""
     counts = job_counts(planned_overlay(tmp_path, "results/tables/ranking.md", "bed.yaml"))
@@ -353,7 +352,7 @@ def test_the_bed_experiment_shares_its_combo_shards_between_its_two_combo_models
 
 
 def test_the_drape_experiment_trains_two_3d_models_beside_the_2d_twins(tmp_path):
-    """config/bed3d.yaml on the default: the 3D bed-aware models train on the main row's
+    """bed3d.yaml on the default: the 3D bed-aware models train on the main row's
     training data and on the combo model's ten fresh shards (collected once for the 2D and
     the 3D combo model), four trainings, each ranked and planned with on training and combo."""
     out = planned_overlay(tmp_path, "results/tables/differences.md", "bed3d.yaml")
@@ -369,7 +368,7 @@ def test_the_drape_experiment_trains_two_3d_models_beside_the_2d_twins(tmp_path)
 
 
 def test_the_budget_experiment_plans_each_model_under_every_budget_in_one_job(tmp_path):
-    """config/budget.yaml on the default: the two bed-aware models train, and each plans
+    """budget.yaml on the default: the two bed-aware models train, and each plans
     under its four budgets in one job per distribution, beside geometric."""
     out = planned_overlay(tmp_path, "results/tables/differences.md", "budget.yaml")
     counts = job_counts(out)
@@ -379,7 +378,7 @@ def test_the_budget_experiment_plans_each_model_under_every_budget_in_one_job(tm
 
 
 def test_the_choice_experiment_joins_trained_models_and_trains_no_pair(tmp_path):
-    """config/choose.yaml on the default: the main model and the combo model train (the
+    """choose.yaml on the default: the main model and the combo model train (the
     combo one on its ten fresh shards), three search-and-choose variants join them, and
     each of the five RoBE rows plans on training and combo beside geometric."""
     out = planned_overlay(tmp_path, "results/tables/differences.md", "choose.yaml")
@@ -392,7 +391,7 @@ def test_the_choice_experiment_joins_trained_models_and_trains_no_pair(tmp_path)
 
 
 def test_the_bed_data_experiment_extends_the_bed_experiments_shards(tmp_path):
-    """config/bed_more.yaml on config/bed.yaml: the 1,000-sample combo model's 20 combo shards
+    """bed_more.yaml on bed.yaml: the 1,000-sample combo model's 20 combo shards
     include the 500-sample one's 10, and the mixed model's 10 fresh training shards come after
     the default's; five trainings, each model ranked on training and combo."""
     out = planned_overlay(tmp_path, "results/tables/ranking.md", "bed.yaml", "bed_more.yaml")
@@ -407,7 +406,7 @@ def test_the_bed_data_experiment_extends_the_bed_experiments_shards(tmp_path):
 
 
 def test_the_bed_ensemble_trains_two_more_seeds_of_the_combo_model(tmp_path):
-    """config/bed_ensemble.yaml on config/bed.yaml: the ensemble's members are the combo
+    """bed_ensemble.yaml on bed.yaml: the ensemble's members are the combo
     model and two more seeds of it on the same combo shards, combined once; its planners
     (the members' mean, and mean - 1 x spread) share one evaluation job per distribution."""
     out = planned_overlay(
@@ -423,7 +422,7 @@ def test_the_bed_ensemble_trains_two_more_seeds_of_the_combo_model(tmp_path):
 
 
 def test_the_scored_loss_experiment_trains_five_combo_models_and_no_default(tmp_path):
-    """config/bed_cover.yaml on config/bed.yaml: the combo model and its four twins with the
+    """bed_cover.yaml on bed.yaml: the combo model and its four twins with the
     coverage or the pair loss train on the same ten combo shards; the combo model is the
     main row, so the default gnn2d is neither trained nor planned with."""
     out = planned_overlay(tmp_path, "results/tables/differences.md", "bed.yaml", "bed_cover.yaml")
@@ -436,7 +435,7 @@ def test_the_scored_loss_experiment_trains_five_combo_models_and_no_default(tmp_
 
 
 def test_the_near_rule_experiment_collects_its_own_shards_for_two_models(tmp_path):
-    """config/bed_near.yaml on config/bed.yaml: each near variant collects ten shards of its
+    """bed_near.yaml on bed.yaml: each near variant collects ten shards of its
     own (half the pulls near the rule's action), the combo one on the scenes of the combo
     model's shards; three trainings, the combo model the main row."""
     out = planned_overlay(tmp_path, "results/tables/differences.md", "bed.yaml", "bed_near.yaml")

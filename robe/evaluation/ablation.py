@@ -5,8 +5,9 @@ held-out distribution (``metrics.json``: mean |predicted - simulated F1|, their 
 the mean predicted - simulated F1), and how RoBE plans with it on the evaluated distributions
 (F1 of the simulated outcome, the mean predicted - simulated F1 of the planned actions, and
 the paired differences to the baseline variant and, where its records are given, to the
-geometric baseline on the same scenes, with bootstrap 95% intervals). ``config/ablation.yaml``
-runs it: ``snakemake results/ablation/ablation.md --configfile config/ablation.yaml``.
+geometric baseline on the same scenes, with bootstrap 95% intervals).
+``experiments/ablation/ablation.yaml`` runs it:
+``snakemake results/ablation/ablation.md --configfile experiments/ablation/ablation.yaml``.
 """
 
 from __future__ import annotations

@@ -1,6 +1,9 @@
 """The documentation holds together: the README stays a front page (at most 250 lines) that
-links every page under docs/, and every relative link or image in those files points at a
-file that exists and, for a ``#anchor`` into a Markdown file, at one of its headings."""
+links every page under docs/; each reference page under docs/ is at most 300 lines; every
+experiment under experiments/ has a findings page listed in the index, and its overlays carry
+no measured figure in their comments (nor do config/'s); and every relative link or image in
+those files points at a file that exists and, for a ``#anchor`` into a Markdown file, at one
+of its headings."""
 
 from __future__ import annotations
 
@@ -9,12 +12,17 @@ from pathlib import Path
 from urllib.parse import unquote
 
 import pytest
-from helpers import load_docs_script
+from helpers import load_docs_script, load_script
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 PAGES = sorted((ROOT / "docs").glob("*.md"))
+EXPERIMENTS = ROOT / "experiments"
+FINDINGS = sorted(EXPERIMENTS.glob("*/README.md"))
+OVERLAYS = sorted(EXPERIMENTS.glob("*/*.yaml"))
+CONFIGS = sorted((ROOT / "config").glob("*.yaml"))
 MAX_README_LINES = 250
+MAX_PAGE_LINES = 300
 
 _FENCE = re.compile(r"^(```|~~~).*?^\1", re.MULTILINE | re.DOTALL)
 _CODE_SPAN = re.compile(r"(`+).+?\1", re.DOTALL)
@@ -57,13 +65,13 @@ def _relative(target: str) -> bool:
     return not re.match(r"^[a-z][a-z0-9+.-]*:", target, re.IGNORECASE)
 
 
-DOCUMENTS = [README, *PAGES]
+DOCUMENTS = [README, *PAGES, EXPERIMENTS / "README.md", *FINDINGS]
 
 
 def test_slug_follows_github() -> None:
     assert slug("Planning: `robe plan` and the planner") == "planning-robe-plan-and-the-planner"
     assert slug('PPO converges to "do nothing"') == "ppo-converges-to-do-nothing"
-    assert slug("What `config/beyond.yaml` adds") == "what-configbeyondyaml-adds"
+    assert slug("What `beyond.yaml` adds") == "what-beyondyaml-adds"
 
 
 def test_links_ignore_code() -> None:
@@ -123,3 +131,111 @@ def test_readme_tables_check_and_write(tmp_path: Path, capsys) -> None:
     assert rt.main(args) == 1
     assert rt.main([*args, "--write"]) == 1
     assert readme.read_text(encoding="utf-8") == text
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_reference_pages_are_short(page: Path) -> None:
+    lines = len(page.read_text(encoding="utf-8").splitlines())
+    assert lines <= MAX_PAGE_LINES, f"docs/{page.name} has {lines} lines (at most {MAX_PAGE_LINES})"
+
+
+def test_the_index_lists_every_experiment_and_each_page_its_overlays() -> None:
+    index = set(links(EXPERIMENTS / "README.md"))
+    missing = [p.parent.name for p in FINDINGS if f"{p.parent.name}/README.md" not in index]
+    assert not missing, f"experiments not in experiments/README.md: {', '.join(missing)}"
+    unlisted = [
+        str(o.relative_to(ROOT)) for o in OVERLAYS if o.name not in links(o.parent / "README.md")
+    ]
+    assert not unlisted, f"overlays their findings page does not link: {', '.join(unlisted)}"
+
+
+def test_overlay_names_are_unique() -> None:
+    names = [o.name for o in OVERLAYS] + [c.name for c in CONFIGS]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    assert not twice, f"overlay names used twice: {', '.join(twice)}"
+
+
+def header_command(path: Path) -> list[str]:
+    """The snakemake command an overlay's header comment gives (continuation lines joined)."""
+    words, on = [], False
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if not line.startswith("#"):
+            break
+        text = line.lstrip("#").strip()
+        on = on or text.startswith("snakemake")
+        if on:
+            words += text.rstrip("\\").split()
+            if not text.endswith("\\"):
+                break
+    return words
+
+
+@pytest.mark.parametrize("path", OVERLAYS, ids=lambda p: p.name)
+def test_an_overlays_command_names_files_that_exist(path: Path) -> None:
+    words = header_command(path)
+    assert words, f"{path.relative_to(ROOT)}: no snakemake command in its header"
+    files = [w for w in words if w.endswith(".yaml")]
+    assert str(path.relative_to(ROOT)) in files, f"{path.name}: its command does not run it"
+    missing = [f for f in files if not (ROOT / f).is_file()]
+    assert not missing, f"{path.relative_to(ROOT)}: its command names {', '.join(missing)}"
+
+
+#: What a measured result looks like in a comment: a signed decimal (+0.036, -0.04), a mean
+#: with its spread (0.73 ±), an interval ([+0.02, ...), a cost (core-hours, min wall), a share.
+_MEASURED = re.compile(
+    r"(?<![\w.])[+-]\d*\.\d+|±|\[[+-]?\d*\.\d|core-(hours|minutes)|\bmin(utes)? (of )?wall"
+    r"|\d+(\.\d+)?\s*(h|min|s) of wall|\d%"
+)
+
+
+def comments(path: Path) -> list[tuple[int, str]]:
+    """(line number, comment text) of a YAML file: whole-line comments and trailing ones."""
+    out = []
+    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+        stripped = line.lstrip()
+        if stripped.startswith("#"):
+            out.append((n, stripped))
+        elif " #" in line and not re.search(r"[\"'][^\"']* #", line):
+            out.append((n, line.split(" #", 1)[1]))
+    return out
+
+
+def test_the_measured_figure_pattern() -> None:
+    for text in ("+0.036 on training", "0.73 ± 0.2", "[+0.02, +0.05]", "3.1 core-hours"):
+        assert _MEASURED.search(text), text
+    for text in ("radius 0.075 m", "6 iterations x 8", "mean - 1 x spread", "seeds 1-4"):
+        assert not _MEASURED.search(text), text
+
+
+@pytest.mark.parametrize("path", CONFIGS + OVERLAYS, ids=lambda p: p.name)
+def test_no_measured_figure_in_yaml_comments(path: Path) -> None:
+    found = [f"line {n}: {c.strip()}" for n, c in comments(path) if _MEASURED.search(c)]
+    assert not found, f"{path.relative_to(ROOT)} quotes results: " + "; ".join(found)
+
+
+def test_write_tables_fills_an_experiments_page(tmp_path: Path, capsys) -> None:
+    wt = load_script(EXPERIMENTS / "write_tables.py")
+    tables, pages = tmp_path / "results" / "tables", tmp_path / "experiments"
+    tables.mkdir(parents=True)
+    (pages / "x").mkdir(parents=True)
+    (tables / "differences.md").write_text("| a |\n| 1 |\n", encoding="utf-8")
+    page = pages / "x" / "README.md"
+    page.write_text("# X\n\n**Question.** q\n", encoding="utf-8")
+    args = ["x", "--tables", str(tables), "--experiments", str(pages)]
+    assert wt.main([*args, "--check"]) == 1  # nothing quoted yet
+    assert wt.main([*args, "--add", "differences.md"]) == 0
+    text = page.read_text(encoding="utf-8")
+    assert text.startswith("# X\n\n**Question.** q\n\n## The run's tables\n\nRun: code of commit")
+    assert wt.rt.quoted(text) == {"differences.md": "| a |\n| 1 |\n"}
+    assert wt.main([*args, "--check"]) == 0
+    # a new run's table: --check names it, a write takes it in, nothing else changes
+    (tables / "differences.md").write_text("| a |\n| 2 |\n", encoding="utf-8")
+    assert wt.main([*args, "--check"]) == 1
+    assert "differences.md differs" in capsys.readouterr().out
+    assert wt.main(args) == 0
+    assert page.read_text(encoding="utf-8") == text.replace("| 1 |", "| 2 |")
+    # a quoted table the run did not make: an error, the page left as it was
+    (tables / "differences.md").unlink()
+    before = page.read_text(encoding="utf-8")
+    assert wt.main(args) == 1
+    assert page.read_text(encoding="utf-8") == before

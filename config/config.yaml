@@ -63,6 +63,8 @@ train:
 # Model variants trained side by side (results/models/{variant}/). Keys per variant:
 # mode (2d/3d), observation (surface/vertices), features (absolute/relative), train_samples
 # (null = all), hidden, steps (message passing), and any key of `train` to override it.
+# A variant may also take a named recipe of config/recipes.yaml (recipe: gnn2d_bed) and
+# override its keys; the two below are written out so that the default reads on its own.
 # The 2D models see nodes from the grasp (features: relative): in the model ablation
 # (experiments/ablation) that planned best off the training distribution.
 # The main model, gnn2d_bed, also gives every node its signed distance to the mattress's

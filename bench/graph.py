@@ -13,10 +13,12 @@ import time
 import numpy as np
 import torch
 
-from robe.data.graph import graph_from_sample
+from robe.data.graph import GraphSettings, graph_from_sample
 from robe.geometry.cloud import BED_X, BED_Y, BED_Z
 
 TARGET_MS = 20.0
+#: The graphs this bench has always timed: nodes at the mesh vertices.
+VERTICES = GraphSettings(observation="vertices")
 
 
 def draped_blanket(nx: int = 39, ny: int = 53, centre_y: float = 0.2) -> np.ndarray:
@@ -45,11 +47,11 @@ def main(repeats: int = 50, warmup: int = 5) -> dict[str, float | int]:
     action = np.array([0.3, 0.4, -0.1, -0.2])
 
     for _ in range(warmup):
-        graph = graph_from_sample(initial, final, action)
+        graph = graph_from_sample(initial, final, action, VERTICES)
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        graph = graph_from_sample(initial, final, action)
+        graph = graph_from_sample(initial, final, action, VERTICES)
         times.append(time.perf_counter() - t0)
     graph_ms = 1e3 * float(np.median(times))
 

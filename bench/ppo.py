@@ -72,7 +72,7 @@ def time_simulator(target: str, pool: int, steps: int, seed: int, model=None) ->
             print(f"pool scene {k} (seed {env.scene_seeds[k]}): settled in {settles[-1]:.2f} s")
             scene = env._entry(k).scene
             if model is not None:
-                vertices = graph_settings(model)["observation"] == "vertices"
+                vertices = graph_settings(model).observation == "vertices"
                 cloud = scene.cloth if vertices else scene.surface
                 states.append(State(cloud, scene.pose, scene.body))
         env.reset(seed=seed)

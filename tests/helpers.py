@@ -16,7 +16,7 @@ import torch
 
 from robe.baselines.ppo.standin import PaperFoldScene
 from robe.data.dataset import normalisation_stats
-from robe.data.graph import build_graph, node_context
+from robe.data.graph import GraphSettings, build_graph, node_context
 from robe.evaluation.records import RECORD_DEFAULTS
 from robe.geometry.bed import BED_X, BED_Z
 from robe.geometry.cloud import process_cloud
@@ -31,7 +31,8 @@ def tiny_model(dim: int = 2, bed: bool = False) -> ClothDynamics:
     """An untrained small model (2D, or 3D with ``dim=3``) normalised on paper-fold graphs;
     with ``bed`` its nodes also see the mattress's edges."""
     torch.manual_seed(0)
-    model = ClothDynamics(ModelConfig(dim=dim, hidden=16, edge_hidden=8, steps=2, bed=bed))
+    graph = GraphSettings(mode=f"{dim}d", bed=bed)
+    model = ClothDynamics(ModelConfig(graph=graph, hidden=16, edge_hidden=8, steps=2))
     nodes = process_cloud(PaperFoldScene(0).surface, mode=f"{dim}d").initial
     extra = node_context(nodes[:, :2], bed=bed)
     rng = np.random.default_rng(0)
@@ -45,7 +46,6 @@ def tiny_model(dim: int = 2, bed: bool = False) -> ClothDynamics:
         for _ in range(3)
     ]
     model.set_normalisation(normalisation_stats(graphs, model.feature_map))
-    model.graph = {"voxel": 0.05, "radius": 0.06, "observation": "surface", "bed": bed}
     return model.eval()
 
 
@@ -59,8 +59,8 @@ class StandInModel:
         self, displace: Callable[[np.ndarray, np.ndarray], np.ndarray], dim: int = 2
     ) -> None:
         self.displace = displace
-        self.config = SimpleNamespace(dim=dim)
-        self.graph = {"voxel": 0.05, "radius": 0.06, "observation": "surface"}
+        self.graph = GraphSettings(mode=f"{dim}d")
+        self.config = SimpleNamespace(dim=dim, graph=self.graph)
 
     def eval(self) -> StandInModel:
         return self

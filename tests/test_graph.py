@@ -7,7 +7,7 @@ import pytest
 import torch
 from torch_geometric.data import Data
 
-from robe.data.graph import build_graph, graph_from_sample, radius_edges
+from robe.data.graph import GraphSettings, build_graph, graph_from_sample, radius_edges
 from robe.geometry.cloud import BED_Z, process_cloud
 
 ACTION = np.array([0.1, 0.2, -0.3, -0.4])
@@ -92,7 +92,7 @@ def test_graph_from_sample_targets(mode):
     initial = raw_blanket()
     rng = np.random.default_rng(5)
     final = initial + rng.normal(scale=0.02, size=initial.shape)
-    g = graph_from_sample(initial, final, ACTION, mode=mode)
+    g = graph_from_sample(initial, final, ACTION, GraphSettings(mode=mode, observation="vertices"))
     pc = process_cloud(initial, final, mode=mode)
     dims = 2 if mode == "2d" else 3
     assert g.num_nodes == len(pc.indices)
@@ -142,8 +142,8 @@ def test_surface_graphs_do_not_depend_on_the_mesh_orientation(yaw_deg):
     flat = np.stack([gx.ravel(), gy.ravel(), np.full(gx.size, BED_Z + 0.02)], axis=1)
     samples = grid_surface(nx, ny, width, length)
 
-    def graph_of(cloud, nodes="centroid"):
-        g = graph_from_sample(cloud, cloud, np.zeros(4), nodes=nodes)
+    def graph_of(cloud, observation="surface"):
+        g = graph_from_sample(cloud, cloud, np.zeros(4), GraphSettings(observation=observation))
         return g.num_nodes, g.num_edges / g.num_nodes
 
     def rotated(points, deg):
@@ -160,8 +160,8 @@ def test_surface_graphs_do_not_depend_on_the_mesh_orientation(yaw_deg):
     assert abs(nodes - nodes0) / nodes0 < 0.05
     assert abs(degree - degree0) / degree0 < 0.05
     if yaw_deg == 45:  # the mesh's own vertices: the graph follows the mesh's orientation
-        _, v_degree0 = graph_of(flat, "nearest")
-        _, v_degree = graph_of(rotated(flat, 45), "nearest")
+        _, v_degree0 = graph_of(flat, "vertices")
+        _, v_degree = graph_of(rotated(flat, 45), "vertices")
         assert abs(v_degree - v_degree0) / v_degree0 > 0.1
 
 

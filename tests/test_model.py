@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import torch
 
-from robe.data.graph import build_graph
+from robe.data.graph import GraphSettings, build_graph
 from robe.model.files import FORMAT, ModelFileError, save_model
 from robe.model.loading import load_model
 from robe.model.network import ClothDynamics, ModelConfig
@@ -39,9 +39,18 @@ def random_stats(dim: int, seed: int = 0, features: int | None = None) -> dict:
     return {"x": moments(features or dim + 4), "edge_attr": moments(dim + 1), "y": moments(dim)}
 
 
+def small_config(**kw) -> ModelConfig:
+    """``SMALL`` with ``kw``; dim, body and bed go to the graph settings."""
+    graph = dict(kw.pop("graph", {}))
+    if "dim" in kw:
+        graph["mode"] = f"{kw.pop('dim')}d"
+    graph |= {k: kw.pop(k) for k in ("body", "bed") if k in kw}
+    return ModelConfig.from_dict(SMALL | kw | {"graph": graph})
+
+
 def make_model(seed: int = 0, **kw) -> ClothDynamics:
     torch.manual_seed(seed)
-    cfg = ModelConfig(**(SMALL | kw))
+    cfg = small_config(**kw)
     model = ClothDynamics(cfg)
     model.set_normalisation(random_stats(cfg.dim, seed, cfg.node_in))
     return model
@@ -83,7 +92,7 @@ def test_gradients_reach_every_parameter(config):
 def test_factorised_equals_concatenated_edge_input():
     graph = sheet()
     a = make_model(factorised=True)
-    b = ClothDynamics(ModelConfig(**(SMALL | {"factorised": False})))
+    b = ClothDynamics(small_config(factorised=False))
     b.load_state_dict(a.state_dict())
     torch.testing.assert_close(a(graph), b(graph), atol=1e-5, rtol=1e-5)
     torch.testing.assert_close(a.predict(graph), b.predict(graph), atol=1e-5, rtol=1e-5)
@@ -172,14 +181,16 @@ def test_set_normalisation_checks_sizes():
 
 
 def test_config_round_trip():
-    cfg = ModelConfig(dim=3, hidden=32, edge_hidden=16, mlp_layers=3, steps=2)
+    graph = GraphSettings(mode="3d", bed=True)
+    cfg = ModelConfig(graph=graph, hidden=32, edge_hidden=16, mlp_layers=3, steps=2)
     assert ModelConfig.from_dict(cfg.to_dict()) == cfg
+    assert (cfg.dim, cfg.extra) == (3, graph.context_size)
     ref = ModelConfig.reference()
     assert (ref.hidden, ref.mlp_layers, ref.steps, ref.factorised) == (128, 3, 4, False)
     with pytest.raises(ValueError, match="unknown"):
         ModelConfig.from_dict(cfg.to_dict() | {"colour": "red"})
-    with pytest.raises(ValueError, match="dim"):
-        ModelConfig(dim=4)
+    with pytest.raises(ValueError, match="mode"):
+        GraphSettings(mode="4d")
 
 
 def test_save_load_round_trip(tmp_path):
@@ -198,7 +209,10 @@ def test_saved_file_is_plain(tmp_path):
     path = save_model(make_model(), tmp_path / "model.pt")
     payload = torch.load(path, weights_only=True)
     assert payload["format"] == FORMAT
-    assert payload["config"] == make_model().config.to_dict()
+    config = make_model().config.to_dict()
+    # The graph settings are stored once, beside the network's config.
+    assert payload["graph"] == config.pop("graph") == GraphSettings().to_dict()
+    assert payload["config"] == config
     assert all(isinstance(v, torch.Tensor) for v in payload["state_dict"].values())
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -86,7 +87,7 @@ def test_a_3d_models_loop_starts_from_single_step_robes_plan_on_a_draped_blanket
     scene = world.scene
     pose, body = scene.pose, scene.body
     single = plan(model, scene.surface, pose, body, target, CFG)
-    unfolded = Problem(scene.surface, pose, body, target, CFG, {**model.graph, "mode": "2d"})
+    unfolded = Problem(scene.surface, pose, body, target, CFG, replace(model.graph, mode="2d"))
     assert (unfolded.before & ~single.covered_before).any()  # the two readings differ here
     episode = uncover(
         model, world.observe, world.execute, pose, body, target, CFG, max_steps=2, min_gain=0.0

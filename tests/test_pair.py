@@ -32,8 +32,8 @@ def test_pair_file_round_trip(tmp_path):
     back = load_model(path)
     assert isinstance(back, SearchChoose)
     assert (back.among, back.weight) == (5, 0.5)
-    assert back.chooser.graph["bed"]
-    assert not back.searcher.graph["bed"]
+    assert back.chooser.graph.bed
+    assert not back.searcher.graph.bed
     for mine, theirs in ((searcher, back.searcher), (chooser, back.chooser)):
         for key, value in mine.state_dict().items():
             torch.testing.assert_close(theirs.state_dict()[key], value)
@@ -126,7 +126,7 @@ def test_the_workflow_job_joins_two_trained_models(tmp_path, isolated_mlflow):
     assert len(json.loads((out / "run.json").read_text())["run_id"]) == 32
     pair = load_model(out / "model.pt")
     assert isinstance(pair, SearchChoose)
-    assert pair.chooser.graph["bed"]
+    assert pair.chooser.graph.bed
 
 
 def test_a_chooser_with_other_graph_settings_scores_on_its_own_graph():

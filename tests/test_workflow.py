@@ -502,6 +502,6 @@ def rank_a_body_aware_model(tmp_path: Path) -> None:
     from robe.model.loading import load_model
 
     model = load_model(tmp_path / "results/models/gnn2d_body/model.pt")
-    assert graph_settings(model)["body"]
-    assert graph_settings(model)["bed"]
+    assert graph_settings(model).body
+    assert graph_settings(model).bed
     assert model.config.node_in == 4 + 3 + 4

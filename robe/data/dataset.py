@@ -24,57 +24,12 @@ from torch_geometric.data import Data
 from torch_geometric.data import Dataset as PygDataset
 
 from robe.data.collect import ShardError, load_shard
-from robe.data.graph import graph_from_sample
+from robe.data.graph import GraphSettings, graph_from_sample
 from robe.files import sha256, write_json
 from robe.geometry.blanket import SurfaceSamples, grid_surface
 from robe.geometry.body import body_points
-from robe.geometry.cloud import MODES
 
 SPLITS = ("train", "val", "test")
-
-
-OBSERVATIONS = ("surface", "vertices")
-#: How a voxel of each observation becomes a node (``robe.geometry.cloud.NODES``): the mean of a
-#: dense surface's points in it, or the mesh vertex nearest its centroid (the reference's).
-NODES_OF = {"surface": "centroid", "vertices": "nearest"}
-
-
-@dataclass(frozen=True)
-class GraphSettings:
-    """How raw clouds become graphs (paper Sec. III-B): voxel size and edge radius (m), 2D or
-    3D, and what is observed (surface points or mesh vertices)."""
-
-    voxel: float = 0.05
-    radius: float = 0.06
-    mode: str = "2d"
-    observation: str = "surface"
-    #: Whether each node also sees the person under the blanket and the mattress's edges
-    #: (``robe.data.graph.node_context``).
-    body: bool = False
-    bed: bool = False
-
-    @classmethod
-    def of_model(cls, graph: dict) -> GraphSettings:
-        """The settings a saved model's graphs were built with (``robe.model.files.
-        graph_settings``); a model saved before a flag existed has it off."""
-        return cls(
-            graph["voxel"],
-            graph["radius"],
-            graph["mode"],
-            graph["observation"],
-            bool(graph.get("body", False)),
-            bool(graph.get("bed", False)),
-        )
-
-    @property
-    def nodes(self) -> str:
-        return NODES_OF[self.observation]
-
-    def __post_init__(self) -> None:
-        if self.mode not in MODES:
-            raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
-        if self.observation not in OBSERVATIONS:
-            raise ValueError(f"observation must be one of {OBSERVATIONS}, got {self.observation!r}")
 
 
 @dataclass(frozen=True)
@@ -147,17 +102,8 @@ def _graphs(
         initial, final = arrays["cloth_initial"][i], arrays["cloth_final"][i]
         if samples is not None:
             initial, final = samples.points(initial), samples.points(final)
-        graph = graph_from_sample(
-            initial,
-            final,
-            arrays["action"][i],
-            voxel=settings.voxel,
-            radius=settings.radius,
-            mode=settings.mode,
-            nodes=settings.nodes,
-            person=(arrays["pose"][i], arrays["body"][i]) if settings.body else None,
-            bed=settings.bed,
-        )
+        person = (arrays["pose"][i], arrays["body"][i])
+        graph = graph_from_sample(initial, final, arrays["action"][i], settings, person)
         if points:
             bp = body_points(arrays["pose"][i], arrays["body"][i]).points
             graph.points = torch.from_numpy(bp.astype(np.float32))

@@ -6,9 +6,17 @@ One node per kept blanket point; an edge joins two nodes closer than d (paper: d
 Edge convention (PyTorch Geometric's default "source_to_target" flow): edge_index[0] is the
 source j (message sender) and edge_index[1] the destination i (receiver); both directions of
 every pair are present.
+
+``GraphSettings`` is the one record of how a model's graphs are built: the workflow's
+``graph`` section and a variant's own keys make it, the model file stores it (``robe.model.
+files``), and training, the planner and PPO's model environment read it back.
 """
 
 from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+from typing import Any
 
 import numpy as np
 import torch
@@ -17,13 +25,20 @@ from torch_geometric.data import Data
 
 from robe.geometry.bed import BED_FEATURES, bed_features
 from robe.geometry.body import BODY_FEATURES, body_features
-from robe.geometry.cloud import Mode, process_cloud
+from robe.geometry.cloud import MODES, process_cloud
 
 ACTION_DIM = 4  # (grasp x, grasp y, release x, release y), bed frame, metres
+OBSERVATIONS = ("surface", "vertices")
+#: How a voxel of each observation becomes a node (``robe.geometry.cloud.NODES``): the mean of a
+#: dense surface's points in it, or the mesh vertex nearest its centroid (the reference's).
+NODES_OF = {"surface": "centroid", "vertices": "nearest"}
 __all__ = [
     "ACTION_DIM",
     "BED_FEATURES",
     "BODY_FEATURES",
+    "NODES_OF",
+    "OBSERVATIONS",
+    "GraphSettings",
     "build_graph",
     "context_size",
     "graph_from_sample",
@@ -133,24 +148,21 @@ def graph_from_sample(
     cloth_initial: np.ndarray,
     cloth_final: np.ndarray,
     action: np.ndarray,
-    *,
-    voxel: float = 0.05,
-    radius: float = 0.06,
-    mode: Mode = "2d",
-    nodes: str = "nearest",
+    settings: GraphSettings | None = None,
     person: tuple[np.ndarray, np.ndarray] | None = None,
-    bed: bool = False,
 ) -> Data:
-    """Training graph from one raw (N, 3) initial/final cloud pair and its action.
+    """Training graph from one raw (N, 3) initial/final cloud pair and its action, built as
+    ``settings`` says (``GraphSettings()`` by default).
 
     `process_cloud` chooses the nodes on the initial cloud; `y` is the displacement of the
-    same vertices to the final cloud. With ``person`` (pose 28, body 9) and/or ``bed`` every
-    node also sees the body and/or the mattress's edges (``node_context``). See `build_graph`
-    for the fields.
+    same vertices to the final cloud. A body- or bed-aware model's nodes also see the person
+    (``person`` = (pose 28, body 9)) or the mattress's edges (``GraphSettings.context``).
+    See `build_graph` for the fields.
     """
-    pc = process_cloud(cloth_initial, cloth_final, voxel=voxel, mode=mode, nodes=nodes)
-    extra = node_context(pc.initial[:, :2], person, bed)
-    return build_graph(pc.initial, action, radius=radius, target=pc.displacement, extra=extra)
+    s = settings or GraphSettings()
+    pc = process_cloud(cloth_initial, cloth_final, voxel=s.voxel, mode=s.mode, nodes=s.nodes)
+    extra = s.context(pc.initial[:, :2], person)
+    return build_graph(pc.initial, action, radius=s.radius, target=pc.displacement, extra=extra)
 
 
 def node_context(
@@ -171,3 +183,68 @@ def node_context(
 def context_size(body: bool = False, bed: bool = False) -> int:
     """X, the number of ``node_context`` columns."""
     return BODY_FEATURES * bool(body) + BED_FEATURES * bool(bed)
+
+
+@dataclass(frozen=True)
+class GraphSettings:
+    """How a cloud becomes a model's graph (paper Sec. III-B): voxel size and edge radius (m),
+    2D or 3D (``mode``), what is observed (``observation``: the blanket's surface points or
+    its mesh vertices), and whether each node also sees the person under the blanket
+    (``body``) and the mattress's edges (``bed``), ``node_context``'s columns."""
+
+    voxel: float = 0.05
+    radius: float = 0.06
+    mode: str = "2d"
+    observation: str = "surface"
+    body: bool = False
+    bed: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("voxel", "radius"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise ValueError(f"graph {name} must be a number, got {value!r}")
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"graph {name} must be a positive distance, got {value}")
+            object.__setattr__(self, name, float(value))
+        if self.mode not in MODES:
+            raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
+        if self.observation not in OBSERVATIONS:
+            raise ValueError(f"observation must be one of {OBSERVATIONS}, got {self.observation!r}")
+        for name in ("body", "bed"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"graph {name} must be true or false, got {getattr(self, name)!r}")
+
+    @property
+    def nodes(self) -> str:
+        """How a voxel becomes a node (``NODES_OF``)."""
+        return NODES_OF[self.observation]
+
+    @property
+    def dim(self) -> int:
+        """D, the spatial dimension of the nodes and their displacements."""
+        return 3 if self.mode == "3d" else 2
+
+    @property
+    def context_size(self) -> int:
+        """X, the number of ``context`` columns."""
+        return context_size(self.body, self.bed)
+
+    def context(
+        self, nodes_xy: np.ndarray, person: tuple[np.ndarray, np.ndarray] | None = None
+    ) -> np.ndarray | None:
+        """(M, X) the columns these settings give each node (``node_context``); ``person``
+        (pose, body) is read only when ``body`` is set."""
+        return node_context(nodes_xy, person if self.body else None, self.bed)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> GraphSettings:
+        """Settings from ``to_dict``'s keys; a key left out takes its default, an unknown one
+        raises ``ValueError``."""
+        unknown = set(d) - {f.name for f in fields(cls)}
+        if unknown:
+            raise ValueError(f"unknown graph settings: {sorted(unknown)}")
+        return cls(**d)

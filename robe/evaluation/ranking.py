@@ -194,7 +194,7 @@ def rank_variant(
         cfg = params.plan_config(int(seed))
         mine = table[table["scene"] == k]
         with make_scene(params.distribution, int(seed), params.sim, cloth=cloth) as scene:
-            seen = scene.cloth if graph["observation"] == "vertices" else scene.surface
+            seen = scene.cloth if graph.observation == "vertices" else scene.surface
             res = plan(model, seen, scene.pose, scene.body, target, cfg, keep_search=True)
             found = res.search
             picked = found.actions[found.top(params.candidates)]

@@ -108,7 +108,7 @@ def _observation(spec: MethodSpec, artifact: Any, scene) -> np.ndarray:
     if spec.method in MODEL_METHODS:
         from robe.model.files import graph_settings
 
-        if graph_settings(artifact)["observation"] == "vertices":
+        if graph_settings(artifact).observation == "vertices":
             return scene.cloth
     return scene.surface
 

@@ -31,7 +31,7 @@ import numpy as np
 import torch
 
 from robe.data.collect import load_shard
-from robe.data.dataset import GraphSettings, Mesh, _graphs
+from robe.data.dataset import Mesh, _graphs
 from robe.model.files import graph_settings
 from robe.model.loading import load_model
 from robe.model.quality import sample_f1
@@ -60,8 +60,7 @@ def round_samples(folder: Path) -> tuple[dict, list[str], list[int], Mesh]:
 
 def scored(model, arrays: dict, targets: list[str], mesh: Mesh) -> np.ndarray:
     """(n, 2): predicted and simulated F1 of each sample for its target."""
-    settings = GraphSettings.of_model(graph_settings(model))
-    graphs = _graphs(arrays, settings, None, mesh)
+    graphs = _graphs(arrays, graph_settings(model), None, mesh)
     model.eval()
     with torch.no_grad():
         return np.asarray(

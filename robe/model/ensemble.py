@@ -45,9 +45,8 @@ class Ensemble:
     def __init__(self, members: list[ClothDynamics], scale: float = 1.0) -> None:
         if not members:
             raise ValueError("an ensemble needs at least one member")
-        settings = {repr(graph_settings(m)) for m in members}
-        if len(settings) != 1 or len({m.config.dim for m in members}) != 1:
-            raise ValueError("ensemble members must share their graph settings and dimension")
+        if len({graph_settings(m) for m in members}) != 1:
+            raise ValueError("ensemble members must share their graph settings")
         if not (np.isfinite(scale) and scale >= 0):
             raise ValueError(f"the interval scale must be finite and non-negative, got {scale}")
         self.members = list(members)

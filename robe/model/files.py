@@ -1,11 +1,12 @@
 """The model file format ``robe-gnn-v1``: one dynamics model as a payload of tensors and
 plain containers, written atomically and read back with ``torch.load(weights_only=True)``.
 
-A payload is {"format": FORMAT, "config": ``ModelConfig.to_dict()``, "graph": how the
-training graphs were built, "state_dict": tensors on the CPU}. ``graph_settings`` reads the
-graph settings back from a model (or an ensemble), with ``LEGACY_GRAPH`` for files written
-before they were recorded. An ensemble file (``robe.model.ensemble``) holds a list of these
-payloads; ``robe.model.loading.load_model`` reads a file of either kind.
+A payload is {"format": FORMAT, "config": the network's ``ModelConfig.to_dict()`` less its
+graph, "graph": ``GraphSettings.to_dict()``, how the graphs are built, "state_dict": tensors
+on the CPU}: the graph settings are stored once. The older layout loads too
+(``_legacy_graph``): the mode as the config's "dim", the body and bed flags in both entries,
+or no "graph" entry at all (``LEGACY_GRAPH``). An ensemble file (``robe.model.ensemble``)
+holds a list of these payloads; ``robe.model.loading.load_model`` reads a file of either kind.
 
 Below the ensemble and above the network: ``robe.model.network`` knows nothing of files,
 and ``robe.model.ensemble`` builds its own format from this one.
@@ -18,41 +19,57 @@ from typing import Any
 
 import torch
 
+from robe.data.graph import GraphSettings
 from robe.files import write_torch
 from robe.model.network import ClothDynamics, ModelConfig
 
 FORMAT = "robe-gnn-v1"
 
 #: How the graphs of a model file without a "graph" entry were built (the mesh vertices).
-LEGACY_GRAPH = {"voxel": 0.05, "radius": 0.06, "observation": "vertices"}
+LEGACY_GRAPH = GraphSettings(observation="vertices")
 
 
 class ModelFileError(ValueError):
     """A file that is not a RoBE model (not a torch file, wrong tag, missing or bad keys)."""
 
 
-def graph_settings(model: ClothDynamics) -> dict[str, Any]:
-    """How the model's graphs are built: voxel and radius (m), mode ("2d"/"3d") and the
-    observation it was trained on ("surface" points or mesh "vertices")."""
-    mode = "3d" if model.config.dim == 3 else "2d"
-    return {**LEGACY_GRAPH, **getattr(model, "graph", {}), "mode": mode}
+def graph_settings(model) -> GraphSettings:
+    """How a model's graphs are built (a ``ClothDynamics``, an ensemble or a search-and-choose
+    pair: their ``graph``)."""
+    graph = model.graph
+    if not isinstance(graph, GraphSettings):
+        raise TypeError(f"{type(model).__name__}.graph is not GraphSettings: {graph!r}")
+    return graph
 
 
-def model_payload(model: ClothDynamics, graph: dict | None = None) -> dict[str, Any]:
+def model_payload(model: ClothDynamics) -> dict[str, Any]:
     """{"format", "config", "graph", "state_dict"}: a model as tensors and plain containers
-    (on the CPU); ``graph`` records how the training graphs were built
-    (``robe.data.dataset.GraphSettings`` as a dict)."""
+    (on the CPU), its graph settings once."""
+    config = model.config.to_dict()
     return {
         "format": FORMAT,
-        "config": model.config.to_dict(),
-        "graph": dict(graph if graph is not None else graph_settings(model)),
+        "config": {k: v for k, v in config.items() if k != "graph"},
+        "graph": config["graph"],
         "state_dict": {k: v.detach().cpu() for k, v in model.state_dict().items()},
     }
 
 
-def save_model(model: ClothDynamics, path: str | Path, graph: dict | None = None) -> Path:
-    """Write ``model_payload(model, graph)`` to `path` atomically (``robe.files.write_torch``)."""
-    return write_torch(path, model_payload(model, graph))
+def save_model(model: ClothDynamics, path: str | Path) -> Path:
+    """Write ``model_payload(model)`` to `path` atomically (``robe.files.write_torch``)."""
+    return write_torch(path, model_payload(model))
+
+
+def _legacy_graph(config: dict, graph: dict) -> dict:
+    """The graph settings of a file whose config holds "dim" (the layout before the graph was
+    stored once): what the file's graph entry leaves out is ``LEGACY_GRAPH``'s, the mode is
+    the config's dimension, and the body and bed flags the network was built with."""
+    merged = {**LEGACY_GRAPH.to_dict(), **graph, "mode": "3d" if config["dim"] == 3 else "2d"}
+    for flag in ("body", "bed"):
+        if flag in config:
+            if flag in graph and bool(graph[flag]) != bool(config[flag]):
+                raise ValueError(f"its config and graph disagree on {flag!r}")
+            merged[flag] = bool(config[flag])
+    return merged
 
 
 def model_from_payload(payload: Any, path: str | Path) -> ClothDynamics:
@@ -64,9 +81,13 @@ def model_from_payload(payload: Any, path: str | Path) -> ClothDynamics:
     if missing:
         raise ModelFileError(f"{path} lacks {sorted(missing)}")
     try:
-        model = ClothDynamics(ModelConfig.from_dict(payload["config"]))
+        config = dict(payload["config"])
+        graph = dict(payload.get("graph", {}))
+        if "dim" in config:
+            graph = _legacy_graph(config, graph)
+            config = {k: v for k, v in config.items() if k not in ("dim", "body", "bed")}
+        model = ClothDynamics(ModelConfig.from_dict({**config, "graph": graph}))
         model.load_state_dict(payload["state_dict"])
-        model.graph = {**LEGACY_GRAPH, **dict(payload.get("graph", {}))}
     except (TypeError, ValueError, RuntimeError, KeyError) as err:
         raise ModelFileError(f"{path} holds a bad model config or state dict: {err}") from err
     return model.eval()

@@ -45,7 +45,7 @@ Saving and loading: ``robe.model.files`` (one model's file format) and
 from __future__ import annotations
 
 import itertools
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
 import torch
@@ -53,7 +53,7 @@ import torch.nn.functional as F
 from torch import Tensor, nn
 from torch_geometric.data import Data
 
-from robe.data.graph import ACTION_DIM, context_size
+from robe.data.graph import ACTION_DIM, GraphSettings
 from robe.model.features import FEATURES, feature_map, feature_size
 
 
@@ -61,7 +61,7 @@ from robe.model.features import FEATURES, feature_map, feature_size
 class ModelConfig:
     """Size and compute strategy of the network.
 
-    dim: spatial dimension D of positions and displacements (2 or 3).
+    graph: how its graphs are built (``robe.data.graph.GraphSettings``): D, and ``extra``.
     hidden: node latent width H (and the hidden width of the node MLPs and the decoder).
     edge_hidden: edge latent width H_e (and the hidden width of the edge MLPs); None means
         the same as hidden.
@@ -70,31 +70,29 @@ class ModelConfig:
     factorised: compute the edge MLP's first layer per node and gather (True), or per edge
         on [e_ij, h_j, h_i] (False, the reference way): same parameters and function.
     features: the node input, "absolute" or "relative" (``robe.model.features``).
-    body, bed: whether every node also sees the person under the blanket and the mattress's
-        edges (columns after the action: ``robe.data.graph.node_context``).
 
     The default (hidden 64, edge_hidden 16, 2-layer MLPs, 4 steps, factorised) trains about
     15x faster per graph than `reference()` on one core and reached the same validation
     loss within seed noise on the benchmark's task; see `bench/model.py`.
     """
 
-    dim: int = 2
+    graph: GraphSettings = field(default_factory=GraphSettings)
     hidden: int = 64
     edge_hidden: int | None = 16
     mlp_layers: int = 2
     steps: int = 4
     factorised: bool = True
     features: str = "absolute"
-    body: bool = False
-    bed: bool = False
 
     def __post_init__(self) -> None:
-        if self.dim not in (2, 3):
-            raise ValueError(f"dim must be 2 or 3, got {self.dim}")
         if self.features not in FEATURES:
             raise ValueError(f"features must be one of {FEATURES}, got {self.features!r}")
         if min(self.hidden, self.edge_width, self.mlp_layers, self.steps) < 1:
             raise ValueError("hidden, edge_hidden, mlp_layers and steps must be positive")
+
+    @property
+    def dim(self) -> int:  # of positions and displacements, 2 or 3
+        return self.graph.dim
 
     @property
     def edge_width(self) -> int:
@@ -109,7 +107,7 @@ class ModelConfig:
     @property
     def extra(self) -> int:
         """Per-node columns of x after the action (``robe.data.graph.node_context``)."""
-        return context_size(self.body, self.bed)
+        return self.graph.context_size
 
     @property
     def edge_in(self) -> int:
@@ -121,17 +119,18 @@ class ModelConfig:
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> ModelConfig:
-        known = {f.name for f in fields(cls)}
-        unknown = set(d) - known
+        unknown = set(d) - {f.name for f in fields(cls)}
         if unknown:
             raise ValueError(f"unknown ModelConfig keys: {sorted(unknown)}")
+        if isinstance(d.get("graph"), dict):  # as to_dict writes it
+            d = {**d, "graph": GraphSettings.from_dict(d["graph"])}
         return cls(**d)
 
     @classmethod
-    def reference(cls, dim: int = 2) -> ModelConfig:
+    def reference(cls) -> ModelConfig:
         """The reference code's size: hidden 128, 3-layer MLPs, 4 steps, concatenated edge
         input (plus our normalisation and LayerNorm), for comparison."""
-        return cls(dim=dim, hidden=128, edge_hidden=None, mlp_layers=3, steps=4, factorised=False)
+        return cls(hidden=128, edge_hidden=None, mlp_layers=3, steps=4, factorised=False)
 
 
 class MLP(nn.Module):
@@ -306,6 +305,7 @@ class ClothDynamics(nn.Module):
     def __init__(self, config: ModelConfig = ModelConfig()):
         super().__init__()
         self.config = c = config
+        self.graph = c.graph  # how its graphs are built
         h, he, n = c.hidden, c.edge_width, c.mlp_layers
         self.node_encoder = MLP(c.node_in, h, h, n, layer_norm=True)
         self.edge_encoder = MLP(c.edge_in, he, he, n, layer_norm=True)

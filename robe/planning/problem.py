@@ -12,8 +12,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-from robe.data.dataset import NODES_OF
-from robe.data.graph import build_graph, node_context
+from robe.data.graph import GraphSettings, build_graph
 from robe.geometry.bed import GRASP_RADIUS, scale_action
 from robe.geometry.cloud import ProcessedCloud, process_observation
 from robe.geometry.objective import covered, covered_batch, f_score, objective_terms_batch
@@ -25,25 +24,16 @@ from robe.planning.settings import PlanConfig
 FORBIDDEN = -1000.0
 
 
-#: How a plan builds its graph where the model does not say (``Problem``'s ``graph``).
-DEFAULT_GRAPH = {"voxel": 0.05, "radius": 0.06, "mode": "2d", "observation": "surface"}
-
-
-def observed_nodes(cloud: np.ndarray, graph: dict | None = None) -> ProcessedCloud:
+def observed_nodes(cloud: np.ndarray, graph: GraphSettings | None = None) -> ProcessedCloud:
     """The planner's nodes of an observed (N, 3) cloud under a model's graph settings
-    (``DEFAULT_GRAPH`` where not given): a 2D model's unfold the overhang, a 3D model's keep
+    (``GraphSettings()`` where not given): a 2D model's unfold the overhang, a 3D model's keep
     it. Coverage read off anything else is not what the plan counts from."""
-    graph = {**DEFAULT_GRAPH, **(graph or {})}
-    return process_observation(
-        np.asarray(cloud, dtype=float),
-        float(graph["voxel"]),
-        graph["mode"],
-        NODES_OF[graph["observation"]],
-    )
+    graph = graph or GraphSettings()
+    return process_observation(np.asarray(cloud, dtype=float), graph.voxel, graph.mode, graph.nodes)
 
 
 def observed_coverage(
-    cloud: np.ndarray, points: np.ndarray, graph: dict | None, radius: float
+    cloud: np.ndarray, points: np.ndarray, graph: GraphSettings | None, radius: float
 ) -> np.ndarray:
     """(P,) bool: the body points covered under an observed cloud as the planner sees it
     (``observed_nodes``): ``Problem.before`` when no coverage is passed."""
@@ -60,14 +50,14 @@ class Problem:
         body: np.ndarray,
         target: str,
         cfg: PlanConfig,
-        graph: dict | None = None,
+        graph: GraphSettings | None = None,
         covered_before: np.ndarray | None = None,
     ) -> None:
-        """``graph``: how the model builds its graphs (``robe.model.files.graph_settings``:
-        voxel, radius, mode); default 5 cm voxels, 6 cm edges, 2D. ``covered_before``: the
-        body points' coverage the objective counts from (default: under this cloud; a
-        multi-step episode passes its start's)."""
-        graph = {**DEFAULT_GRAPH, **(graph or {})}
+        """``graph``: how the model builds its graphs (``robe.model.files.graph_settings``);
+        default ``GraphSettings()``. ``covered_before``: the body points' coverage the
+        objective counts from (default: under this cloud; a multi-step episode passes its
+        start's)."""
+        graph = graph or GraphSettings()
         self.cfg = cfg
         self.target = target
         self.low, self.high = cfg.space()
@@ -76,10 +66,9 @@ class Problem:
         self._proc = proc
         self.nodes = proc.initial  # (M, D)
         self.nodes_2d = self.nodes[:, :2]
-        self.radius = float(graph["radius"])
+        self.radius = graph.radius
         # A body- or bed-aware model's nodes also see the person or the mattress's edges.
-        person = (pose, body) if graph.get("body") else None
-        extra = node_context(self.nodes_2d, person, bool(graph.get("bed")))
+        extra = graph.context(self.nodes_2d, (pose, body))
         self.graph = build_graph(self.nodes, np.zeros(4), self.radius, extra=extra)
         self._cloth_index = cKDTree(cloud[:, :2])  # built once for every population
         # Grasps kept on the cloth (cfg.grasp == "cloth"): the observed points a grasp may

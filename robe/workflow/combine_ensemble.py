@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
-from robe.data.dataset import ClothGraphDataset, GraphSettings
+from robe.data.dataset import ClothGraphDataset
 from robe.files import write_json
 from robe.model.ensemble import Ensemble, fit_scale, save_ensemble
 from robe.model.files import graph_settings
@@ -35,7 +35,7 @@ def combine_ensemble(
 ) -> dict:
     """Build, calibrate and save the ensemble ``name``; write its metrics and run."""
     members = [load_model(p) for p in member_paths]
-    graph = GraphSettings.of_model(graph_settings(members[0]))
+    graph = graph_settings(members[0])
     val = ClothGraphDataset(manifest, "val", graph)
     scale = fit_scale(*member_f1(members, val))
     ensemble = Ensemble(members, scale)

@@ -38,11 +38,11 @@ def import_model(
     sidecar = source.with_name(f"{source.stem}.metrics.json")
     metrics = {"file_metrics": json.loads(sidecar.read_text())} if sidecar.is_file() else {}
     if heldout:
-        from robe.data.dataset import ClothGraphDataset, GraphSettings
+        from robe.data.dataset import ClothGraphDataset
         from robe.model.files import graph_settings
         from robe.model.quality import quality
 
-        graph = GraphSettings.of_model(graph_settings(model))
+        graph = graph_settings(model)
         for dist, path in heldout.items():
             if dist != "training":  # the file's own training data is unknown: no test split
                 metrics[dist] = quality(model, ClothGraphDataset(path, "all", graph))

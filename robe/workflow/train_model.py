@@ -17,7 +17,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from robe.data.dataset import ClothGraphDataset, GraphSettings, normalisation_stats
+from robe.data.dataset import ClothGraphDataset, normalisation_stats
+from robe.data.graph import GraphSettings
 from robe.files import write_json
 from robe.model.files import save_model
 from robe.model.network import ClothDynamics, ModelConfig
@@ -53,17 +54,10 @@ class VariantParams:
     ) -> VariantParams:
         train_cfg = {**train_defaults, **{k: v for k, v in variant.items() if k not in cls.KEYS}}
         own = {k: v for k, v in variant.items() if k in cls.KEYS - cls.GRAPH_KEYS}
-        # A variant's own edge radius overrides the workflow's (its voxels stay the
-        # workflow's: the F-score's cover radius is tied to them).
-        graph = dict(graph or {})
-        if "radius" in variant:
-            graph["radius"] = variant["radius"]
-        settings = GraphSettings(
-            **graph,
-            mode=variant.get("mode", "2d"),
-            observation=variant.get("observation", "surface"),
-            body=bool(variant.get("body", False)),
-            bed=bool(variant.get("bed", False)),
+        # A variant's own graph keys (its edge radius among them) override the workflow's;
+        # its voxels stay the workflow's: the F-score's cover radius is tied to them.
+        settings = GraphSettings.from_dict(
+            {**(graph or {}), **{k: v for k, v in variant.items() if k in cls.GRAPH_KEYS}}
         )
         return cls(name=name, train=TrainConfig(**train_cfg), graph=settings, **own)
 
@@ -72,12 +66,7 @@ class VariantParams:
         return self.graph.mode
 
     def model_config(self) -> ModelConfig:
-        cfg = ModelConfig(
-            dim=3 if self.mode == "3d" else 2,
-            features=self.features,
-            body=self.graph.body,
-            bed=self.graph.bed,
-        )
+        cfg = ModelConfig(graph=self.graph, features=self.features)
         over = {k: v for k, v in (("hidden", self.hidden), ("steps", self.steps)) if v}
         return ModelConfig.from_dict({**cfg.to_dict(), **over})
 
@@ -138,7 +127,8 @@ def train_variant(
                 "mode": params.mode,
                 "observation": graph.observation,
                 "train_graphs": len(train_set),
-                **params.model_config().to_dict(),
+                **{k: v for k, v in params.model_config().to_dict().items() if k != "graph"},
+                **{f"graph.{k}": v for k, v in graph.to_dict().items()},
                 **{f"train.{k}": v for k, v in asdict(params.train).items()},
             }
         )
@@ -165,7 +155,7 @@ def train_variant(
             val_f1=lambda m: f1_agreement(m, val_set),
         )  # leaves the model holding the kept epoch's weights
         model.cpu()
-        save_model(model, out_model, graph=asdict(graph))
+        save_model(model, out_model)
         metrics = {
             "best_epoch": result.best_epoch,
             "best_val_loss": result.best_val_loss,

@@ -24,13 +24,12 @@ def model_states(model, manifest: str | Path, pool_size: int) -> list:
     """The first ``pool_size`` settled scenes of the training split, observed as the model
     was trained to observe them."""
     from robe.baselines.ppo.model_env import State
-    from robe.data.dataset import GraphSettings, load_split, observed
+    from robe.data.dataset import load_split, observed
     from robe.model.files import graph_settings
 
     arrays, _, mesh = load_split(manifest, "train", limit=pool_size)
-    settings = GraphSettings(observation=graph_settings(model)["observation"])
     return [
-        State(observed(c, settings, mesh), p, b)
+        State(observed(c, graph_settings(model), mesh), p, b)
         for c, p, b in zip(arrays["cloth_initial"], arrays["pose"], arrays["body"], strict=True)
     ]
 

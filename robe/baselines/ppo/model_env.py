@@ -24,8 +24,7 @@ from scipy.spatial import cKDTree
 
 from robe.baselines.ppo.env import check_episode, pick_slot
 from robe.baselines.ppo.spaces import pose_observation, spaces
-from robe.data.dataset import NODES_OF
-from robe.data.graph import build_graph, node_context
+from robe.data.graph import build_graph
 from robe.geometry.bed import GRASP_RADIUS, scale_action
 from robe.geometry.objective import COVER_RADIUS, DEFAULT_READING
 from robe.geometry.outcome import Scorer
@@ -81,7 +80,7 @@ class ModelBeddingEnv(gym.Env):
                 f"the model env needs a RoBE dynamics model, got {type(model).__name__}"
             )
         graph = graph_settings(model)
-        if graph["mode"] != "2d":
+        if graph.mode != "2d":
             raise ValueError("the model env needs a 2D dynamics model")
         if not states or any(len(st.cloud) == 0 for st in states):
             raise ValueError("the model env needs pooled scenes with cloth in them")
@@ -109,16 +108,15 @@ class ModelBeddingEnv(gym.Env):
                 st.pose,
                 st.body,
                 self.target,
-                voxel=self._graph["voxel"],
+                voxel=self._graph.voxel,
                 cover_radius=self.cover_radius,
                 reading=self.reading,
-                nodes=NODES_OF[self._graph["observation"]],
+                nodes=self._graph.nodes,
             )
             nodes = scorer.nodes_before
             # The columns the model was trained with (body, bed), as the planner builds them.
-            person = (st.pose, st.body) if self._graph.get("body") else None
-            extra = node_context(nodes[:, :2], person, bool(self._graph.get("bed")))
-            graph = build_graph(nodes, np.zeros(4), self._graph["radius"], extra=extra)
+            extra = self._graph.context(nodes[:, :2], (st.pose, st.body))
+            graph = build_graph(nodes, np.zeros(4), self._graph.radius, extra=extra)
             slot = _Slot(
                 pose_observation(st.pose), scorer, graph, cKDTree(np.asarray(st.cloud)[:, :2])
             )

@@ -1,4 +1,6 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
+# config/config.yaml is loaded before every overlay and holds the value of each key it sets; a
+# default here is only for a key it leaves out.
 description: RoBE workflow configuration
 type: object
 additionalProperties: false
@@ -7,7 +9,6 @@ properties:
     description: Base seed; every random draw of the workflow derives from it.
     type: integer
     minimum: 0
-    default: 0
   cost:
     description: "What a run of this configuration costs, as measured (wall time, machine, core-hours); informational, `robe config` prints it with every setting."
     type: string
@@ -29,19 +30,16 @@ properties:
         description: Scene distribution of the demo rollout.
         type: string
         x-robe-names: distributions
-        default: training
       seed:
         description: Scene seed of the demo rollout.
         type: integer
         minimum: 0
-        default: 0
       action:
         description: Grasp x, grasp y, release x, release y in metres (bed frame).
         type: array
         items: {type: number}
         minItems: 4
         maxItems: 4
-        default: [0.0, 0.95, 0.0, 0.05]
   data:
     description: Random-interaction data collection (one Snakemake job per shard).
     type: object
@@ -60,45 +58,42 @@ properties:
         description: Pick-and-place samples in each shard.
         type: integer
         minimum: 1
-        default: 50
       actions_per_scene:
         description: >-
           Actions executed on each settled scene (exact re-use by forking the settled
           world; 1 = a fresh scene per sample, as the paper).
         type: integer
         minimum: 1
-        default: 1
       max_retries:
         description: Grasp re-draws allowed per action before a scene is skipped.
         type: integer
         minimum: 1
-        default: 200
       split:
         description: Deterministic split of each distribution's samples.
         type: object
         additionalProperties: false
         default: {}
         properties:
-          seed: {type: integer, minimum: 0, default: 0, description: Seed of the split permutation.}
-          val_fraction: {type: number, minimum: 0, maximum: 0.5, default: 0.1, description: Fraction of samples for validation.}
-          test_fraction: {type: number, minimum: 0, maximum: 0.5, default: 0.1, description: Fraction of samples for test.}
+          seed: {type: integer, minimum: 0, description: Seed of the split permutation.}
+          val_fraction: {type: number, minimum: 0, maximum: 0.5, description: Fraction of samples for validation.}
+          test_fraction: {type: number, minimum: 0, maximum: 0.5, description: Fraction of samples for test.}
   graph:
     description: Point cloud to graph processing (paper Sec. III-B).
     type: object
     additionalProperties: false
     default: {}
     properties:
-      voxel: {type: number, exclusiveMinimum: 0, default: 0.05, description: Voxel grid size in metres.}
-      radius: {type: number, exclusiveMinimum: 0, default: 0.06, description: Edge radius d in metres.}
+      voxel: {type: number, exclusiveMinimum: 0, description: Voxel grid size in metres.}
+      radius: {type: number, exclusiveMinimum: 0, description: Edge radius d in metres.}
   mlflow:
     description: MLflow store of the workflow's runs (relative paths are relative to the workdir).
     type: object
     additionalProperties: false
     default: {}
     properties:
-      uri: {type: string, default: "sqlite:///results/mlflow/mlflow.db", description: "Tracking URI: a SQLite file (sqlite:///relative or sqlite:////absolute) or an http(s) tracking server."}
-      artifact_root: {type: string, default: results/mlflow/artifacts, description: Artifact root of the experiment (a path or a URI).}
-      experiment: {type: string, default: robe, description: Experiment name.}
+      uri: {type: string, description: "Tracking URI: a SQLite file (sqlite:///relative or sqlite:////absolute) or an http(s) tracking server."}
+      artifact_root: {type: string, description: Artifact root of the experiment (a path or a URI).}
+      experiment: {type: string, description: Experiment name.}
   train:
     description: Training settings shared by every model variant (robe.model.settings.TrainConfig; defaults from it).
     type: object
@@ -117,7 +112,6 @@ properties:
   models:
     description: Model variants, by name (the name becomes a wildcard and a run name).
     type: object
-    default: {gnn2d: {mode: 2d}}
     minProperties: 1
     propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
     additionalProperties:
@@ -183,7 +177,7 @@ properties:
       learning_rate: {type: number, exclusiveMinimum: 0, description: Adam learning rate.}
       net_arch: {type: array, items: {type: integer, minimum: 1}, description: "Hidden layers of policy and value networks (paper: [100, 100])."}
       pool_size: {type: integer, minimum: 1, description: Settled training scenes (from the collected data) whose predicted outcomes the policy learns on.}
-      model: {type: string, pattern: "^[A-Za-z0-9_]+$", default: gnn2d, description: The trained 2D model variant (a key of models) the environment predicts with.}
+      model: {type: string, pattern: "^[A-Za-z0-9_]+$", description: The trained 2D model variant (a key of models) the environment predicts with.}
   plan:
     description: "CMA-ES planner settings (robe.planning.settings.PlanConfig; defaults from it). reading, start, margin, trust, jitter, grasp and risk are set by each planner's name (evaluate.readings, aggregation.planner) and must stay at their defaults here."
     type: object
@@ -247,19 +241,16 @@ properties:
         description: "Methods to evaluate: robe, robe_multi (RoBE with up to three actions, on the main variant), geometric, ppo_sim (PPO trained in the simulator), ppo_model (PPO trained on the learned model)."
         type: array
         items: {type: string, x-robe-names: eval_methods}
-        x-robe-default: eval_methods
       variants:
         description: RoBE model variants to evaluate (names from `models`).
         type: array
         items: {type: string, pattern: "^[A-Za-z0-9_]+$"}
-        default: [gnn2d]
-      main_variant: {type: string, default: gnn2d, description: The variant reported as "RoBE" in the tables.}
+      main_variant: {type: string, description: The variant reported as "RoBE" in the tables.}
       readings:
         description: "RoBE's planners, evaluated on the main variant without retraining: an objective reading (robe.geometry.objective: reference, paper, fscore), optionally with -warm (CMA-ES starts from the geometric action, scored first), -margin<m> after it (keep the rule's action unless a candidate's objective beats it by m), -trust<r> (search only within r metres of the rule's action, per coordinate), -jitter<s> (each candidate scored as its mean over jittered copies, s metres), -iterations<n> (n CMA-ES generations instead of plan.iterations) and -cloth (grasps moved to the nearest observed cloth point); the first is the main RoBE row, and the only one for the other variants."
         type: array
         minItems: 1
         items: &planner {type: string, pattern: "^(reference|paper|fscore)(-warm(-margin[0-9.]+)?(-trust[0-9.]+)?)?(-jitter[0-9.]+)?(-iterations[1-9][0-9]*)?(-cloth)?$"}
-        default: [fscore-warm, reference]
       variant_readings:
         description: "Planners of a variant other than the main one, by variant (default: the first of readings), e.g. the paper's recipe {gnn2d: [reference]} beside an aggregated main variant."
         type: object
@@ -302,14 +293,12 @@ properties:
         description: Distributions of the grid.
         type: array
         items: {type: string, x-robe-names: distributions}
-        x-robe-default: distributions
-      shards: {type: integer, minimum: 1, default: 10, description: Shards (jobs) per cell of the main rows.}
-      variant_shards: {type: integer, minimum: 1, default: 5, description: Shards per cell of the other RoBE variants (at most shards).}
+      shards: {type: integer, minimum: 1, description: Shards (jobs) per cell of the main rows.}
+      variant_shards: {type: integer, minimum: 1, description: Shards per cell of the other RoBE variants (at most shards).}
       variant_distributions:
         description: "Distributions of the other RoBE rows (the other variants and the closed loop), of those in the grid: the model ablation needs no five-distribution grid to rank variants."
         type: array
         items: {type: string, x-robe-names: distributions}
-        x-robe-default: distributions
       rollouts_per_shard:
         description: "Rollouts per shard, one number or one per distribution of the grid (a job's size: each job pays its process start once); rollout k has target k mod 10, so a multiple of 10 gives every target equally often (paper: 500 per cell, random targets)."
         oneOf:
@@ -317,7 +306,6 @@ properties:
           - type: object
             propertyNames: {x-robe-names: distributions}
             additionalProperties: {type: integer, minimum: 1}
-        default: 10
       row_rollouts:
         description: "Rows that decide with fewer paired scenes than the main rows: each evaluates only the first N rollouts of every shard it runs on (null or absent: all). readings: the main variant's readings after the first; variants: the other RoBE rows (other variants, the closed loop); ppo_sim, ppo_model: the PPO rows; ceiling, headroom: the upper bounds."
         type: object
@@ -330,4 +318,4 @@ properties:
           ppo_model: {type: [integer, "null"], minimum: 1}
           ceiling: {type: [integer, "null"], minimum: 1}
           headroom: {type: [integer, "null"], minimum: 1}
-      action_space: {type: string, enum: [sim, robot], default: sim, description: Action space of every method.}
+      action_space: {type: string, enum: [sim, robot], description: Action space of every method.}

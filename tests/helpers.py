@@ -34,7 +34,7 @@ def tiny_model(dim: int = 2, bed: bool = False) -> ClothDynamics:
     graph = GraphSettings(mode=f"{dim}d", bed=bed)
     model = ClothDynamics(ModelConfig(graph=graph, hidden=16, edge_hidden=8, steps=2))
     nodes = process_cloud(PaperFoldScene(0).surface, mode=f"{dim}d").initial
-    extra = node_context(nodes[:, :2], bed=bed)
+    extra = node_context(nodes[:, :2], None, bed)
     rng = np.random.default_rng(0)
     graphs = [
         build_graph(

@@ -206,10 +206,10 @@ def test_node_context_puts_the_body_before_the_bed_and_is_none_for_the_cloth_alo
 
     nodes = np.random.default_rng(0).uniform(-0.5, 0.5, size=(7, 2))
     person = (DEFAULT_POSE, DEFAULT_BODY)
-    assert node_context(nodes) is None
-    assert context_size() == 0
-    both = node_context(nodes, person, bed=True)
+    assert node_context(nodes, None, False) is None
+    assert context_size(False, False) == 0
+    both = node_context(nodes, person, True)
     assert both.shape == (7, context_size(body=True, bed=True)) == (7, 7)
     np.testing.assert_array_equal(both[:, :3], body_features(nodes, *person))
     np.testing.assert_array_equal(both[:, 3:], bed_features(nodes))
-    np.testing.assert_array_equal(node_context(nodes, bed=True), bed_features(nodes))
+    np.testing.assert_array_equal(node_context(nodes, None, True), bed_features(nodes))

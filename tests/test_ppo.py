@@ -469,7 +469,7 @@ def test_model_env_reward_is_the_objective_of_the_prediction(bed: bool) -> None:
     _, reward, *_, info = env.step(unscale_action(metric))
     scorer = Scorer(states[0].cloud, states[0].pose, states[0].body, "left_arm")
     nodes = scorer.nodes_before
-    graph = build_graph(nodes, metric, 0.06, extra=node_context(nodes[:, :2], bed=bed))
+    graph = build_graph(nodes, metric, 0.06, extra=node_context(nodes[:, :2], None, bed))
     predicted = scorer.nodes_before + model.predict(graph).numpy()
     want = scorer.score_nodes(predicted, metric)
     assert reward == pytest.approx(want.objective, abs=1e-4)

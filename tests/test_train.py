@@ -247,14 +247,14 @@ def test_a_variants_graph_keys_reach_both_its_graphs_and_its_network():
     g = params.graph
     assert (g.mode, g.observation, g.body, g.bed, g.voxel) == ("2d", "surface", True, True, 0.04)
     cfg = params.model_config()
-    assert (cfg.dim, cfg.features, cfg.body, cfg.bed) == (2, "relative", True, True)
+    assert (cfg.dim, cfg.features, cfg.graph) == (2, "relative", g)  # one copy of the graph
     assert params.train.epochs == 3
     plain = VariantParams.from_config("w", {"mode": "3d"}, {})
     assert plain.mode == "3d"
     assert plain.model_config().dim == 3
     assert not plain.graph.body
     assert not plain.graph.bed
-    assert not plain.model_config().bed
+    assert plain.model_config().graph == plain.graph
     # a variant's own edge radius overrides the workflow's; its voxels stay the workflow's
     wide = VariantParams.from_config(
         "e", {"mode": "2d", "radius": 0.075}, {}, {"voxel": 0.05, "radius": 0.06}

@@ -166,7 +166,7 @@ def graph_from_sample(
 
 
 def node_context(
-    nodes_xy: np.ndarray, person: tuple[np.ndarray, np.ndarray] | None = None, bed: bool = False
+    nodes_xy: np.ndarray, person: tuple[np.ndarray, np.ndarray] | None, bed: bool
 ) -> np.ndarray | None:
     """(M, X) what each node sees beside the cloth, or None for the paper's cloth-only model:
     the person (``robe.geometry.body.body_features``, given (pose, body)), then the
@@ -180,7 +180,7 @@ def node_context(
     return np.concatenate(parts, axis=1) if parts else None
 
 
-def context_size(body: bool = False, bed: bool = False) -> int:
+def context_size(body: bool, bed: bool) -> int:
     """X, the number of ``node_context`` columns."""
     return BODY_FEATURES * bool(body) + BED_FEATURES * bool(bed)
 

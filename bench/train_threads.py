@@ -52,7 +52,7 @@ def step_seconds(threads: int, steps: int) -> float:
 
     torch.set_num_threads(threads)
     graphs = synthetic_graphs(16, seed=0)
-    model = ClothDynamics(ModelConfig(dim=2))
+    model = ClothDynamics(ModelConfig())
     model.set_normalisation(normalisation_stats(graphs))
     batch = Batch.from_data_list(graphs)
     opt = torch.optim.Adam(model.parameters(), lr=1e-4)

@@ -20,10 +20,12 @@ from robe.planning.problem import Problem, predict_population
 from robe.planning.settings import PlanConfig
 
 ROOT = Path(__file__).resolve().parents[1]
-#: The files that ship in the older layout, and the settings they were trained with.
+#: The files kept in the older layout, and the settings they were trained with (the test
+#: model has no graph entry: it was trained on the mesh vertices).
 SHIPPED = {
     **{p: GraphSettings(bed=True) for p in sorted((ROOT / "robe" / "shipped").glob("*.pt"))},
     **{p: GraphSettings() for p in sorted((ROOT / "examples" / "models").glob("*.pt"))},
+    ROOT / "tests" / "data" / "gnn2d-500.pt": LEGACY_GRAPH,
 }
 
 
@@ -47,6 +49,11 @@ def predictions(model, graph: GraphSettings | None = None) -> np.ndarray:
     problem = Problem(cloud, pose, body, "right_arm", PlanConfig(), graph or model.graph)
     actions = np.random.default_rng(0).uniform(-0.5, 0.5, (8, 4))
     return predict_population(model, problem, actions)
+
+
+def test_the_older_files_are_all_found():
+    assert len(SHIPPED) == 3
+    assert all(path.is_file() for path in SHIPPED)
 
 
 def test_graph_settings_round_trip_and_reject_unknown_keys_and_bad_values():

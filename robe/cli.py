@@ -148,9 +148,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="trained model.pt (RoBE; default: the model shipped with "
         "the package) or policy.pt (PPO)",
     )
+    from robe.planning.methods import METHODS
+
     pl.add_argument(
         "--method",
-        choices=["robe", "geometric", "ppo"],
+        choices=METHODS,
         default="robe",
         help="planner (default: robe)",
     )

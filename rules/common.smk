@@ -1,20 +1,22 @@
 # Config validation, wildcard constraints and named helpers; the logic lives in robe.workflow.
 from pathlib import Path
 
+from robe.evaluation.methods import group_pattern
 from robe.geometry.body import TARGETS
 from robe.sim.distributions import DISTRIBUTIONS
 from robe.workflow import grid
 from robe.workflow.codehash import code_hash
 from robe.workflow.config import prepare
+from robe.workflow.variants import of_kind, variants
 
 # Short messages for the user, the defaults filled in (from the schema and the code).
 prepare(config, os.path.join(workflow.basedir, "config", "schema.yaml"))
 
-VARIANTS = list(config["models"])
-ENSEMBLES = [v for v in VARIANTS if "ensemble_of" in config["models"][v]]
-IMPORTED = [v for v in VARIANTS if "file" in config["models"][v]]
-PAIRS = [v for v in VARIANTS if "search_with" in config["models"][v]]
-TRAINED = [v for v in VARIANTS if v not in ENSEMBLES + IMPORTED + PAIRS]
+VARIANTS = list(variants(config))
+ENSEMBLES = of_kind(config, "ensemble")
+IMPORTED = of_kind(config, "imported")
+PAIRS = of_kind(config, "pair")
+TRAINED = of_kind(config, "trained")
 ROUNDS = grid.round_variants(config)
 EXTRA = grid.extra_variants(config)
 NEAR = grid.near_variants(config)
@@ -29,7 +31,7 @@ wildcard_constraints:
     distribution="|".join(DISTRIBUTIONS),
     shard=r"\d+",
     variant="|".join(VARIANTS),
-    group="|".join(["robe-[A-Za-z0-9_]+", "robe_multi-[A-Za-z0-9_]+", "geometric", "ppo-sim", "ppo-model", "ceiling-[a-z-]+", "headroom-[A-Za-z0-9_]+"]),
+    group=group_pattern(),
     target="|".join(TARGETS),
 
 
@@ -47,8 +49,7 @@ def shard_files(ext):
 def variant_config(wildcards):
     """A params function: the config of one model variant (the keys that say where its data
     comes from are the workflow's, not the training's)."""
-    spec = config["models"][wildcards.variant]
-    return {k: v for k, v in spec.items() if k not in grid.DATA_KEYS}
+    return variants(config)[wildcards.variant].training
 
 
 def ppo_settings(section):

@@ -9,7 +9,6 @@ import pandas as pd
 import pytest
 from helpers import record
 
-from robe.evaluation import rollouts
 from robe.evaluation.examples import figure_examples, pick_examples
 from robe.evaluation.records import load_records
 from robe.evaluation.rollouts import (
@@ -19,6 +18,7 @@ from robe.evaluation.rollouts import (
     rollout_plan,
     write_records,
 )
+from robe.evaluation.runners import one_action
 from robe.geometry.body import TARGETS
 
 TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
@@ -96,14 +96,14 @@ def test_methods_of_a_shard_share_scenes_row_for_row_including_failures(monkeypa
     """Two methods in one job see the same (scene, target) in the same order; a plan that
     raises is recorded (status, F1 0), not dropped; and a method's records do not depend on
     which others share its job (each action runs on a fork of the same settled scene)."""
-    real = rollouts.plan_with
+    real = one_action.plan_with
 
     def flaky(method, *args, **kwargs):
         if method == "robe" and args[4] == TARGETS[1]:  # the second rollout's target
             raise RuntimeError("the planner failed")
         return real(method, *args, **kwargs)
 
-    monkeypatch.setattr(rollouts, "plan_with", flaky)
+    monkeypatch.setattr(one_action, "plan_with", flaky)
     both = EvalParams(
         "robe-gnn2d",
         (MethodSpec("geometric"), MethodSpec("robe", "gnn2d", "reference")),

@@ -147,8 +147,12 @@ def test_a_variant_trains_on_fresh_shards_of_other_distributions(tmp_path):
         ({"models": {"x": {"search_with": "gnn2d"}}}, "need both search_with and choose_with"),
         ({"models": {"x": {"search_with": "gnn2d", "choose_with": "no"}}}, "x.choose_with: 'no'"),
         (
-            {"models": {"x": {"search_with": "gnn2d", "choose_with": "gnn2d", "file": "m.pt"}}},
+            {"models": {"x": {"search_with": "gnn2d", "choose_with": "gnn2d", "data_of": "y"}}},
             "trains nothing",
+        ),
+        (
+            {"models": {"x": {"search_with": "gnn2d", "choose_with": "gnn2d", "file": "m.pt"}}},
+            r"models.x: a variant is of one kind, not imported \(file\), pair \(choose_with, ",
         ),
     ],
 )

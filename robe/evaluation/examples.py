@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from robe.evaluation.methods import METHODS
 from robe.evaluation.records import TARGET_NAMES, label_order, with_labels
 from robe.files import write_figure
 
@@ -46,7 +47,7 @@ def pick_examples(
     df = df[
         (df["distribution"] == distribution)
         & (df["status"] == "ok")
-        & (~df["method"].isin(["robe", "robe_multi"]) | (df["label"] == "RoBE"))
+        & (~df["method"].isin([m.name for m in METHODS if m.robe_row]) | (df["label"] == "RoBE"))
     ]
     labels = label_order(df["label"].unique())
     if not labels:

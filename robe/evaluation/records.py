@@ -16,6 +16,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from robe.evaluation.methods import BY_NAME, NAMES, UPPER_BOUNDS, method_of
+from robe.evaluation.noise import NOISE_LEVEL
 from robe.geometry.body import TARGETS
 from robe.sim.distributions import DISTRIBUTIONS
 
@@ -70,17 +72,10 @@ RECORD_DEFAULTS: dict[str, object] = {
     "fallback": "",
 }
 RECORD_COLUMNS: tuple[str, ...] = tuple(RECORD_DEFAULTS)
-#: An execution-noise level's column suffix (``noise_field``), its millimetres captured.
-NOISE_LEVEL = r"noise(\d+)mm"
 #: Optional float columns, kept where a file has them (NaN in the rows of files without):
 #: the ceiling under execution noise (``robe.evaluation.ceiling``), the rule's exact F1 and,
 #: per noise level, the mean F1 of the ceiling's action and of the rule's.
 OPTIONAL_COLUMN = re.compile(rf"rule_f1|(rule_)?f1_{NOISE_LEVEL}")
-
-
-def noise_field(sigma: float) -> str:
-    """A noise level's column suffix, in whole millimetres: ``noise10mm`` for 0.01 m."""
-    return f"noise{round(sigma * 1000)}mm"
 
 
 def optional_columns(columns: Iterable[str]) -> list[str]:
@@ -107,10 +102,10 @@ DISTRIBUTION_NAMES: dict[str, str] = {
     "combo": "Combo. Dist.",
 }
 
-METHODS: tuple[str, ...] = ("robe", "robe_multi", "ppo", "geometric", "ceiling", "headroom")
-#: Upper bounds measured in the simulator (``robe.evaluation.ceiling``): diagnostic rows,
-#: kept out of the method tables.
-UPPER_BOUNDS: tuple[str, ...] = ("ceiling", "headroom")
+#: The methods' names (``robe.evaluation.methods``), and the upper bounds measured in the
+#: simulator (``robe.evaluation.ceiling``): diagnostic rows, kept out of the method tables.
+METHODS: tuple[str, ...] = NAMES
+BOUND_LABELS: tuple[str, ...] = tuple(BY_NAME[b].label for b in UPPER_BOUNDS)
 
 #: Display names of targets (and of Table II's overall row).
 OVERALL = "overall"
@@ -193,7 +188,7 @@ def load_records(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> pd.D
 
 
 #: Display names of the PPO policies' training environments.
-PPO_ENVIRONMENTS = {"sim": "PPO (sim)", "model": "PPO (model)"}
+PPO_ENVIRONMENTS = {env: f"PPO ({env})" for env in BY_NAME["ppo"].choices}
 #: Display suffixes of RoBE's planner readings other than the main one.
 PLANNER_NAMES = {
     "paper": "paper objective",
@@ -256,27 +251,25 @@ def method_label(
     """Display label: "RoBE" (main variant, main planner reading), "RoBE (<variant>)",
     "RoBE (paper objective)", "RoBE multi-step", "PPO (sim)", "PPO (model)", "Geometric", or
     an upper bound's "Ceiling (simulator, <reading>)" / "Headroom (<variant>, <reading>)"."""
-    if method in ("robe", "robe_multi"):
+    m = method_of(method)
+    if m.inputs == "model" and not m.bound:
         if not variant:
             raise ValueError("a RoBE record needs a variant name")
         parts = [] if variant == main_variant else [variant]
         parts += _planner_label(planner, main_planner)
-        name = "RoBE multi-step" if method == "robe_multi" else "RoBE"
-        return f"{name} ({', '.join(parts)})" if parts else name
-    if method == "ppo":
-        return PPO_ENVIRONMENTS.get(variant, f"PPO ({variant})" if variant else "PPO")
-    if method == "geometric":
-        return "Geometric"
-    if method in UPPER_BOUNDS:
+        return f"{m.label} ({', '.join(parts)})" if parts else m.label
+    if m.inputs == "policies":
+        return PPO_ENVIRONMENTS.get(variant, f"{m.label} ({variant})" if variant else m.label)
+    if m.bound:
         reading, _, warm, cloth = planner_parts(planner)
         parts = [PLANNER_NAMES.get(reading, reading)] + (["warm start"] if warm else [])
         for name, unit in _SETTINGS:
             value = _setting(planner, name)
             parts += [f"{name} {value}{unit}"] if value else []
         parts += ["grasps on cloth"] if cloth else []
-        what = "Ceiling (simulator" if method == "ceiling" else f"Headroom ({variant}"
-        return f"{what}, {', '.join(parts)})"
-    raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+        on = variant if m.inputs == "model" else "simulator"
+        return f"{m.label} ({on}, {', '.join(parts)})"
+    return m.label
 
 
 def with_labels(df: pd.DataFrame, main_variant: str, main_planner: str = "reference"):
@@ -306,7 +299,7 @@ def label_order(labels: Iterable[str]) -> list[str]:
     variants = multi + sorted(x for x in labels if x.startswith("RoBE ("))
     ppo = [x for x in (*PPO_ENVIRONMENTS.values(), "PPO") if x in labels]
     ppo += sorted(x for x in labels if x.startswith("PPO (") and x not in ppo)
-    bounds = sorted(x for x in labels if x.startswith(("Ceiling (", "Headroom (")))
+    bounds = sorted(x for x in labels if x.startswith(tuple(f"{b} (" for b in BOUND_LABELS)))
     order = ["RoBE", *variants, *ppo, "Geometric", *bounds]
     return [x for x in order if x in labels]
 

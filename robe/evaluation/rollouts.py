@@ -20,97 +20,54 @@ their ``status`` and F1 0 (a closed loop with the F1 its earlier actions reached
 traceback is logged; a scene that explodes while settling is replaced, for every method
 alike, by the next seed of its own stream. ``planning_s`` times planning alone for every
 method, never the simulator; a grasp's validity is recorded for the actions executed only.
+
+Each method's rollout is its runner's (``robe.evaluation.runners``, named by the table of
+methods, ``robe.evaluation.methods``); this module holds the shard's loop around them.
 """
 
 from __future__ import annotations
 
 import logging
 import time
-import traceback
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
+from robe.evaluation.methods import method_of
 from robe.evaluation.records import RECORD_COLUMNS, RECORD_DEFAULTS, optional_columns
+from robe.evaluation.runners.common import EvalParams, MethodSpec, Rollout, name
 from robe.evaluation.scenes import load_settled, rollout_plan, settled_scene
 from robe.files import write_parquet
 from robe.geometry.outcome import Scorer
-from robe.planning.methods import load_method, plan_with
+from robe.planning.methods import load_method
 from robe.planning.settings import PlanConfig, planner_settings
 from robe.sim.distributions import make_scene
-from robe.sim.scene import ClothExplodedError
+
+__all__ = ["EvalParams", "MethodSpec", "evaluate_shard", "load_group", "write_records"]
 
 log = logging.getLogger(__name__)
-
-#: Methods that plan on the group's dynamics model.
-MODEL_METHODS = ("robe", "robe_multi", "headroom")
-
-
-@dataclass(frozen=True)
-class MethodSpec:
-    """One evaluated method: ``method`` robe, geometric or ppo; ``variant`` the model variant
-    (robe) or the PPO policies' environment (sim, model); ``planner`` the objective reading
-    of RoBE's CMA-ES (``robe.geometry.objective.READINGS``)."""
-
-    method: str
-    variant: str = ""
-    planner: str = ""
-    #: Only the shard's first N rollouts (a row that decides with fewer paired scenes).
-    rollouts: int | None = None
-
-
-@dataclass(frozen=True)
-class EvalParams:
-    """One evaluation job: a group of methods on one shard of one distribution."""
-
-    group: str
-    methods: tuple[MethodSpec, ...]
-    distribution: str
-    shard: int
-    rollouts: int
-    base_seed: int = 0
-    action_space: str = "sim"
-    plan: dict = field(default_factory=dict)
-    sim: dict = field(default_factory=dict)
-    #: robe_multi's loop: max_steps, min_gain (``robe.planning.multistep.uncover``).
-    multistep: dict = field(default_factory=dict)
-    #: The upper-bound rows (``robe.evaluation.ceiling``): the ceiling's CMA-ES budget
-    #: (iterations, population) and execution noise (noise, noise_samples), and the
-    #: headroom's simulated candidates.
-    diagnostics: dict = field(default_factory=dict)
 
 
 def load_group(
     methods: tuple[MethodSpec, ...], model_path: str | None, policies: dict[str, str]
 ) -> Callable[[MethodSpec, str], Any]:
-    """(method, target) -> what ``plan_with`` needs: the group's dynamics model (robe), the
-    target's policy (ppo) or nothing (geometric); each file is read once."""
-    kinds = {m.method for m in methods}
-    model = load_method("robe", model_path) if kinds & set(MODEL_METHODS) else None
-    loaded = {t: load_method("ppo", p) for t, p in policies.items()} if "ppo" in kinds else {}
+    """(method, target) -> what the method's runner plans with: the group's dynamics model,
+    the target's policy or nothing (``robe.evaluation.methods``' inputs); each file is read
+    once."""
+    inputs = {method_of(m.method).inputs for m in methods}
+    model = load_method("robe", model_path) if "model" in inputs else None
+    loaded = {t: load_method("ppo", p) for t, p in policies.items()} if "policies" in inputs else {}
 
     def get(spec: MethodSpec, target: str):
-        if spec.method in MODEL_METHODS:
+        needs = method_of(spec.method).inputs
+        if needs == "model":
             return model
-        if spec.method == "ppo":
+        if needs == "policies":
             return loaded[target]
         return None
 
     return get
-
-
-def _observation(spec: MethodSpec, artifact: Any, scene) -> np.ndarray:
-    """What the method sees of the blanket: the surface points, or the mesh vertices for a
-    model trained on them."""
-    if spec.method in MODEL_METHODS:
-        from robe.model.files import graph_settings
-
-        if graph_settings(artifact)["observation"] == "vertices":
-            return scene.cloth
-    return scene.surface
 
 
 def evaluate_shard(
@@ -167,15 +124,11 @@ def evaluate_shard(
             len(todo),
             target,
             seed,
-            ", ".join(f"{_name(r)} F1 {r['f1']:.2f}" for r in records[-len(specs) :]),
+            ", ".join(f"{name(r)} F1 {r['f1']:.2f}" for r in records[-len(specs) :]),
             elapsed,
             elapsed / done * (len(todo) - done),
         )
     return records
-
-
-def _name(record: dict) -> str:
-    return "/".join(x for x in (record["method"], record["variant"], record["planner"]) if x)
 
 
 def _rollout(
@@ -188,7 +141,7 @@ def _rollout(
     seed: int,
     base_plan: PlanConfig,
 ) -> dict:
-    """One method on one settled scene: plan, execute (forked), score; one record."""
+    """One method on one settled scene, by its runner (``robe.evaluation.methods``)."""
     record = {
         **RECORD_DEFAULTS,
         "method": spec.method,
@@ -201,212 +154,11 @@ def _rollout(
         "fn": int(scorer.target_mask.sum()),
     }
     cfg = replace(base_plan, **planner_settings(spec.planner)) if spec.planner else base_plan
-    if spec.method == "robe_multi":
-        return _multistep(params, spec, artifact, scene, scorer, target, seed, cfg, record)
-    if spec.method in ("ceiling", "headroom"):
-        return _upper_bound(params, spec, artifact, scene, scorer, target, seed, cfg, record)
-    t0 = time.perf_counter()
-    try:
-        result = plan_with(
-            spec.method,
-            artifact,
-            _observation(spec, artifact, scene),
-            scene.pose,
-            scene.body,
-            target,
-            action_space=params.action_space,
-            seed=seed % 2**31,
-            plan_config=cfg,
-        )
-    except Exception as err:  # recorded and counted, never dropped
-        log.warning(
-            "scene %d, %s: the plan failed: %s\n%s",
-            seed,
-            _name(record),
-            err,
-            traceback.format_exc(),
-        )
-        return {**record, "status": "plan_failed", "planning_s": time.perf_counter() - t0}
-    a = result.action
-    record.update(
-        {f"action_{c}": float(v) for c, v in zip(("gx", "gy", "rx", "ry"), a, strict=True)}
+    m = method_of(spec.method)
+    job = Rollout(
+        params, spec, artifact, scene, scorer, target, seed, cfg, record, m.inputs == "model"
     )
-    record["planning_s"] = float(result.seconds)
-    record["fallback"] = str(result.extra.get("fallback", ""))
-    if result.plan is not None:
-        record["predicted_f1"] = float(result.plan.predicted_f1)
-        for end in ("low", "high"):
-            record[f"predicted_f1_{end}"] = float(getattr(result.plan, f"predicted_f1_{end}"))
-    try:
-        outcome = scene.apply(a)
-    except ClothExplodedError as err:
-        log.warning(
-            "scene %d, %s: the cloth exploded during the action: %s", seed, _name(record), err
-        )
-        return {**record, "status": "exploded"}
-    score = scorer.score(scene.samples.points(outcome.cloth), a)
-    valid = float(outcome.grasp_valid)
-    record.update(steps=1, f1_step1=score.f1, grasp_valid=valid, grasp_valid_step1=valid)
-    return {**record, **score.record()}
-
-
-def _upper_bound(
-    params: EvalParams,
-    spec: MethodSpec,
-    model: Any,
-    scene,
-    scorer: Scorer,
-    target: str,
-    seed: int,
-    cfg: PlanConfig,
-    record: dict,
-) -> dict:
-    """A ceiling or headroom row (``robe.evaluation.ceiling``) on the settled scene."""
-    from robe.evaluation import ceiling
-
-    diag = params.diagnostics
-    cfg = replace(cfg, action_space=params.action_space, seed=seed % 2**31)
-    t0 = time.perf_counter()
-    try:
-        if spec.method == "ceiling":
-            budget = {
-                "iterations": int(diag.get("iterations", ceiling.CEILING_ITERATIONS)),
-                "population": int(diag.get("population", ceiling.CEILING_POPULATION)),
-            }
-            row = ceiling.ceiling_row(
-                scene,
-                scorer,
-                target,
-                replace(cfg, **budget),
-                noise=tuple(float(s) for s in diag.get("noise", ())),
-                noise_samples=int(diag.get("noise_samples", 4)),
-            )
-        else:
-            k = int(diag.get("candidates", ceiling.HEADROOM_CANDIDATES))
-            obs = _observation(spec, model, scene)
-            row = ceiling.headroom_row(model, scene, scorer, obs, target, cfg, k)
-    except Exception as err:  # recorded and counted, never dropped
-        log.warning(
-            "scene %d, %s: failed: %s\n%s", seed, _name(record), err, traceback.format_exc()
-        )
-        return {**record, "status": "plan_failed", "planning_s": time.perf_counter() - t0}
-    row = {**record, **row}
-    # A grasp's validity where its outcome was scored, as for every method.
-    row["grasp_valid"] = float(row["grasp_valid"]) if row["status"] == "ok" else float("nan")
-    return {**row, "grasp_valid_step1": row["grasp_valid"]}
-
-
-def _multistep(
-    params: EvalParams,
-    spec: MethodSpec,
-    model: Any,
-    scene,
-    scorer: Scorer,
-    target: str,
-    seed: int,
-    cfg: PlanConfig,
-    record: dict,
-) -> dict:
-    """RoBE in a closed loop (``robe.planning.multistep``) on a fork of the settled scene:
-    the actions one after another on the same blanket, each outcome scored from the
-    episode's start; the record holds the first action, the scores after the last action
-    scored, and the F1 and grasp validity after every step. The loop plans under the same
-    config as single-step RoBE (action space, seed), so its first action is RoBE's. A step
-    that fails ends the episode with its status; the actions before it keep their F1."""
-    from robe.planning.multistep import EpisodeFailed, uncover
-
-    settings = params.multistep
-    cfg = replace(cfg, action_space=params.action_space, seed=seed % 2**31)
-
-    def episode(world) -> dict[str, np.ndarray]:
-        valid, scores = [], []
-
-        def execute(action: np.ndarray) -> None:
-            out = world.apply(action, fork=False)
-            scores.append(scorer.score(world.samples.points(out.cloth), action))
-            valid.append(float(out.grasp_valid))
-
-        status, error, attempted = "ok", "", None
-        try:
-            result = uncover(
-                model,
-                lambda: _observation(spec, model, world),
-                execute,
-                world.pose,
-                world.body,
-                target,
-                cfg,
-                max_steps=int(settings.get("max_steps", 3)),
-                min_gain=float(settings.get("min_gain", 0.02)),
-            )
-        except EpisodeFailed as err:
-            result, attempted = err.episode, err.attempted
-            exploded = isinstance(err.__cause__, ClothExplodedError)
-            status = "exploded" if exploded else "plan_failed"
-            error = f"{err}\n" + "".join(traceback.format_exception(err.__cause__))
-        # The first action planned, and the prediction of the state the episode reached (as
-        # single-step RoBE's record, the attempted action's where none was carried out).
-        first = result.plans[0] if result.plans else attempted
-        last = result.plans[-1] if result.plans else attempted
-        return {
-            "status": np.array(status),
-            "error": np.array(error),
-            "first": np.array(np.full(4, np.nan) if first is None else first.action),
-            "valid": np.array(valid, dtype=float),
-            "f1s": np.array([s.f1 for s in scores], dtype=float),
-            "scores": np.array(_scores(scores[-1]) if scores else np.full(6, np.nan)),
-            "predicted": np.array(
-                np.full(3, np.nan)
-                if last is None
-                else [last.predicted_f1, last.predicted_f1_low, last.predicted_f1_high]
-            ),
-            "planning_s": np.array(result.planning_s),
-        }
-
-    t0 = time.perf_counter()
-    try:
-        out = scene.run_forked(episode)
-    except Exception as err:  # the episode itself could not run: nothing was scored
-        status = "exploded" if isinstance(err, ClothExplodedError) else "plan_failed"
-        log.warning(
-            "scene %d, %s: the episode failed: %s\n%s",
-            seed,
-            _name(record),
-            err,
-            traceback.format_exc(),
-        )
-        return {**record, "status": status, "planning_s": time.perf_counter() - t0}
-    status = str(out["status"])
-    if status != "ok":
-        log.warning("scene %d, %s: %s", seed, _name(record), str(out["error"]))
-    f1s, valid = out["f1s"].tolist(), out["valid"].tolist()
-    record.update(
-        {
-            f"action_{c}": float(v)
-            for c, v in zip(("gx", "gy", "rx", "ry"), out["first"], strict=True)
-        }
-    )
-    record.update({f"f1_step{k + 1}": v for k, v in enumerate(f1s)})
-    record.update({f"grasp_valid_step{k + 1}": v for k, v in enumerate(valid)})
-    predicted, low, high = out["predicted"].tolist()
-    if f1s:
-        tp, fn, fp, f1, f1_paper, objective = out["scores"].tolist()
-        record.update(tp=int(tp), fn=int(fn), fp=fp, f1=f1, f1_paper=f1_paper, objective=objective)
-    return {
-        **record,
-        "status": status,
-        "grasp_valid": valid[0] if valid else float("nan"),
-        "steps": len(f1s),
-        "predicted_f1": predicted,
-        "predicted_f1_low": low,
-        "predicted_f1_high": high,
-        "planning_s": float(out["planning_s"]),
-    }
-
-
-def _scores(score) -> list[float]:
-    """An outcome's record numbers in a fixed order (the child's array of them)."""
-    return [score.tp, score.fn, score.fp, score.f1, score.f1_paper, score.objective]
+    return m.runner(job)
 
 
 def write_records(records: list[dict], out: str | Path) -> Path:

@@ -31,12 +31,13 @@ from robe.model.settings import DEVICES, SELECTIONS, TrainConfig
 from robe.planning.methods import METHODS
 from robe.planning.settings import BUDGET, NAMED, PlanConfig, planner_settings
 from robe.sim.distributions import DISTRIBUTIONS
-from robe.workflow.grid import (
-    EVAL_METHODS,
+from robe.workflow.grid import EVAL_METHODS, expand_ensembles, expand_rounds, extra_variants
+from robe.workflow.variants import (
+    PAIR_KEYS,
+    TRAINED,
     control_variant,
-    expand_ensembles,
-    expand_rounds,
-    extra_variants,
+    kind_of,
+    kind_problem,
     round_variants,
 )
 
@@ -128,8 +129,11 @@ def schema_problems(config: dict, schema: dict) -> list[str]:
 
 def cross_key_problems(config: dict) -> list[str]:
     """Rules between keys that a JSON schema cannot express."""
-    problems = []
+    problems = [p for name, spec in config["models"].items() if (p := kind_problem(name, spec))]
+    if problems:  # every other rule reads a variant's kind
+        return problems
     ev, models = config["evaluate"], config["models"]
+    kinds = {name: kind_of(name, spec) for name, spec in models.items()}
     agg = config["aggregation"]
     rounds = round_variants(config) + control_variant(config)
     unknown = [v for v in ev["variants"] if v not in models and v not in rounds]
@@ -143,16 +147,16 @@ def cross_key_problems(config: dict) -> list[str]:
             f"evaluate.main_variant: {ev['main_variant']!r} is not in evaluate.variants"
         )
     for name, spec in models.items():
-        base = spec.get("ensemble_of")
-        if base is None:
+        if kinds[name] != "ensemble":
             continue
-        if base not in models or "ensemble_of" in models[base]:
+        base = spec["ensemble_of"]
+        if base not in models or kinds[base] == "ensemble":
             problems.append(f"models.{name}.ensemble_of: {base!r} is not a trained model variant")
         if "members" not in spec:
             problems.append(f"models.{name}: an ensemble needs members (K >= 1)")
     if agg["rounds"] > 0:
         base = models.get(agg["base"])
-        if base is None or "ensemble_of" in base or "file" in base:
+        if kinds.get(agg["base"]) != TRAINED:
             problems.append(f"aggregation.base: {agg['base']!r} is not a trained model variant")
         elif "data_of" in base:
             problems.append(
@@ -179,8 +183,6 @@ def cross_key_problems(config: dict) -> list[str]:
             problems.append(f"models.{name}: near_rule and near_sigma need shards_of")
         if "near_sigma" in spec and "near_rule" not in spec:
             problems.append(f"models.{name}.near_sigma: only with near_rule")
-        if "file" in spec and "ensemble_of" in spec:
-            problems.append(f"models.{name}: a variant is read from a file or an ensemble")
         problems += pair_problems(models, name, spec)
     unknown = [v for v in config["ranking"]["variants"] if v not in models and v not in rounds]
     if unknown:
@@ -216,25 +218,19 @@ def cross_key_problems(config: dict) -> list[str]:
     return problems
 
 
-#: The keys of a search-and-choose variant (robe.model.pair) besides what defaults fill in.
-PAIR_KEYS = {"search_with", "choose_with", "choose_among", "choose_weight"}
-
-
 def pair_problems(models: dict, name: str, spec: dict) -> list[str]:
     """What is wrong with a search-and-choose variant's keys (nothing for other variants)."""
-    chosen = sorted(k for k in PAIR_KEYS if k in spec)
-    if not chosen:
+    if kind_of(name, spec) != "pair":
         return []
+    chosen = sorted(k for k in PAIR_KEYS if k in spec)
     if "search_with" not in spec or "choose_with" not in spec:
         return [f"models.{name}: {chosen} need both search_with and choose_with"]
     out = []
     for role in ("search_with", "choose_with"):
         other = models.get(spec[role])
-        if other is None or PAIR_KEYS & set(other) or "ensemble_of" in other:
+        if other is None or kind_of(spec[role], other) in ("pair", "ensemble"):
             out.append(f"models.{name}.{role}: {spec[role]!r} is not a single model variant")
-    clash = [
-        k for k in ("file", "ensemble_of", "shards_of", "extra_shards", "data_of") if k in spec
-    ]
+    clash = [k for k in ("shards_of", "extra_shards", "data_of") if k in spec]
     if clash:
         out.append(f"models.{name}: a search-and-choose variant trains nothing ({clash})")
     return out

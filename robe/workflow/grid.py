@@ -12,18 +12,27 @@ model. Each is its own job, so adding or changing one reruns nothing else.
 
 from __future__ import annotations
 
+from robe.evaluation.methods import (
+    BY_NAME,
+    METHODS,
+    UPPER_BOUNDS,
+    config_names,
+    group_name,
+    parse_group,
+)
 from robe.geometry.body import TARGETS
 from robe.planning.settings import PlanConfig, planner_name
 from robe.sim.distributions import DISTRIBUTIONS
+from robe.workflow.variants import DATA_KEYS, control_variant, of_kind, round_variants, variants
 
-#: Names of ``evaluate.methods``: robe_multi is RoBE in a closed loop of up to three actions,
-#: on the main variant; ceiling and headroom are upper bounds measured in the simulator
-#: (``robe.evaluation.ceiling``), configured under ``evaluate.ceiling`` / ``evaluate.headroom``.
-EVAL_METHODS = ("robe", "robe_multi", "geometric", "ppo_sim", "ppo_model", "ceiling", "headroom")
-#: Upper-bound methods: each has its own section of planners, distributions and shards.
-UPPER_BOUNDS = ("ceiling", "headroom")
+#: Names of ``evaluate.methods`` (``robe.evaluation.methods``): robe_multi is RoBE in a
+#: closed loop of up to three actions, on the main variant; ceiling and headroom are upper
+#: bounds measured in the simulator (``robe.evaluation.ceiling``), configured under
+#: ``evaluate.ceiling`` / ``evaluate.headroom``, each with its own section of planners,
+#: distributions and shards.
+EVAL_METHODS = config_names()
 #: PPO training environments: the simulator, or the learned dynamics model.
-PPO_ENVS = ("sim", "model")
+PPO_ENVS = BY_NAME["ppo"].choices
 
 
 def collected_distributions(config: dict) -> list[str]:
@@ -54,26 +63,10 @@ def expand_ensembles(config: dict) -> None:
     """Add every ensemble's member variants to ``config["models"]`` (in place): the base
     variant's settings with another seed."""
     models, seed = config["models"], int(config["train"].get("seed", 0))
-    for name in [v for v, spec in models.items() if "ensemble_of" in spec]:
+    for name in of_kind(config, "ensemble"):
         base = models[name]["ensemble_of"]
         for k, member in enumerate(ensemble_members(config, name)[1:], start=1):
             models.setdefault(member, {**models[base], "seed": seed + k})
-
-
-def round_variants(config: dict) -> list[str]:
-    """The aggregation rounds' model variants, in order: <base>_r1 .. <base>_rR."""
-    agg = config["aggregation"]
-    return [f"{agg['base']}_r{r}" for r in range(1, int(agg["rounds"]) + 1)]
-
-
-def control_variant(config: dict) -> list[str]:
-    """The equal-budget random control of the aggregation ([<base>_random] or [])."""
-    agg = config["aggregation"]
-    return [f"{agg['base']}_random"] if agg["rounds"] and agg["control_shards"] else []
-
-
-#: A model variant's keys that say where its data comes from (the workflow's, not training's).
-DATA_KEYS = ("extra_shards", "shards_of", "data_of", "near_rule", "near_sigma")
 
 
 def expand_rounds(config: dict) -> None:
@@ -102,19 +95,13 @@ def extra_variants(config: dict) -> list[str]:
     """Variants with a random dataset of their own: the random data and ``extra_shards`` more
     random training shards (the aggregation's control, a larger random dataset), or
     ``shards_of`` other distributions (placements, bodies and poses varied in the data)."""
-    return [
-        v
-        for v, spec in config["models"].items()
-        if spec.get("extra_shards") or spec.get("shards_of")
-    ]
+    return [v.name for v in variants(config).values() if v.own_data]
 
 
 def near_variants(config: dict) -> list[str]:
     """``shards_of`` variants whose data draws a share of its pulls near the geometric rule's
     action (``near_rule``): shards of their own, ``results/data/rounds/<v>/<d>-<k>.npz``."""
-    return [
-        v for v, spec in config["models"].items() if spec.get("shards_of") and spec.get("near_rule")
-    ]
+    return [v.name for v in variants(config).values() if v.near]
 
 
 def near_settings(config: dict, variant: str) -> dict:
@@ -189,21 +176,22 @@ def training_manifest(config: dict, variant: str) -> str:
 def eval_groups(config: dict) -> list[str]:
     """Evaluation groups: robe-{variant} per evaluated variant, then the baselines."""
     ev = config["evaluate"]
-    groups = [f"robe-{v}" for v in ev["variants"]] if "robe" in ev["methods"] else []
-    groups += [f"robe_multi-{ev['main_variant']}"] if "robe_multi" in ev["methods"] else []
-    groups += ["geometric"] if "geometric" in ev["methods"] else []
-    groups += [f"ppo-{env}" for env in PPO_ENVS if f"ppo_{env}" in ev["methods"]]
-    if "ceiling" in ev["methods"]:  # one group per planner: shorter jobs, resumed apart
-        groups += [f"ceiling-{p}" for p in ev["ceiling"]["readings"]]
-    if "headroom" in ev["methods"]:
-        groups += [f"headroom-{ev['main_variant']}"]
+    keys = {"": [""], "variants": ev["variants"], "main_variant": [ev["main_variant"]]}
+    groups = []
+    for m in METHODS:
+        if m.choices:
+            groups += [group_name(m.name, c) for c in m.choices if f"{m.name}_{c}" in ev["methods"]]
+        elif m.name in ev["methods"]:
+            found = ev[m.name]["readings"] if m.key == "readings" else keys[m.key]
+            groups += [group_name(m.name, k) for k in found]
     return groups
 
 
 def group_methods(config: dict, group: str) -> list[dict]:
     """The methods one group evaluates (``robe.evaluation.rollouts.MethodSpec`` fields)."""
     ev = config["evaluate"]
-    kind, _, variant = group.partition("-")
+    m, variant = parse_group(group)
+    kind = m.name
     if kind == "robe":
         main = variant == ev["main_variant"]
         readings = ev["readings"] if main else ev["readings"][:1]
@@ -212,7 +200,7 @@ def group_methods(config: dict, group: str) -> list[dict]:
         cap = ev["row_rollouts"].get("readings")
         for spec in out[1:] if main and cap else []:
             spec["rollouts"] = int(cap)  # the main reading's scenes, first N of each shard
-        if "ensemble_of" in config["models"].get(variant, {}):
+        if variant in of_kind(config, "ensemble"):
             out += [
                 {"method": "robe", "variant": variant, "planner": planner_name(readings[0], k)}
                 for k in ev["risks"]
@@ -235,14 +223,15 @@ def group_methods(config: dict, group: str) -> list[dict]:
 
 def _other_robe(config: dict, group: str) -> bool:
     """Whether a group is one of the other RoBE rows (not the main variant's one action)."""
-    return group.startswith("robe") and group != f"robe-{config['evaluate']['main_variant']}"
+    main = group_name("robe", config["evaluate"]["main_variant"])
+    return parse_group(group)[0].robe_row and group != main
 
 
 def group_shards(config: dict, group: str) -> int:
     """Shards of a group: every shard for the main rows, ``variant_shards`` for the other
     RoBE rows (at least 50 rollouts per cell by default)."""
     ev = config["evaluate"]
-    kind = group.partition("-")[0]
+    kind = parse_group(group)[0].name
     if kind in UPPER_BOUNDS:
         return min(ev[kind]["shards"], ev["shards"])  # on the main rows' scenes
     return min(ev["variant_shards"], ev["shards"]) if _other_robe(config, group) else ev["shards"]
@@ -258,9 +247,10 @@ def shard_rollouts(config: dict, distribution: str) -> int:
 def _row_cap(config: dict, group: str) -> int | None:
     """The ``evaluate.row_rollouts`` cap of a whole group (None: every rollout)."""
     caps = config["evaluate"]["row_rollouts"]
-    kind, _, variant = group.partition("-")
-    if kind == "ppo":
-        return caps.get(f"ppo_{variant}")
+    m, variant = parse_group(group)
+    kind = m.name
+    if m.choices:
+        return caps.get(f"{kind}_{variant}")
     if kind in UPPER_BOUNDS:
         return caps.get(kind)
     return caps.get("variants") if _other_robe(config, group) else None
@@ -278,7 +268,7 @@ def group_distributions(config: dict, group: str) -> list[str]:
     """Distributions a group is evaluated on: the grid's, an upper bound's own, or
     ``variant_distributions`` for the other RoBE rows (always in the grid's order)."""
     ev = config["evaluate"]
-    kind = group.partition("-")[0]
+    kind = parse_group(group)[0].name
     if kind in UPPER_BOUNDS:
         dists = ev[kind]["distributions"]
     elif _other_robe(config, group):
@@ -304,14 +294,15 @@ def ppo_policies(env: str) -> list[str]:
 
 
 def evaluation_inputs(group: str) -> dict[str, object]:
-    """What one group needs: a model and its run (RoBE), or the ten policies (PPO)."""
-    kind, _, variant = group.partition("-")
-    if kind in ("robe", "robe_multi", "headroom"):
+    """What one group needs (its method's inputs): a model and its run (RoBE), or the ten
+    policies (PPO)."""
+    m, variant = parse_group(group)
+    if m.inputs == "model":
         return {
             "model": f"results/models/{variant}/model.pt",
             "run": f"results/models/{variant}/run.json",
         }
-    if kind == "ppo":
+    if m.inputs == "policies":
         return {"policies": ppo_policies(variant)}
     return {}
 
@@ -328,20 +319,17 @@ def evaluation_outputs(config: dict) -> list[str]:
 
 def method_outputs(config: dict) -> list[str]:
     """The record files of the methods' tables (every group but the upper bounds)."""
-    return [
-        f
-        for f in evaluation_outputs(config)
-        if f.split("/")[2].partition("-")[0] not in UPPER_BOUNDS
-    ]
+    return [f for f in evaluation_outputs(config) if not parse_group(f.split("/")[2])[0].bound]
 
 
 def readings_inputs(config: dict) -> list[str]:
     """The records the readings table compares: the upper bounds, the main variant's RoBE
     rows and geometric, on the upper bounds' distributions."""
     ev = config["evaluate"]
-    groups = [g for g in eval_groups(config) if g.partition("-")[0] in UPPER_BOUNDS]
+    groups = [g for g in eval_groups(config) if parse_group(g)[0].bound]
     dists = sorted({d for g in groups for d in group_distributions(config, g)})
-    main = [g for g in (f"robe-{ev['main_variant']}", "geometric") if g in eval_groups(config)]
+    rows = (group_name("robe", ev["main_variant"]), group_name("geometric"))
+    main = [g for g in rows if g in eval_groups(config)]
     return [f for f in evaluation_outputs(config) if f.split("/")[2] in groups] + [
         f"results/eval/{g}/{d}/shard-{k}.parquet"
         for g in main
@@ -358,7 +346,7 @@ def readings_outputs(config: dict) -> list[str]:
 
 def robe_outputs(config: dict) -> list[str]:
     """The record files of the RoBE groups (one per evaluated model variant)."""
-    return [f for f in evaluation_outputs(config) if f.startswith("results/eval/robe-")]
+    return [f for f in evaluation_outputs(config) if parse_group(f.split("/")[2])[0].name == "robe"]
 
 
 def ppo_outputs(config: dict) -> list[str]:
@@ -388,12 +376,12 @@ def example_distribution(config: dict) -> str:
 def example_inputs(config: dict) -> list[str]:
     """The records the example figure draws from: its distribution, for the main RoBE
     variant and the baselines (so a change to another variant does not redraw it)."""
-    main = f"robe-{config['evaluate']['main_variant']}"
+    main = group_name("robe", config["evaluate"]["main_variant"])
     # One-action rows only: a multi-step rollout is not one action to replay.
     groups = [
         g
         for g in eval_groups(config)
-        if (not g.startswith("robe") or g == main) and g.partition("-")[0] not in UPPER_BOUNDS
+        if (not parse_group(g)[0].robe_row or g == main) and not parse_group(g)[0].bound
     ]
     dist = example_distribution(config)
     return [

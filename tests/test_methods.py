@@ -10,6 +10,7 @@ import pytest
 
 from robe.evaluation import methods
 from robe.evaluation.records import METHODS, label_order, method_label
+from robe.evaluation.rollouts import RUNNERS
 from robe.planning import methods as planning
 from robe.workflow import grid
 from robe.workflow.config import effective_config
@@ -40,8 +41,9 @@ def test_every_name_the_records_and_the_config_accept_comes_from_the_table():
     )
     assert methods.UPPER_BOUNDS == ("ceiling", "headroom")
     # The one-action runner hands its method's name to ``robe plan``'s entry point.
-    one_action = [m.name for m in methods.METHODS if m.runner is methods.one_action.run]
+    one_action = [m.name for m in methods.METHODS if m.runner == "one_action"]
     assert set(one_action) <= set(planning.METHODS)
+    assert {m.runner for m in methods.METHODS} == set(RUNNERS)
 
 
 def test_the_group_wildcard_matches_every_group_of_every_overlay_and_nothing_else():
@@ -87,3 +89,22 @@ def test_a_group_reads_what_its_method_needs():
     }
     assert grid.evaluation_inputs("ppo-model")["policies"][0].startswith("results/ppo/model/")
     assert grid.evaluation_inputs("ceiling-fscore") == {}
+
+
+def test_a_group_loads_each_file_once_and_gives_each_method_what_it_plans_with(monkeypatch):
+    from robe.evaluation import rollouts
+
+    loads = []
+    monkeypatch.setattr(rollouts, "load_method", lambda kind, path: loads.append(path) or path)
+    specs = tuple(rollouts.MethodSpec(m.name) for m in methods.METHODS)
+    get = rollouts.load_group(specs, "model.pt", {"right_arm": "arm.pt"})
+    got = {s.method: get(s, "right_arm") for s in specs}
+    assert got == {
+        "robe": "model.pt",
+        "robe_multi": "model.pt",
+        "geometric": None,
+        "ppo": "arm.pt",
+        "ceiling": None,
+        "headroom": "model.pt",
+    }
+    assert sorted(loads) == ["arm.pt", "model.pt"]

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robe.evaluation.noise import noise_field
+from robe.evaluation.records import noise_field
 from robe.geometry.outcome import Scorer
 from robe.planning.cmaes import Search, plan, rule_action, search, start_point
 from robe.planning.problem import FORBIDDEN, Problem

@@ -6,15 +6,15 @@ A method is evaluated in *groups*, one job per group x distribution x shard
 method without a key; the key is the model variant it plans on, the PPO policies'
 environment or the ceiling's planner name (which holds "-" itself: a method's name never
 does, so a group name splits at its first "-").
+
+A method's runner is named here and found by the shard's loop (``robe.evaluation.rollouts``)
+rather than imported, so that the records and the tables, which read this table, need no
+planner code.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
-
-from robe.evaluation.runners import closed_loop, one_action, upper_bound
 
 #: What a group's key is, and the pattern of its wildcard (the workflow's names): none; each
 #: evaluated model variant; the main variant; one of the method's ``choices``; each planner
@@ -39,8 +39,9 @@ class Method:
     name: str
     #: The display label's name (``robe.evaluation.records.method_label``).
     label: str
-    #: One rollout on a settled scene -> its record (``robe.evaluation.runners``).
-    runner: Callable[[Any], dict]
+    #: Its runner, one rollout on a settled scene -> its record: a module of
+    #: ``robe.evaluation.runners`` by its name.
+    runner: str
     #: What its job reads (``INPUTS``).
     inputs: str = ""
     #: What its group name's key is (``KEYS``).
@@ -63,17 +64,15 @@ class Method:
 
 
 METHODS: tuple[Method, ...] = (
-    Method("robe", "RoBE", one_action.run, inputs="model", key="variants"),
+    Method("robe", "RoBE", "one_action", inputs="model", key="variants"),
     # RoBE with up to three actions, on the main variant.
-    Method("robe_multi", "RoBE multi-step", closed_loop.run, inputs="model", key="main_variant"),
-    Method("geometric", "Geometric", one_action.run),
+    Method("robe_multi", "RoBE multi-step", "closed_loop", inputs="model", key="main_variant"),
+    Method("geometric", "Geometric", "one_action"),
     # PPO trained in the simulator (sim) or on the learned model (model).
-    Method(
-        "ppo", "PPO", one_action.run, inputs="policies", key="choices", choices=("sim", "model")
-    ),
+    Method("ppo", "PPO", "one_action", inputs="policies", key="choices", choices=("sim", "model")),
     # One group per planner: shorter jobs, resumed apart.
-    Method("ceiling", "Ceiling", upper_bound.run, key="readings", bound=True),
-    Method("headroom", "Headroom", upper_bound.run, inputs="model", key="main_variant", bound=True),
+    Method("ceiling", "Ceiling", "upper_bound", key="readings", bound=True),
+    Method("headroom", "Headroom", "upper_bound", inputs="model", key="main_variant", bound=True),
 )
 BY_NAME: dict[str, Method] = {m.name: m for m in METHODS}
 #: The records' method names.

@@ -17,7 +17,6 @@ import numpy as np
 import pandas as pd
 
 from robe.evaluation.methods import BY_NAME, NAMES, UPPER_BOUNDS, method_of
-from robe.evaluation.noise import NOISE_LEVEL
 from robe.geometry.body import TARGETS
 from robe.sim.distributions import DISTRIBUTIONS
 
@@ -72,10 +71,17 @@ RECORD_DEFAULTS: dict[str, object] = {
     "fallback": "",
 }
 RECORD_COLUMNS: tuple[str, ...] = tuple(RECORD_DEFAULTS)
+#: An execution-noise level's column suffix (``noise_field``), its millimetres captured.
+NOISE_LEVEL = r"noise(\d+)mm"
 #: Optional float columns, kept where a file has them (NaN in the rows of files without):
 #: the ceiling under execution noise (``robe.evaluation.ceiling``), the rule's exact F1 and,
 #: per noise level, the mean F1 of the ceiling's action and of the rule's.
 OPTIONAL_COLUMN = re.compile(rf"rule_f1|(rule_)?f1_{NOISE_LEVEL}")
+
+
+def noise_field(sigma: float) -> str:
+    """A noise level's column suffix, in whole millimetres: ``noise10mm`` for 0.01 m."""
+    return f"noise{round(sigma * 1000)}mm"
 
 
 def optional_columns(columns: Iterable[str]) -> list[str]:
@@ -102,9 +108,10 @@ DISTRIBUTION_NAMES: dict[str, str] = {
     "combo": "Combo. Dist.",
 }
 
-#: The methods' names (``robe.evaluation.methods``), and the upper bounds measured in the
-#: simulator (``robe.evaluation.ceiling``): diagnostic rows, kept out of the method tables.
+#: The methods' names (``robe.evaluation.methods``).
 METHODS: tuple[str, ...] = NAMES
+#: The display names of the upper bounds measured in the simulator
+#: (``robe.evaluation.ceiling``): diagnostic rows, kept out of the method tables.
 BOUND_LABELS: tuple[str, ...] = tuple(BY_NAME[b].label for b in UPPER_BOUNDS)
 
 #: Display names of targets (and of Table II's overall row).

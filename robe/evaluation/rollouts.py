@@ -36,6 +36,7 @@ from typing import Any
 
 from robe.evaluation.methods import method_of
 from robe.evaluation.records import RECORD_COLUMNS, RECORD_DEFAULTS, optional_columns
+from robe.evaluation.runners import closed_loop, one_action, upper_bound
 from robe.evaluation.runners.common import EvalParams, MethodSpec, Rollout, name
 from robe.evaluation.scenes import load_settled, rollout_plan, settled_scene
 from robe.files import write_parquet
@@ -47,6 +48,10 @@ from robe.sim.distributions import make_scene
 __all__ = ["EvalParams", "MethodSpec", "evaluate_shard", "load_group", "write_records"]
 
 log = logging.getLogger(__name__)
+#: The runners, by the name the table of methods gives them.
+RUNNERS: dict[str, Callable[[Rollout], dict]] = {
+    r.__name__.rpartition(".")[2]: r.run for r in (closed_loop, one_action, upper_bound)
+}
 
 
 def load_group(
@@ -158,7 +163,7 @@ def _rollout(
     job = Rollout(
         params, spec, artifact, scene, scorer, target, seed, cfg, record, m.inputs == "model"
     )
-    return m.runner(job)
+    return RUNNERS[m.runner](job)
 
 
 def write_records(records: list[dict], out: str | Path) -> Path:

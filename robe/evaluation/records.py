@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from robe.evaluation.methods import BY_NAME, NAMES, UPPER_BOUNDS, method_of
 from robe.geometry.body import TARGETS
 from robe.planning.spec import bound_label
 from robe.planning.spec import label as planner_label
@@ -109,10 +110,11 @@ DISTRIBUTION_NAMES: dict[str, str] = {
     "combo": "Combo. Dist.",
 }
 
-METHODS: tuple[str, ...] = ("robe", "robe_multi", "ppo", "geometric", "ceiling", "headroom")
-#: Upper bounds measured in the simulator (``robe.evaluation.ceiling``): diagnostic rows,
-#: kept out of the method tables.
-UPPER_BOUNDS: tuple[str, ...] = ("ceiling", "headroom")
+#: The methods' names (``robe.evaluation.methods``).
+METHODS: tuple[str, ...] = NAMES
+#: The display names of the upper bounds measured in the simulator
+#: (``robe.evaluation.ceiling``): diagnostic rows, kept out of the method tables.
+BOUND_LABELS: tuple[str, ...] = tuple(BY_NAME[b].label for b in UPPER_BOUNDS)
 
 #: Display names of targets (and of Table II's overall row).
 OVERALL = "overall"
@@ -195,7 +197,7 @@ def load_records(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> pd.D
 
 
 #: Display names of the PPO policies' training environments.
-PPO_ENVIRONMENTS = {"sim": "PPO (sim)", "model": "PPO (model)"}
+PPO_ENVIRONMENTS = {env: f"PPO ({env})" for env in BY_NAME["ppo"].choices}
 
 
 def method_label(
@@ -205,21 +207,19 @@ def method_label(
     objective)" (what its planner changes, ``robe.planning.spec.label``), "RoBE multi-step",
     "PPO (sim)", "PPO (model)", "Geometric", or an upper bound's "Ceiling (simulator,
     <planner>)" / "Headroom (<variant>, <planner>)"."""
-    if method in ("robe", "robe_multi"):
+    m = method_of(method)
+    if m.inputs == "model" and not m.bound:
         if not variant:
             raise ValueError("a RoBE record needs a variant name")
         parts = [] if variant == main_variant else [variant]
         parts += planner_label(planner, main_planner)
-        name = "RoBE multi-step" if method == "robe_multi" else "RoBE"
-        return f"{name} ({', '.join(parts)})" if parts else name
-    if method == "ppo":
-        return PPO_ENVIRONMENTS.get(variant, f"PPO ({variant})" if variant else "PPO")
-    if method == "geometric":
-        return "Geometric"
-    if method in UPPER_BOUNDS:
-        what = "Ceiling (simulator" if method == "ceiling" else f"Headroom ({variant}"
-        return f"{what}, {', '.join(bound_label(planner))})"
-    raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+        return f"{m.label} ({', '.join(parts)})" if parts else m.label
+    if m.inputs == "policies":
+        return PPO_ENVIRONMENTS.get(variant, f"{m.label} ({variant})" if variant else m.label)
+    if m.bound:
+        on = variant if m.inputs == "model" else "simulator"
+        return f"{m.label} ({on}, {', '.join(bound_label(planner))})"
+    return m.label
 
 
 def with_labels(df: pd.DataFrame, main_variant: str, main_planner: str):
@@ -255,7 +255,7 @@ def label_order(labels: Iterable[str]) -> list[str]:
     variants = multi + sorted(x for x in labels if x.startswith("RoBE ("))
     ppo = [x for x in (*PPO_ENVIRONMENTS.values(), "PPO") if x in labels]
     ppo += sorted(x for x in labels if x.startswith("PPO (") and x not in ppo)
-    bounds = sorted(x for x in labels if x.startswith(("Ceiling (", "Headroom (")))
+    bounds = sorted(x for x in labels if x.startswith(tuple(f"{b} (" for b in BOUND_LABELS)))
     order = ["RoBE", *variants, *ppo, "Geometric", *bounds]
     return [x for x in order if x in labels]
 

@@ -7,6 +7,7 @@ import re
 from pathlib import Path
 
 import pytest
+from helpers import overlay
 
 from robe.evaluation import methods
 from robe.evaluation.records import METHODS, label_order, method_label
@@ -49,7 +50,7 @@ def test_every_name_the_records_and_the_config_accept_comes_from_the_table():
 def test_the_group_wildcard_matches_every_group_of_every_overlay_and_nothing_else():
     pattern = re.compile(methods.group_pattern())
     for overlays in ([], ["ceiling_noise.yaml"], ["full.yaml"], ["full.yaml", "closed_loop.yaml"]):
-        files = [CONFIG / n for n in ("config.yaml", *overlays)]
+        files = [overlay(n) for n in ("config.yaml", *overlays)]
         cfg = effective_config(files, CONFIG / "schema.yaml")
         for group in grid.eval_groups(cfg):
             assert pattern.fullmatch(group), group
@@ -64,12 +65,13 @@ def test_labels_take_the_tables_names():
     assert method_label("robe_multi", "gnn2d", "fscore-warm", "gnn2d", "fscore-warm") == (
         "RoBE multi-step"
     )
-    assert method_label("ppo", "sim", "", "gnn2d") == "PPO (sim)"
-    assert method_label("geometric", "", "", "gnn2d") == "Geometric"
+    assert method_label("ppo", "sim", "", "gnn2d", "fscore-warm") == "PPO (sim)"
+    assert method_label("geometric", "", "", "gnn2d", "fscore-warm") == "Geometric"
     assert (
-        method_label("ceiling", "", "fscore", "gnn2d") == "Ceiling (simulator, F-score objective)"
+        method_label("ceiling", "", "fscore", "gnn2d", "fscore-warm")
+        == "Ceiling (simulator, F-score objective)"
     )
-    assert method_label("headroom", "gnn2d", "fscore-warm", "gnn2d") == (
+    assert method_label("headroom", "gnn2d", "fscore-warm", "gnn2d", "fscore-warm") == (
         "Headroom (gnn2d, F-score objective, warm start)"
     )
     labels = ["Headroom (g, x)", "Geometric", "PPO (sim)", "RoBE", "Ceiling (simulator, x)"]

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import torch
-from helpers import record
+from helpers import overlay, record
 
 from robe.baselines.geometric import geometric_action
 from robe.evaluation.readings import readings_long, readings_markdown
@@ -184,7 +184,7 @@ def test_the_ceiling_under_noise_is_set_against_the_rule_on_the_same_offsets():
 
 def test_the_objective_experiment_plans_ceilings_on_the_main_rows_scenes():
     config = effective_config(
-        [ROOT / "config" / "config.yaml", ROOT / "config" / "objective.yaml"],
+        [ROOT / "config" / "config.yaml", overlay("objective.yaml")],
         ROOT / "config" / "schema.yaml",
     )
     groups = grid.eval_groups(config)
@@ -309,7 +309,7 @@ def test_a_planner_is_planned_as_named_whatever_the_base_settings(tmp_path):
 
 def test_a_variant_can_be_planned_with_its_own_readings():
     config = effective_config(
-        [ROOT / "config" / "config.yaml", ROOT / "config" / "aggregate.yaml"],
+        [ROOT / "config" / "config.yaml", overlay("aggregate.yaml")],
         ROOT / "config" / "schema.yaml",
     )
     config["evaluate"]["variant_readings"] = {"gnn2d_r2": ["reference", "fscore"]}
@@ -339,7 +339,7 @@ def test_the_noise_experiment_runs_the_main_planners_ceiling_on_twenty_scenes_at
     tmp_path,
 ):
     config = effective_config(
-        [ROOT / "config" / "config.yaml", ROOT / "config" / "ceiling_noise.yaml"],
+        [ROOT / "config" / "config.yaml", overlay("ceiling_noise.yaml")],
         ROOT / "config" / "schema.yaml",
     )
     assert [g for g in grid.eval_groups(config) if g.startswith("ceiling-")] == [

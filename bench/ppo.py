@@ -47,7 +47,7 @@ from robe.geometry.bed import unscale_action
 from robe.model.files import graph_settings
 from robe.model.loading import load_model
 
-DEFAULT_MODEL = Path(__file__).resolve().parents[1] / "tests" / "data" / "gnn2d-500.pt"
+DEFAULT_MODEL = Path(__file__).resolve().parents[1] / "tests" / "fixtures" / "gnn2d-500.pt"
 
 PAPER_TIMESTEPS = 1_000_000
 

@@ -221,12 +221,12 @@ def test_plan_cli_uses_the_shipped_model_by_default(tmp_path, model, capsys, mon
     assert "no model ships" in capsys.readouterr().err
 
 
-TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
+TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
 
 
 @pytest.mark.slow
 def test_planned_action_uncovers_both_lower_legs_in_simulation():
-    """A small trained model (500 training-distribution samples, tests/data/README.md) plans
+    """A small trained model (500 training-distribution samples, tests/fixtures/README.md) plans
     an easy target on an unseen scene; the simulator then executes the plan."""
     from robe.geometry.outcome import score_outcome
     from robe.model.loading import load_model
@@ -291,7 +291,7 @@ def test_the_shipped_model_plans_the_example_scene(tmp_path, capsys):
     info = json.loads(shipped.with_suffix(".metrics.json").read_text())
     assert info["model_sha256"] == sha256(shipped)
     assert shipped.stat().st_size < 1 << 20
-    examples = Path(__file__).resolve().parents[1] / "examples"
+    examples = Path(__file__).resolve().parents[2] / "examples"
     png = tmp_path / "plan.png"
     args = ["plan", "--cloud", str(examples / "cloud.npy"), "--pose"]
     args += [str(examples / "person.json"), "--target", "right_arm", "--iterations", "2"]

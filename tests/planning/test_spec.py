@@ -21,7 +21,7 @@ from robe.planning.settings import NAMED, PlanConfig, planner_settings
 from robe.workflow.config import effective_config, load_schema
 from robe.workflow.planners import main_planner, round_planner
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = ROOT / "config" / "schema.yaml"
 
 

@@ -13,7 +13,7 @@ from robe.evaluation.rollouts import EvalParams, MethodSpec, evaluate_shard
 from robe.workflow import grid
 from robe.workflow.config import ConfigError, effective_config
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = ROOT / "config" / "schema.yaml"
 DEFAULT = ROOT / "config" / "config.yaml"
 

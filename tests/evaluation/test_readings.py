@@ -26,7 +26,7 @@ from robe.planning.spec import planner_name
 from robe.workflow import grid
 from robe.workflow.config import ConfigError, effective_config
 
-ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 
 
 def sheet(z: float = 0.75) -> np.ndarray:

@@ -17,7 +17,7 @@ import yaml
 
 from robe.data.graph import GraphSettings
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_KEYS = ("default", "x-robe-default")
 
 

@@ -18,8 +18,8 @@ from robe.workflow import grid
 from robe.workflow.aggregate import round_planner
 from robe.workflow.config import cross_key_problems, effective_config
 
-TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
-ROOT = Path(__file__).resolve().parents[1]
+TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_round_seeds_are_a_stream_of_their_own():

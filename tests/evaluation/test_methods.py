@@ -16,7 +16,7 @@ from robe.planning import methods as planning
 from robe.workflow import grid
 from robe.workflow.config import effective_config
 
-CONFIG = Path(__file__).resolve().parents[1] / "config"
+CONFIG = Path(__file__).resolve().parents[2] / "config"
 
 
 def test_group_names_round_trip_and_split_at_the_first_dash():

@@ -10,7 +10,7 @@ import pytest
 from docutils import nodes
 from docutils.core import publish_doctree
 
-CAPTIONS = sorted((Path(__file__).resolve().parents[1] / "report").glob("*.rst"))
+CAPTIONS = sorted((Path(__file__).resolve().parents[2] / "report").glob("*.rst"))
 
 
 def problems(text: str) -> list[str]:

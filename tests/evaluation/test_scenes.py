@@ -23,8 +23,8 @@ from robe.evaluation.scenes import (
 from robe.files import sha256, write_json, write_npz
 from robe.sim.settings import DEFAULT
 
-TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
-ROOT = Path(__file__).resolve().parents[1]
+TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def fake_scenes(tmp_path: Path, n: int = 3, **meta) -> Path:

@@ -263,12 +263,12 @@ def test_planning_time_leaves_out_the_simulators(monkeypatch):
         assert 0 < rec["planning_s"] < 1000.0
 
 
-TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
+TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
 
 
 @pytest.mark.slow
 def test_a_real_shard_of_the_loop_beside_single_step_robe(monkeypatch, caplog, tmp_path):
-    """Two settled training scenes, the small trained model of tests/data, single-step RoBE
+    """Two settled training scenes, the small trained model of tests/fixtures, single-step RoBE
     and the loop (at most two actions) under the robot's action space and a small CMA-ES
     budget; the second episode's second plan fails. Every pick-and-place adds 1000 s to the
     clock the timers of its process read, so a planning time that held one would show it."""

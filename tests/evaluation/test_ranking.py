@@ -18,7 +18,7 @@ from robe.evaluation.ranking import (
 )
 from robe.evaluation.scenes import rollout_plan, settle_shard
 
-TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
+TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
 
 
 def scene(sim, pred, kinds=None, k=0, distribution="combo") -> pd.DataFrame:

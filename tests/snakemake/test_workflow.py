@@ -20,7 +20,7 @@ from helpers import overlay
 
 from robe.data.collect import CollectParams, collect_shard
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CI_CONFIG = ROOT / "tests" / "config" / "ci.yaml"
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 

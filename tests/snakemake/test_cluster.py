@@ -2,8 +2,8 @@
 
 The run needs a cluster: the one-node one of ``scripts/slurm-up.sh`` (partition ``local``,
 account ``robe``; other names through ROBE_SLURM_PARTITION and ROBE_SLURM_ACCOUNT). Run it
-with ``pytest -m cluster tests/test_cluster.py``: asked for by its mark like that, a missing
-or broken Slurm fails it, saying why. Selected some other way (``-m slow``, ``-m ""``) it is
+with ``pytest -m cluster tests/snakemake/test_cluster.py``: asked for by its mark like that, a
+missing or broken Slurm fails it, saying why. Selected some other way (``-m slow``, ``-m ""``) it is
 skipped instead, saying why; by default (``-m "not cluster"`` in pyproject's addopts) it is
 not selected at all. docs/cluster.md has the numbers.
 """

@@ -19,13 +19,13 @@ from robe.planning.inputs import load_cloud, load_person
 from robe.planning.problem import Problem, predict_population
 from robe.planning.settings import PlanConfig
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 #: The files kept in the older layout, and the settings they were trained with (the test
 #: model has no graph entry: it was trained on the mesh vertices).
 SHIPPED = {
     **{p: GraphSettings(bed=True) for p in sorted((ROOT / "robe" / "shipped").glob("*.pt"))},
     **{p: GraphSettings() for p in sorted((ROOT / "examples" / "models").glob("*.pt"))},
-    ROOT / "tests" / "data" / "gnn2d-500.pt": LEGACY_GRAPH,
+    ROOT / "tests" / "fixtures" / "gnn2d-500.pt": LEGACY_GRAPH,
 }
 
 

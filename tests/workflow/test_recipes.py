@@ -10,7 +10,7 @@ import yaml
 from robe.workflow.config import effective_config
 from robe.workflow.recipes import RecipeError, expand_recipes, load_recipes
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 RECIPES = ROOT / "config" / "recipes.yaml"
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from robe.workflow.codehash import code_hash, module_closure
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCRIPTS = ROOT / "rules" / "scripts"
 
 

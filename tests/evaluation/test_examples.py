@@ -21,7 +21,7 @@ from robe.evaluation.rollouts import (
 from robe.evaluation.runners import one_action
 from robe.geometry.body import TARGETS
 
-TRAINED = Path(__file__).parent / "data" / "gnn2d-500.pt"
+TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
 
 
 def synthetic(rows: list[tuple[str, str, int, str]]) -> pd.DataFrame:

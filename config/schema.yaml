@@ -325,3 +325,4 @@ properties:
           ceiling: {type: [integer, "null"], minimum: 1}
           headroom: {type: [integer, "null"], minimum: 1}
       action_space: {type: string, enum: [sim, robot], description: Action space of every method.}
+      scene_seed: {type: integer, minimum: 0, description: "Base seed of the evaluation's scenes (default: seed): another number draws a scene stream of its own, on the same models (their data and training follow seed), for a comparison on scenes no earlier choice saw."}

@@ -1,5 +1,7 @@
 # The evaluation grid: every group of methods x distribution, sharded, on paired seeds. Each
-# shard's scenes are settled once (settle_scenes) and restored by every group.
+# shard's scenes are settled once (settle_scenes) and restored by every group. The scenes'
+# base seed is the workflow's unless evaluate.scene_seed draws a stream of their own.
+SCENE_SEED = config["evaluate"].get("scene_seed", config["seed"])
 
 
 rule settle_scenes:
@@ -12,7 +14,7 @@ rule settle_scenes:
         "benchmarks/settle_scenes/{distribution}-{shard}.tsv"
     params:
         rollouts=lambda wildcards: grid.shard_rollouts(config, wildcards.distribution),
-        seed=config["seed"],
+        seed=SCENE_SEED,
         sim=config["sim"],
         code=script_hash("settle_scenes"),
     threads: 1
@@ -34,7 +36,7 @@ rule evaluate:
     params:
         methods=group_methods,
         rollouts=lambda wildcards: grid.group_rollouts(config, wildcards.group, wildcards.distribution),
-        seed=config["seed"],
+        seed=SCENE_SEED,
         action_space=config["evaluate"]["action_space"],
         plan=config["plan"],
         multistep=config["multistep"],

@@ -50,6 +50,7 @@ def canonical_names() -> list[str]:
         ("", "-margin5", "-margin10"),
         ("", "-trust0.05", "-trust0.10"),
         ("", "-jitter0.03"),
+        ("", "-expected0.03"),
         ("", "-iterations3", "-iterations12"),
         ("", "-cloth"),
     ]

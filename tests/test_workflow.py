@@ -377,6 +377,19 @@ def test_the_budget_experiment_plans_each_model_under_every_budget_in_one_job(tm
     assert "results/eval/robe-gnn2d_combo_bed/combo/shard-0.parquet" in out
 
 
+def test_the_expected_coverage_experiment_plans_the_main_row_on_fresh_scenes(tmp_path):
+    """expected.yaml on the default: only the main row trains, and its three planners share
+    one job per shard beside geometric, on two shards of training and combo settled from a
+    scene stream of their own."""
+    out = planned_overlay(tmp_path, "results/tables/differences.md", "expected.yaml")
+    counts = job_counts(out)
+    assert counts["train_model"] == 1
+    assert counts["settle_scenes"] == 2 * 2
+    assert counts["evaluate"] == (1 + 1) * 2 * 2
+    assert "results/eval/robe-gnn2d_bed/combo/shard-1.parquet" in out
+    assert "results/models/gnn2d/model.pt" not in out
+
+
 def test_the_choice_experiment_joins_trained_models_and_trains_no_pair(tmp_path):
     """choose.yaml on the default: the main model and the combo model train (the
     combo one on its ten fresh shards), three search-and-choose variants join them, and

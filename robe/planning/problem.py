@@ -15,6 +15,7 @@ from scipy.spatial import cKDTree
 from robe.data.graph import GraphSettings, build_graph
 from robe.geometry.bed import GRASP_RADIUS, scale_action
 from robe.geometry.cloud import ProcessedCloud, process_observation
+from robe.geometry.expected import coverage_probability, expected_f1, expected_terms_batch
 from robe.geometry.objective import covered, covered_batch, f_score, objective_terms_batch
 from robe.geometry.outcome import TargetPoints
 from robe.geometry.pose import JOINTS
@@ -124,26 +125,32 @@ class Problem:
 
     def f1(self, after: np.ndarray) -> float:
         """The F-score of one coverage after the action (``score``'s last output, one row):
-        the target's points uncovered, the others' kept covered (robe.geometry.objective)."""
+        the target's points uncovered, the others' kept covered (robe.geometry.objective);
+        of expected counts where the row holds probabilities (``cfg.expected``)."""
+        if after.dtype != bool:
+            return float(expected_f1(self.target_mask, self.before, after[None], self.head_mask)[0])
         return float(f_score(self.target_mask, self.before, after, self.head_mask).f1)
 
     def score(self, actions: np.ndarray, displacement: np.ndarray):
-        """Objective terms for (B, 4) metric actions and (B, M, D) predicted displacements."""
+        """Objective terms for (B, 4) metric actions and (B, M, D) predicted displacements;
+        the coverage after, (B, P), is bool, or each point's probability of being covered
+        with ``cfg.expected``."""
         valid = self.grasp_valid(actions)
         disp = np.where(valid[:, None, None], displacement, 0.0)
         final = self.nodes[None] + disp
         after = covered_batch(self.points, final[..., :2], self.cfg.cover_radius)
-        terms = objective_terms_batch(
-            self.points,
-            self.roles,
-            self.target,
-            self.before,
-            after,
-            actions,
-            alpha=self.cfg.alpha,
-            phi=self.cfg.phi,
-            reading=self.cfg.reading,
-        )
+        weights = {"alpha": self.cfg.alpha, "phi": self.cfg.phi, "reading": self.cfg.reading}
+        if self.cfg.expected > 0:
+            p = coverage_probability(
+                self.points, final[..., :2], self.cfg.cover_radius, self.cfg.expected
+            )
+            # A grasp off the cloth moves nothing: its outcome is observed, not predicted.
+            after = np.where(valid[:, None], p, after)
+            terms = expected_terms_batch(self.roles, self.before, after, actions, **weights)
+        else:
+            terms = objective_terms_batch(
+                self.points, self.roles, self.target, self.before, after, actions, **weights
+            )
         total = np.where(self.forbidden(actions), FORBIDDEN, terms.total)
         return total, terms, final, after
 

@@ -62,8 +62,16 @@ class PlanConfig:
     #: Measured no better than the candidate alone, at 4 times the model calls.
     jitter: float = 0.0
     jitter_samples: int = 4
+    #: Score candidates by their expected coverage: each predicted node's position off by a
+    #: Gaussian error of this standard deviation (m, each coordinate), so a body point is
+    #: covered with a probability and O is read from expected counts
+    #: (``robe.geometry.expected``; 0: the hard 5 cm test on the predicted positions). The
+    #: search then cannot gain from predictions that sit just inside the cover radius.
+    expected: float = 0.0
 
     def __post_init__(self) -> None:
+        if not self.expected >= 0:
+            raise ValueError(f"plan expected must be >= 0 m, got {self.expected!r}")
         if self.jitter < 0 or self.jitter_samples < 1:
             raise ValueError(
                 f"plan jitter must be >= 0 with jitter_samples >= 1, got {self.jitter!r} and "

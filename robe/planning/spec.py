@@ -4,7 +4,8 @@ A name is an objective reading (``robe.geometry.objective.READINGS``) and option
 (``PARTS``), each ``-<token>`` or ``-<token><number>`` and each setting one
 ``robe.planning.settings.PlanConfig`` field::
 
-    <reading>[-risk<k>][-warm][-margin<m>][-trust<r>][-jitter<s>][-iterations<n>][-cloth]
+    <reading>[-risk<k>][-warm][-margin<m>][-trust<r>][-jitter<s>][-expected<s>]
+             [-iterations<n>][-cloth]
 
 ``parse`` reads the parts in any order and keeps them as written, so ``str(parse(name))``
 is ``name``; ``planner_name`` writes them in the order above. A config writes that order
@@ -93,6 +94,14 @@ PARTS: tuple[Part, ...] = (
         "score each candidate as its mean over copies jittered by s m",
         "s",
         off="no jitter",
+        unit=" m",
+    ),
+    Part(
+        "expected",
+        "expected",
+        "score expected coverage, each predicted node off by s m (sd, per coordinate)",
+        "s",
+        off="hard coverage",
         unit=" m",
     ),
     # Without it a search keeps the base settings' budget (plan.iterations).
@@ -211,6 +220,7 @@ def planner_name(
     margin: float = 0.0,
     trust: float = 0.0,
     jitter: float = 0.0,
+    expected: float = 0.0,
     iterations: int | None = None,
 ) -> str:
     """The name of a planner with these PlanConfig settings, its parts in ``PARTS``' order
@@ -222,6 +232,7 @@ def planner_name(
         "margin": margin,
         "trust": trust,
         "jitter": jitter,
+        "expected": expected,
         "iterations": iterations,
     }
     parts = []

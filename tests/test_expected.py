@@ -143,3 +143,15 @@ def test_the_shipped_model_plans_the_example_scene_on_expected_coverage(capsys):
     out = json.loads(capsys.readouterr().out)
     assert len(out["action"]) == 4
     assert 0.0 <= out["predicted_f1"] <= 1.0
+
+
+def test_an_ensemble_scores_its_members_on_expected_coverage():
+    from robe.planning.problem import population_objective
+
+    problem = Problem(sheet(), DEFAULT_POSE, DEFAULT_BODY, "lower_body", PlanConfig(expected=0.03))
+    actions, disp = outcomes(problem, n=4, seed=3)
+    one = problem.score(actions, disp)[0]
+    # Two members that agree: the mean is the member's, the spread 0.
+    np.testing.assert_allclose(
+        population_objective(problem, actions, np.stack([disp] * 2), 1.0), one
+    )

@@ -377,17 +377,18 @@ def test_the_budget_experiment_plans_each_model_under_every_budget_in_one_job(tm
     assert "results/eval/robe-gnn2d_combo_bed/combo/shard-0.parquet" in out
 
 
-def test_the_expected_coverage_experiment_plans_the_main_row_on_fresh_scenes(tmp_path):
-    """expected.yaml on the default: only the main row trains, and its three planners share
-    one job per shard beside geometric, on two shards of training and combo settled from a
-    scene stream of their own."""
+def test_the_expected_coverage_experiment_plans_the_shipped_model_on_fresh_scenes(tmp_path):
+    """expected.yaml on the default: the shipped model is read in (nothing collected or
+    trained), and its three planners share one job per shard beside geometric, on two shards
+    of training and combo settled from a scene stream of their own."""
     out = planned_overlay(tmp_path, "results/tables/differences.md", "expected.yaml")
     counts = job_counts(out)
-    assert counts["train_model"] == 1
+    assert "train_model" not in counts
+    assert "collect_shard" not in counts
+    assert counts["import_model"] == 1
     assert counts["settle_scenes"] == 2 * 2
     assert counts["evaluate"] == (1 + 1) * 2 * 2
-    assert "results/eval/robe-gnn2d_bed/combo/shard-1.parquet" in out
-    assert "results/models/gnn2d/model.pt" not in out
+    assert "results/eval/robe-gnn2d_bed_shipped/combo/shard-1.parquet" in out
 
 
 def test_the_choice_experiment_joins_trained_models_and_trains_no_pair(tmp_path):

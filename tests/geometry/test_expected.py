@@ -17,7 +17,7 @@ from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
 from robe.planning.problem import Problem
 from robe.planning.settings import PlanConfig, planner_settings
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def sheet() -> np.ndarray:

@@ -1,4 +1,4 @@
-"""The documentation holds together: the README stays a front page (at most 250 lines) that
+"""The documentation holds together: the README stays a front page (at most 120 lines) that
 links every page under docs/, and every relative link or image in those files points at a
 file that exists and, for a ``#anchor`` into a Markdown file, at one of its headings."""
 
@@ -14,7 +14,7 @@ from helpers import load_docs_script
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 PAGES = sorted((ROOT / "docs").glob("*.md"))
-MAX_README_LINES = 250
+MAX_README_LINES = 120
 
 _FENCE = re.compile(r"^(```|~~~).*?^\1", re.MULTILINE | re.DOTALL)
 _CODE_SPAN = re.compile(r"(`+).+?\1", re.DOTALL)

@@ -123,3 +123,20 @@ def test_readme_tables_check_and_write(tmp_path: Path, capsys) -> None:
     assert rt.main(args) == 1
     assert rt.main([*args, "--write"]) == 1
     assert readme.read_text(encoding="utf-8") == text
+
+
+def test_readme_tables_say_how_much_a_rerun_differs(tmp_path: Path, capsys) -> None:
+    rt = load_docs_script("readme_tables")
+    readme = tmp_path / "README.md"
+    readme.write_text(
+        "<!-- results/tables/t.md -->\n| a |\n| 1.01 ± 0.2 |\n<!-- /results/tables/t.md -->\n",
+        encoding="utf-8",
+    )
+    (tmp_path / "t.md").write_text("| a |\n| 1.02 ± 0.2 |\n", encoding="utf-8")
+    args = ["--tables", str(tmp_path), "--readme", str(readme)]
+    assert rt.main(args) == 1
+    assert "t.md differs" in capsys.readouterr().out
+    assert rt.main([*args, "--tolerance", "0.01"]) == 0
+    assert "1 cells, by 0.01 (within tolerance 0.01)" in capsys.readouterr().out
+    assert rt.difference("| a | 1 |\n", "| b | 1 |\n") == (1, float("inf"))
+    assert rt.difference("| 0.73 ± 0.18 |\n", "| 0.74 ± 0.17 |\n") == (1, 0.01)

@@ -66,6 +66,32 @@ def test_batched_and_sequential_agree(model):
     assert a.objective == pytest.approx(b.objective, abs=1e-4)
 
 
+def test_the_shipped_models_batched_prediction_is_its_training_paths():
+    """The shipped model's bed column is constant in its training data (std 1e-6), so its
+    first layer weighs it by 1e5: the batched prediction normalises before that layer, as
+    training does, and agrees with ``predict`` to float rounding (folding the mean into the
+    bias cancelled terms of 1e5, whose rounding followed the CPU's BLAS kernel)."""
+    from robe.model.files import graph_settings
+    from robe.model.loading import load_model
+    from robe.planning.shipped import default_model
+
+    shipped = load_model(default_model())
+    examples = Path(__file__).resolve().parents[1] / "examples"
+    pose, body = load_person(examples / "person.json")
+    cfg = PlanConfig()
+    problem = Problem(
+        load_cloud(examples / "cloud.npy"), pose, body, "right_arm", cfg, graph_settings(shipped)
+    )
+    assert float(shipped.x_std.min()) <= 1e-5
+    actions = problem.to_metric(np.random.default_rng(0).uniform(-1, 1, (4, 4)))
+    batched = shipped.predict_actions(problem.graph, torch.as_tensor(actions, dtype=torch.float32))
+    d = problem.nodes.shape[1]
+    for k, a in enumerate(actions):
+        g = problem.graph.clone()
+        g.x[:, d : d + 4] = torch.as_tensor(a)
+        torch.testing.assert_close(batched[k], shipped.predict(g), atol=1e-6, rtol=0)
+
+
 def test_grasps_near_head_are_forbidden():
     problem = Problem(sheet(), DEFAULT_POSE, DEFAULT_BODY, "upper_body", PlanConfig())
     head = DEFAULT_POSE.reshape(14, 2)[JOINTS.index("head")]

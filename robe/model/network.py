@@ -420,17 +420,17 @@ class ClothDynamics(nn.Module):
             chunk = len(actions) if dev.type == "cuda" else 1
         n, d, chunk = graph.num_nodes, c.dim, max(1, chunk)
         with torch.inference_mode():
-            # The first layer on normalised features (x P^T + a Q^T - m) / s, split into a
-            # per-graph position term and a per-candidate action term.
+            # The first layer on normalised features (x P^T + a Q^T - m) / s: per graph the
+            # position part less m, per candidate the action part, each normalised first as in
+            # training (folding m / s into the bias cancels terms of 1e5 for a column whose s
+            # is 1e-6, and their rounding then follows the CPU's BLAS kernel).
             lin = self.node_encoder.first
-            w = lin.weight / self.x_std  # (H, F)
             fmap = self.feature_map
             # Per graph: the position and any per-node columns after the action.
             static = torch.cat([graph.x[:, :d], graph.x[:, d + ACTION_DIM :]], dim=1).to(dev)
             fixed = torch.cat([fmap[:, :d], fmap[:, d + ACTION_DIM :]], dim=1)
-            bias = lin.bias - w @ self.x_mean
-            z_pos = F.linear(static, w @ fixed, bias)  # (M, H)
-            z_act = F.linear(actions, w @ fmap[:, d : d + ACTION_DIM])  # (B, H)
+            z_pos = F.linear((static @ fixed.T - self.x_mean) / self.x_std, lin.weight, lin.bias)
+            z_act = F.linear(actions @ fmap[:, d : d + ACTION_DIM].T / self.x_std, lin.weight)
             e_n = (graph.edge_attr.to(dev) - self.e_mean) / self.e_std
             e = self.edge_encoder(e_n)  # (E, H_e)
             edge_index = graph.edge_index.to(dev)

@@ -1,4 +1,4 @@
-"""The documentation holds together: the README stays a front page (at most 250 lines) that
+"""The documentation holds together: the README stays a front page (at most 120 lines) that
 links every page under docs/; each reference page under docs/ is at most 300 lines; every
 experiment under experiments/ has a findings page listed in the index, and its overlays carry
 no measured figure in their comments (nor do config/'s); and every relative link or image in
@@ -21,7 +21,7 @@ EXPERIMENTS = ROOT / "experiments"
 FINDINGS = sorted(EXPERIMENTS.glob("*/README.md"))
 OVERLAYS = sorted(EXPERIMENTS.glob("*/*.yaml"))
 CONFIGS = sorted((ROOT / "config").glob("*.yaml"))
-MAX_README_LINES = 250
+MAX_README_LINES = 120
 MAX_PAGE_LINES = 300
 
 _FENCE = re.compile(r"^(```|~~~).*?^\1", re.MULTILINE | re.DOTALL)
@@ -239,3 +239,20 @@ def test_write_tables_fills_an_experiments_page(tmp_path: Path, capsys) -> None:
     before = page.read_text(encoding="utf-8")
     assert wt.main(args) == 1
     assert page.read_text(encoding="utf-8") == before
+
+
+def test_readme_tables_say_how_much_a_rerun_differs(tmp_path: Path, capsys) -> None:
+    rt = load_docs_script("readme_tables")
+    readme = tmp_path / "README.md"
+    readme.write_text(
+        "<!-- results/tables/t.md -->\n| a |\n| 1.01 ± 0.2 |\n<!-- /results/tables/t.md -->\n",
+        encoding="utf-8",
+    )
+    (tmp_path / "t.md").write_text("| a |\n| 1.02 ± 0.2 |\n", encoding="utf-8")
+    args = ["--tables", str(tmp_path), "--readme", str(readme)]
+    assert rt.main(args) == 1
+    assert "t.md differs" in capsys.readouterr().out
+    assert rt.main([*args, "--tolerance", "0.01"]) == 0
+    assert "1 cells, by 0.01 (within tolerance 0.01)" in capsys.readouterr().out
+    assert rt.difference("| a | 1 |\n", "| b | 1 |\n") == (1, float("inf"))
+    assert rt.difference("| 0.73 ± 0.18 |\n", "| 0.74 ± 0.17 |\n") == (1, 0.01)

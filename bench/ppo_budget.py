@@ -32,6 +32,8 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 
 def main() -> None:
+    from robe.evaluation.methods import BY_NAME
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--targets", nargs="+", default=["upper_body"])
     parser.add_argument("--timesteps", type=int, default=200, help="the full budget")
@@ -39,7 +41,7 @@ def main() -> None:
     parser.add_argument("--distribution", default="training")
     parser.add_argument("--shard", type=int, default=0, help="evaluation shard of the scenes")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--env", choices=("sim", "model"), default="sim")
+    parser.add_argument("--env", choices=BY_NAME["ppo"].choices, default="sim")
     parser.add_argument("--n-steps", type=int, default=None, help="PPO rollout per update")
     parser.add_argument("--batch-size", type=int, default=None, help="PPO minibatch")
     parser.add_argument("--budgets", type=int, nargs="*", default=None, help="snapshots kept")

@@ -149,6 +149,7 @@ def work(config: dict) -> dict[str, dict[str, float]]:
     from robe.data.dataset import SplitSettings, split_indices
     from robe.geometry.body import TARGETS
     from robe.workflow import grid
+    from robe.workflow.variants import TRAINED, of_kind
 
     data, ev = config["data"], config["evaluate"]
     per = data["samples_per_shard"]
@@ -161,9 +162,8 @@ def work(config: dict) -> dict[str, dict[str, float]]:
     split = data["split"]
     n_train = len(split_indices(data["shards"]["training"] * per, SplitSettings(**split))["train"])
     out["train_model"] = {}
-    for v, spec in config["models"].items():
-        if "file" in spec or "ensemble_of" in spec:
-            continue
+    for v in of_kind(config, TRAINED):
+        spec = config["models"][v]
         samples = min(spec.get("train_samples") or n_train, n_train)
         out["train_model"][v] = samples * spec.get("epochs", config["train"]["epochs"])
     methods = ev["methods"]

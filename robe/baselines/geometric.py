@@ -282,7 +282,7 @@ def geometric_action(
     """Plan the geometric baseline's pick-and-place for ``target`` (see the module docstring).
 
     Args:
-        pose: (28,) or (14, 2) joint positions in ``robe.geometry.body.JOINTS`` order, bed frame.
+        pose: (28,) or (14, 2) joint positions in ``robe.geometry.pose.JOINTS`` order, bed frame.
         cloud: (M, 3) the observed blanket in the bed frame (the simulator's surface points,
             or a depth camera's); (M, 2) is taken to be all top surface; M may be 0.
         target: one of ``robe.geometry.body.TARGETS``.

@@ -27,6 +27,7 @@ import pandas as pd
 
 from robe.evaluation.bootstrap import paired_differences
 from robe.evaluation.formats import to_csv, to_markdown
+from robe.evaluation.methods import UPPER_BOUNDS
 from robe.evaluation.records import (
     DISTRIBUTION_NAMES,
     NOISE_LEVEL,
@@ -115,7 +116,7 @@ def readings_long(
 ) -> pd.DataFrame:
     """One row per (distribution, planner) that has a ceiling or headroom row."""
     df = with_labels(df, main_variant, main_planner)
-    bounds = df[df["method"].isin(["ceiling", "headroom"])]
+    bounds = df[df["method"].isin(UPPER_BOUNDS)]
     planners = sorted(set(bounds["planner"]), key=lambda p: (p != main_planner, p))
     best = df.copy()
     best["f1"] = best["f1_best_seen"]

@@ -197,7 +197,7 @@ def load_records(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> pd.D
 
 
 #: Display names of the PPO policies' training environments.
-PPO_ENVIRONMENTS = {env: f"PPO ({env})" for env in BY_NAME["ppo"].choices}
+PPO_ENVIRONMENTS = {env: f"{BY_NAME['ppo'].label} ({env})" for env in BY_NAME["ppo"].choices}
 
 
 def method_label(
@@ -251,12 +251,13 @@ def labels_of(df: pd.DataFrame, main_variant: str | None, main_planner: str | No
 def label_order(labels: Iterable[str]) -> list[str]:
     """RoBE, RoBE multi-step, the other RoBE rows (sorted), the PPO rows, Geometric."""
     labels = set(labels)
-    multi = sorted(x for x in labels if x.startswith("RoBE multi-step"))
-    variants = multi + sorted(x for x in labels if x.startswith("RoBE ("))
-    ppo = [x for x in (*PPO_ENVIRONMENTS.values(), "PPO") if x in labels]
-    ppo += sorted(x for x in labels if x.startswith("PPO (") and x not in ppo)
+    robe, ppo_label = BY_NAME["robe"].label, BY_NAME["ppo"].label
+    multi = sorted(x for x in labels if x.startswith(BY_NAME["robe_multi"].label))
+    variants = multi + sorted(x for x in labels if x.startswith(f"{robe} ("))
+    ppo = [x for x in (*PPO_ENVIRONMENTS.values(), ppo_label) if x in labels]
+    ppo += sorted(x for x in labels if x.startswith(f"{ppo_label} (") and x not in ppo)
     bounds = sorted(x for x in labels if x.startswith(tuple(f"{b} (" for b in BOUND_LABELS)))
-    order = ["RoBE", *variants, *ppo, "Geometric", *bounds]
+    order = [robe, *variants, *ppo, BY_NAME["geometric"].label, *bounds]
     return [x for x in order if x in labels]
 
 

@@ -7,7 +7,7 @@ A graph carries x = [position (D), action (4) = grasp xy, release xy] on every n
 ``"relative"`` (D + 2): [position_xy - grasp, z (3D only), release - grasp]: every node seen
     from the grasp, so a pull is the same input wherever on the bed it happens (a shifted
     blanket gives the model nothing it has not seen). The physics is not quite translation
-    invariant (bed edges, the body underneath), which the ablation in docs/model.md measures.
+    invariant (bed edges, the body underneath), which the ablation measures (experiments/ablation).
 
 Both are linear in (position, action), so the planner's batched prediction can still split
 the first layer into a per-graph position term and a per-candidate action term. A

@@ -164,7 +164,7 @@ def load_person(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     """(pose (28,), body (9,)) from a JSON file ``{"pose": [...28], "body": [...9]}``.
 
     ``pose`` may also be a mapping joint name -> [x, y] and ``body`` a mapping measurement
-    name -> radius (names as ``robe.geometry.body.JOINTS`` and ``robe.geometry.body.MEASUREMENTS``).
+    name -> radius (names as ``robe.geometry.pose.JOINTS`` and ``robe.geometry.body.MEASUREMENTS``).
     """
     path = _readable(path)
     try:

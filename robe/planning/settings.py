@@ -53,7 +53,7 @@ class PlanConfig:
     #: With the geometric start: search only actions within this distance (m, on each of
     #: the four coordinates) of the rule's action (0: the whole action space). The model
     #: scores the rule's action without bias and over-rates the moves the search adds; a
-    #: box lowers that bias but measured no gain in F1 (docs/planning.md).
+    #: box lowers that bias but measured no gain in F1 (experiments/guards).
     trust: float = 0.0
     #: Score each candidate as the mean objective of itself and ``jitter_samples - 1``
     #: copies moved by Gaussian offsets of this standard deviation (m, each coordinate; the

@@ -4,8 +4,7 @@
 written there but taken from the code, so that each has one home:
 
 * names: a schema node ``{x-robe-names: distributions}`` becomes ``enum: [...]`` of the
-  simulator's distributions (likewise targets, methods, readings, devices, selections),
-  ``x-robe-default: distributions`` a default listing them all, and
+  simulator's distributions (likewise targets, methods, readings, devices, selections), and
   ``x-robe-pattern: planners`` the ``pattern`` of a planner's name (``PATTERNS``);
 * defaults of the sections that configure a dataclass (``plan``: ``PlanConfig``, ``ppo``:
   ``PPOConfig``, ``train``: ``TrainConfig``): each property's default is the dataclass
@@ -76,9 +75,6 @@ def _resolve_names(node: Any) -> Any:
         name = node.pop("x-robe-names", None)
         if name is not None:
             node["enum"] = list(NAMES[name])
-        name = node.pop("x-robe-default", None)
-        if name is not None:
-            node["default"] = list(NAMES[name])
         name = node.pop("x-robe-pattern", None)
         if name is not None:
             node["pattern"] = PATTERNS[name]
@@ -220,7 +216,7 @@ def cross_key_problems(config: dict) -> list[str]:
     if "ppo_model" in ev["methods"]:
         if ppo_model not in models:
             problems.append(f"ppo_model.model: unknown model variant {ppo_model!r} (see models)")
-        elif models[ppo_model].get("mode", "2d") != "2d":
+        elif models[ppo_model]["mode"] != "2d":  # the schema's default filled in
             problems.append(f"ppo_model.model: {ppo_model!r} is not a 2D model")
     return problems
 

@@ -190,7 +190,7 @@ def eval_groups(config: dict) -> list[str]:
 
 
 def group_methods(config: dict, group: str) -> list[dict]:
-    """The methods one group evaluates (``robe.evaluation.rollouts.MethodSpec`` fields)."""
+    """The methods one group evaluates (``robe.evaluation.runners.common.MethodSpec`` fields)."""
     ev = config["evaluate"]
     m, variant = parse_group(group)
     kind = m.name
@@ -281,7 +281,7 @@ def group_distributions(config: dict, group: str) -> list[str]:
 
 
 def diagnostics(config: dict) -> dict:
-    """The upper bounds' budgets (``robe.evaluation.rollouts.EvalParams.diagnostics``)."""
+    """The upper bounds' budgets (``robe.evaluation.runners.common.EvalParams.diagnostics``)."""
     ev = config["evaluate"]
     keys = {
         "ceiling": ("iterations", "population", "noise", "noise_samples"),

@@ -215,6 +215,9 @@ def record(**fields) -> dict:
 
 ROOT = Path(__file__).resolve().parents[1]
 CI_CONFIG = ROOT / "tests" / "config" / "ci.yaml"
+#: Files the tests read: the small trained model and the example scene.
+TRAINED = ROOT / "tests" / "fixtures" / "gnn2d-500.pt"
+EXAMPLES = ROOT / "examples"
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 
 

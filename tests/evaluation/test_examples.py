@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 import pytest
-from helpers import record
+from helpers import TRAINED, record
 
 from robe.evaluation.examples import figure_examples, pick_examples
 from robe.evaluation.records import load_records
@@ -20,8 +18,6 @@ from robe.evaluation.rollouts import (
 )
 from robe.evaluation.runners import one_action
 from robe.geometry.body import TARGETS
-
-TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
 
 
 def synthetic(rows: list[tuple[str, str, int, str]]) -> pd.DataFrame:

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import TRAINED
 
 from robe.evaluation.ranking import (
     RankingError,
@@ -17,8 +16,6 @@ from robe.evaluation.ranking import (
     simulate_fixed,
 )
 from robe.evaluation.scenes import rollout_plan, settle_shard
-
-TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
 
 
 def scene(sim, pred, kinds=None, k=0, distribution="combo") -> pd.DataFrame:

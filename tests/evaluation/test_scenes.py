@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import TRAINED
 
 from robe.evaluation.examples import figure_examples
 from robe.evaluation.records import load_records
@@ -23,7 +24,6 @@ from robe.evaluation.scenes import (
 from robe.files import sha256, write_json, write_npz
 from robe.sim.settings import DEFAULT
 
-TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
 ROOT = Path(__file__).resolve().parents[2]
 
 

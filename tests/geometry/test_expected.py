@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import json
 from dataclasses import asdict, replace
-from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import EXAMPLES
 
 from robe.cli import main
 from robe.geometry.expected import coverage_probability, expected_f1, expected_terms_batch
@@ -16,8 +16,6 @@ from robe.geometry.objective import READINGS, covered_batch, f1_batch, objective
 from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
 from robe.planning.problem import Problem
 from robe.planning.settings import PlanConfig, planner_settings
-
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def sheet() -> np.ndarray:

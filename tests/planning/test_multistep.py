@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
-from helpers import FoldScene, StandInModel, World, hand_off_the_bed, still, tiny_model
+from helpers import TRAINED, FoldScene, StandInModel, World, hand_off_the_bed, still, tiny_model
 
 from robe.geometry.objective import f_score
 from robe.model.files import graph_settings
@@ -261,9 +260,6 @@ def test_planning_time_leaves_out_the_simulators(monkeypatch):
     assert spent[0] >= 2000.0  # both methods acted
     for rec in got.values():
         assert 0 < rec["planning_s"] < 1000.0
-
-
-TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
 
 
 @pytest.mark.slow

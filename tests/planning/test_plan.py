@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import json
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
+from helpers import EXAMPLES, TRAINED
 
 from robe.cli import main
 from robe.geometry.bed import ACTION_SPACES
@@ -76,7 +76,7 @@ def test_the_shipped_models_batched_prediction_is_its_training_paths():
     from robe.planning.shipped import default_model
 
     shipped = load_model(default_model())
-    examples = Path(__file__).resolve().parents[1] / "examples"
+    examples = EXAMPLES
     pose, body = load_person(examples / "person.json")
     cfg = PlanConfig()
     problem = Problem(
@@ -247,9 +247,6 @@ def test_plan_cli_uses_the_shipped_model_by_default(tmp_path, model, capsys, mon
     assert "no model ships" in capsys.readouterr().err
 
 
-TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
-
-
 @pytest.mark.slow
 def test_planned_action_uncovers_both_lower_legs_in_simulation():
     """A small trained model (500 training-distribution samples, tests/fixtures/README.md) plans
@@ -317,7 +314,7 @@ def test_the_shipped_model_plans_the_example_scene(tmp_path, capsys):
     info = json.loads(shipped.with_suffix(".metrics.json").read_text())
     assert info["model_sha256"] == sha256(shipped)
     assert shipped.stat().st_size < 1 << 20
-    examples = Path(__file__).resolve().parents[2] / "examples"
+    examples = EXAMPLES
     png = tmp_path / "plan.png"
     args = ["plan", "--cloud", str(examples / "cloud.npy"), "--pose"]
     args += [str(examples / "person.json"), "--target", "right_arm", "--iterations", "2"]

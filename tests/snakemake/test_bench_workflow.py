@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from helpers import CI_CONFIG
+
 SCRIPT = Path(__file__).resolve().parents[2] / "bench" / "workflow.py"
 HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
 
@@ -88,7 +90,7 @@ def test_projection_scales_each_job_by_its_work(tmp_path):
     for the evaluation and settling jobs): projecting the same sizes gives the run back, and
     twice the samples per shard twice the collection."""
     bench = _load_bench()
-    ci = Path(__file__).resolve().parents[1] / "config" / "ci.yaml"
+    ci = CI_CONFIG
     ran = bench._effective([ci])
     for rule, jobs in bench.work(ran).items():
         (tmp_path / rule).mkdir()

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import overlay
+from helpers import TRAINED, overlay
 
 from robe.data.aggregate import RoundParams, collect_round_shard, round_seeds
 from robe.data.collect import SHARD_KEYS, CollectParams, collect_shard, load_shard
@@ -18,7 +18,6 @@ from robe.workflow import grid
 from robe.workflow.aggregate import round_planner
 from robe.workflow.config import cross_key_problems, effective_config
 
-TRAINED = Path(__file__).resolve().parents[1] / "fixtures" / "gnn2d-500.pt"
 ROOT = Path(__file__).resolve().parents[2]
 
 

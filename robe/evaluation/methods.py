@@ -24,7 +24,7 @@ KEYS: dict[str, str] = {
     "variants": "[A-Za-z0-9_]+",
     "main_variant": "[A-Za-z0-9_]+",
     "choices": "",
-    "readings": "[a-z-]+",
+    "readings": "[a-z0-9.-]+",
 }
 #: What an evaluation job reads besides its scenes: nothing, the group's dynamics model and
 #: its training run, or the ten PPO policies of its environment.

@@ -193,11 +193,29 @@ def _bool_array(x: Any, shape: tuple[int | str, ...], name: str) -> np.ndarray:
     x = np.asarray(x)
     if x.dtype != bool:
         raise ValueError(f"{name} must be a bool array, got dtype {x.dtype}")
+    return _shaped(x, shape, name)
+
+
+def _shaped(x: np.ndarray, shape: tuple[int | str, ...], name: str) -> np.ndarray:
     if x.ndim != len(shape) or any(
         not isinstance(want, str) and want != got for want, got in zip(shape, x.shape, strict=True)
     ):
         raise ValueError(f"{name} must have shape {tuple(shape)}, got {x.shape}")
     return x
+
+
+def _coverage_after(x: Any, shape: tuple[int | str, ...], name: str) -> np.ndarray:
+    """A population's coverage after the action as float: bool (the hard test), or each
+    point's probability of being covered (``robe.geometry.expected``), which makes every
+    count below an expected count. Where the input is bool the numbers are the hard ones."""
+    x = np.asarray(x)
+    if x.dtype == bool:
+        return _shaped(x, shape, name).astype(float)
+    if not np.issubdtype(x.dtype, np.floating):
+        raise ValueError(f"{name} must be a bool or probability array, got dtype {x.dtype}")
+    if np.any((x < 0) | (x > 1)):
+        raise ValueError(f"{name} must hold probabilities in [0, 1]")
+    return _shaped(x, shape, name)
 
 
 def objective_terms_batch(
@@ -216,6 +234,8 @@ def objective_terms_batch(
     reading: str = DEFAULT_READING,
 ) -> ObjectiveTerms:
     """Terms of O for a population: ``covered_after`` (B, P), ``actions`` (B, 4) -> (B,) each.
+    ``covered_after`` is bool, or each point's probability of being covered, which reads every
+    count of O as an expected count (``robe.geometry.expected``).
 
     ``covered_before`` is (P,), shared by the population; the paper reading ignores it (it may
     be None). Actions are (grasp x, grasp y, release x, release y) in metres.
@@ -224,7 +244,7 @@ def objective_terms_batch(
         raise ValueError(f"unknown reading {reading!r}; valid readings: {', '.join(READINGS)}")
     roles = _roles(points, segments_or_roles, target)
     n = len(roles.target)
-    after = _bool_array(covered_after, ("B", n), "covered_after")
+    after = _coverage_after(covered_after, ("B", n), "covered_after")
     actions = np.asarray(actions, dtype=float)
     if actions.shape != (len(after), 4):
         raise ValueError(f"actions must have shape ({len(after)}, 4), got {actions.shape}")
@@ -235,22 +255,22 @@ def objective_terms_batch(
 
     n_t, n_h = roles.target.sum(), roles.head.sum()
     n_other = n - n_t  # |chi_n| + |chi_h|
-    bare = ~after
-    o_t = alpha * (bare & roles.target).sum(axis=1) / n_t
+    bare = 1.0 - after
+    o_t = alpha * (bare * roles.target).sum(axis=1) / n_t
     # (0.0 - x keeps a zero penalty at +0.0.)
     if reading == "fscore":
         o_t = alpha * f1_batch(roles.target, before, after, roles.head)
         penalised, scale = np.zeros_like(bare), 0.0
-        head_count = (after & ~before & roles.head).sum(axis=1)
+        head_count = (after * (~before & roles.head)).sum(axis=1)
     elif reading == "paper":
         xi = n_t / (XI_DISTANCE * n_other) if n_other else 0.0  # Xi
-        penalised, scale = bare & roles.nontarget, phi / 100 * xi
-        head_count = (after & roles.head).sum(axis=1)
+        penalised, scale = bare * roles.nontarget, phi / 100 * xi
+        head_count = (after * roles.head).sum(axis=1)
     else:
-        penalised = bare & before & roles.nontarget
+        penalised = bare * (before & roles.nontarget)
         scale = phi / (XI_DISTANCE * n_other) if n_other else 0.0
-        head_count = (after & ~before & roles.head).sum(axis=1)
-    o_n = 0.0 - scale * np.where(penalised, roles.distance, 0.0).sum(axis=1)
+        head_count = (after * (~before & roles.head)).sum(axis=1)
+    o_n = 0.0 - scale * (penalised * roles.distance).sum(axis=1)
     o_h = 0.0 - head_weight * alpha * head_count / n_h if n_h else np.zeros(len(after))
     length = np.linalg.norm(actions[:, 2:] - actions[:, :2], axis=1)
     too_long = length > max_length if reading == "paper" else length >= max_length
@@ -317,7 +337,8 @@ class FScore(NamedTuple):
 
 def gamma(rho: Any, w: float) -> Any:
     """sum_{i=1}^{rho} min(w i, 1), in closed form: w k (k + 1) / 2 + (rho - k), k = min(rho,
-    floor(1 / w)). Vectorised over integer ``rho``."""
+    floor(1 / w)). Vectorised over ``rho``; a real count (an expected one) reads the same
+    closed form, continuous and exact at integers."""
     rho = np.asarray(rho)
     if np.any(rho < 0):
         raise ValueError(f"rho must be >= 0, got {rho}")
@@ -336,18 +357,21 @@ def f1_batch(
     target_mask: Any, covered_before: Any, covered_after: Any, head_mask: Any
 ) -> np.ndarray:
     """(B,) F1 of the reference reading (``f_score``) for a population: masks (P,) bool,
-    ``covered_after`` (B, P) bool; the same numbers as ``f_score`` outcome by outcome."""
+    ``covered_after`` (B, P) bool, or probabilities for the F-score of expected counts (a
+    ratio of expectations, not the expected F-score); the same numbers as ``f_score``
+    outcome by outcome where it is bool."""
     t = _bool_array(target_mask, ("P",), "target_mask")
     n = len(t)
     before = _bool_array(covered_before, (n,), "covered_before")
-    after = _bool_array(covered_after, ("B", n), "covered_after")
+    after = _coverage_after(covered_after, ("B", n), "covered_after")
     h = _bool_array(head_mask, (n,), "head_mask")
     nontarget = ~t & ~h
     n_t = int(t.sum())
     covered_nontarget = int((before & nontarget).sum())
     w = n_t / (n_t + covered_nontarget) if n_t + covered_nontarget else 0.0
-    tp = (~after & t).sum(axis=1)
-    fp = np.asarray(gamma((~after & before & nontarget).sum(axis=1), w), dtype=float)
+    bare = 1.0 - after
+    tp = (bare * t).sum(axis=1)
+    fp = np.asarray(gamma((bare * (before & nontarget)).sum(axis=1), w), dtype=float)
     denom = tp + 0.5 * (fp + (n_t - tp))
     return np.divide(tp, denom, out=np.zeros(len(after)), where=denom > 0)
 

@@ -15,8 +15,14 @@ from scipy.spatial import cKDTree
 from robe.data.graph import GraphSettings, build_graph
 from robe.geometry.bed import GRASP_RADIUS, scale_action
 from robe.geometry.cloud import ProcessedCloud, process_observation
-from robe.geometry.expected import coverage_probability, expected_f1, expected_terms_batch
-from robe.geometry.objective import covered, covered_batch, f_score, objective_terms_batch
+from robe.geometry.expected import coverage_probability
+from robe.geometry.objective import (
+    covered,
+    covered_batch,
+    f1_batch,
+    f_score,
+    objective_terms_batch,
+)
 from robe.geometry.outcome import TargetPoints
 from robe.geometry.pose import JOINTS
 from robe.planning.settings import PlanConfig
@@ -128,7 +134,7 @@ class Problem:
         the target's points uncovered, the others' kept covered (robe.geometry.objective);
         of expected counts where the row holds probabilities (``cfg.expected``)."""
         if after.dtype != bool:
-            return float(expected_f1(self.target_mask, self.before, after[None], self.head_mask)[0])
+            return float(f1_batch(self.target_mask, self.before, after[None], self.head_mask)[0])
         return float(f_score(self.target_mask, self.before, after, self.head_mask).f1)
 
     def score(self, actions: np.ndarray, displacement: np.ndarray):
@@ -146,11 +152,9 @@ class Problem:
             )
             # A grasp off the cloth moves nothing: its outcome is observed, not predicted.
             after = np.where(valid[:, None], p, after)
-            terms = expected_terms_batch(self.roles, self.before, after, actions, **weights)
-        else:
-            terms = objective_terms_batch(
-                self.points, self.roles, self.target, self.before, after, actions, **weights
-            )
+        terms = objective_terms_batch(
+            self.points, self.roles, self.target, self.before, after, actions, **weights
+        )
         total = np.where(self.forbidden(actions), FORBIDDEN, terms.total)
         return total, terms, final, after
 

@@ -56,6 +56,9 @@ def test_the_group_wildcard_matches_every_group_of_every_overlay_and_nothing_els
             assert pattern.fullmatch(group), group
             m, key = methods.parse_group(group)
             assert methods.group_name(m.name, key) == group
+    # A ceiling's planner may carry numbered parts (any name the schema's pattern admits).
+    for planner in ("fscore-warm-margin10", "fscore-warm-jitter0.03", "fscore-expected0.035"):
+        assert pattern.fullmatch(f"ceiling-{planner}"), planner
     for bad in ("ppo-real", "robe", "ceiling", "geometric-x", "robe-a-b"):
         assert not pattern.fullmatch(bad), bad
 

@@ -11,7 +11,7 @@ import pytest
 from helpers import EXAMPLES
 
 from robe.cli import main
-from robe.geometry.expected import coverage_probability, expected_f1, expected_terms_batch
+from robe.geometry.expected import coverage_probability
 from robe.geometry.objective import READINGS, covered_batch, f1_batch, objective_terms_batch
 from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
 from robe.planning.problem import Problem
@@ -80,9 +80,10 @@ def test_certain_probabilities_give_the_hard_terms(problem):
         problem.points, problem.roles, problem.target, problem.before, after, actions,
         reading=problem.cfg.reading,
     )  # fmt: skip
-    soft = expected_terms_batch(
-        problem.roles, problem.before, after.astype(float), actions, reading=problem.cfg.reading
-    )
+    soft = objective_terms_batch(
+        problem.points, problem.roles, problem.target, problem.before, after.astype(float),
+        actions, reading=problem.cfg.reading,
+    )  # fmt: skip
     for k, v in asdict(hard).items():
         np.testing.assert_allclose(asdict(soft)[k], v, rtol=1e-12, atol=1e-9)
 
@@ -112,7 +113,7 @@ def test_expected_counts_lie_between_none_and_all_points():
     assert np.all((p >= 0) & (p <= 1))
     bare = (1 - p) * problem.target_mask
     assert np.all((bare.sum(1) >= 0) & (bare.sum(1) <= problem.target_mask.sum()))
-    f1 = expected_f1(problem.target_mask, problem.before, p, problem.head_mask)
+    f1 = f1_batch(problem.target_mask, problem.before, p, problem.head_mask)
     assert np.all((f1 >= 0) & (f1 <= 1))
     assert problem.f1(p[0]) == pytest.approx(f1[0])
     # At distance 0 a point is covered with Phi(radius / sigma), at the radius with 1/2.
@@ -122,7 +123,7 @@ def test_expected_counts_lie_between_none_and_all_points():
     # The reference F-score of hard rows, read as probabilities, is the hard one.
     hard = p > 0.5
     np.testing.assert_allclose(
-        expected_f1(problem.target_mask, problem.before, hard.astype(float), problem.head_mask),
+        f1_batch(problem.target_mask, problem.before, hard.astype(float), problem.head_mask),
         f1_batch(problem.target_mask, problem.before, hard, problem.head_mask),
     )
 

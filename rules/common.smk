@@ -17,6 +17,7 @@ VARIANTS = list(variants(config))
 ENSEMBLES = of_kind(config, "ensemble")
 IMPORTED = of_kind(config, "imported")
 PAIRS = of_kind(config, "pair")
+COVERAGE = of_kind(config, "coverage")
 TRAINED = of_kind(config, "trained")
 ROUNDS = grid.round_variants(config)
 EXTRA = grid.extra_variants(config)
@@ -69,6 +70,21 @@ def pair_model(role):
     """An input function: the model file of a search-and-choose variant's searcher or
     chooser (role: search_with, choose_with)."""
     return lambda wildcards: f"results/models/{config['models'][wildcards.variant][role]}/model.pt"
+
+
+def coverage_trunk(wildcards):
+    """An input function: the model file of a coverage variant's trunk."""
+    return f"results/models/{config['models'][wildcards.variant]['coverage_of']}/model.pt"
+
+
+def coverage_manifest(wildcards):
+    """An input function: the dataset a coverage variant's head learns from."""
+    return grid.coverage_manifest(config, wildcards.variant)
+
+
+def coverage_shards(ext):
+    """An input function: a coverage variant's own shards."""
+    return lambda wildcards: grid.coverage_shards(config, wildcards.variant, ext)
 
 
 def training_manifest(wildcards):

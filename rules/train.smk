@@ -1,7 +1,7 @@
 # Dynamics models: one tracking store, then one training job per configured variant; an
 # ensemble variant combines its members (ordinary variants, one job each); a
 # search-and-choose variant joins two trained ones; a variant with a `file` is read from it
-# instead of trained.
+# instead of trained; a coverage variant trains a head on its trunk's predictions.
 
 
 rule mlflow_setup:
@@ -115,3 +115,48 @@ rule import_model:
     threads: 1
     script:
         "scripts/import_model.py"
+
+
+rule merge_coverage:
+    wildcard_constraints:
+        variant=constraint(COVERAGE),
+    input:
+        npz=coverage_shards("npz"),
+        meta=coverage_shards("json"),
+    output:
+        manifest="results/data/coverage/{variant}/manifest.json",
+    log:
+        "logs/merge_coverage/{variant}.log",
+    params:
+        split=config["data"]["split"],
+        code=script_hash("merge_data"),
+    threads: 1
+    priority: 10
+    script:
+        "scripts/merge_data.py"
+
+
+rule train_coverage:
+    wildcard_constraints:
+        variant=constraint(COVERAGE),
+    input:
+        trunk=coverage_trunk,
+        manifest=coverage_manifest,
+        heldout=grid.heldout_manifests(config),
+        store="results/mlflow/experiment.json",
+    output:
+        model="results/models/{variant}/model.pt",
+        run="results/models/{variant}/run.json",
+        metrics="results/models/{variant}/metrics.json",
+    log:
+        "logs/train_coverage/{variant}.log",
+    benchmark:
+        "benchmarks/train_coverage/{variant}.tsv"
+    params:
+        spec=variant_config,
+        tracking=config["mlflow"],
+        code=script_hash("train_coverage"),
+    threads: 1
+    priority: 10
+    script:
+        "scripts/train_coverage.py"

@@ -220,11 +220,14 @@ def rank_variant(
 def predicted_f1(model, problem, actions: np.ndarray) -> np.ndarray:
     """The model's predicted F1 of each action, as the planner reports a plan's: for an
     ensemble, the mean of its members' F1, each member's prediction scored on its own."""
-    from robe.planning.problem import predict_population
+    from robe.planning.problem import predict_population, predicted_coverage
 
     disp = predict_population(model, problem, actions)
     members = disp if disp.ndim == 4 else disp[None]  # (K, B, M, D)
-    f1 = [[problem.f1(a) for a in problem.score(actions, d)[3]] for d in members]
+    scored = [
+        problem.score(actions, d, predicted_coverage(model, problem, actions, d)) for d in members
+    ]
+    f1 = [[problem.f1(a) for a in s[3]] for s in scored]
     return np.mean(f1, axis=0)
 
 

@@ -22,6 +22,7 @@ from robe.planning.problem import (
     Problem,
     population_objective,
     predict_population,
+    predicted_coverage,
 )
 from robe.planning.settings import PlanConfig
 
@@ -266,7 +267,8 @@ def plan(
             tried = np.clip(actions[:, None, :] + offsets[None], problem.low, problem.high)
             tried = tried.reshape(-1, 4)
         disp = predict_population(model, problem, tried, batched)
-        total = population_objective(problem, tried, disp, cfg.risk)
+        cover = predicted_coverage(model, problem, tried, disp)
+        total = population_objective(problem, tried, disp, cfg.risk, cover)
         total = total.reshape(len(actions), n).mean(axis=1)
         k = int(np.argmax(total))
         if total[k] > best[0]:  # the prediction kept is the candidate's own
@@ -292,7 +294,8 @@ def plan(
     if disp.ndim == 3:
         report = _members_report(model, problem, action, disp, cfg.risk)
     else:
-        total, terms, finals, after = problem.score(action[None], disp[None])
+        cover = predicted_coverage(model, problem, action[None], disp[None])
+        total, terms, finals, after = problem.score(action[None], disp[None], cover)
         f1 = problem.f1(after[0])
         report = {
             "objective": float(total[0]),

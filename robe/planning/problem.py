@@ -137,19 +137,24 @@ class Problem:
             return float(f1_batch(self.target_mask, self.before, after[None], self.head_mask)[0])
         return float(f_score(self.target_mask, self.before, after, self.head_mask).f1)
 
-    def score(self, actions: np.ndarray, displacement: np.ndarray):
+    def score(
+        self, actions: np.ndarray, displacement: np.ndarray, coverage: np.ndarray | None = None
+    ):
         """Objective terms for (B, 4) metric actions and (B, M, D) predicted displacements;
-        the coverage after, (B, P), is bool, or each point's probability of being covered
-        with ``cfg.expected``."""
+        the coverage after, (B, P), is bool, or each point's probability of being covered:
+        a coverage model's (``coverage`` (B, P), ``predicted_coverage``) or, with
+        ``cfg.expected``, the displacement's under a Gaussian error."""
         valid = self.grasp_valid(actions)
         disp = np.where(valid[:, None, None], displacement, 0.0)
         final = self.nodes[None] + disp
         after = covered_batch(self.points, final[..., :2], self.cfg.cover_radius)
         weights = {"alpha": self.cfg.alpha, "phi": self.cfg.phi, "reading": self.cfg.reading}
-        if self.cfg.expected > 0:
+        p = coverage
+        if p is None and self.cfg.expected > 0:
             p = coverage_probability(
                 self.points, final[..., :2], self.cfg.cover_radius, self.cfg.expected
             )
+        if p is not None:
             # A grasp off the cloth moves nothing: its outcome is observed, not predicted.
             after = np.where(valid[:, None], p, after)
         terms = objective_terms_batch(
@@ -187,12 +192,28 @@ def predict_population(model, problem: Problem, actions: np.ndarray, batched: bo
     return disp
 
 
+def predicted_coverage(model, problem: Problem, actions: np.ndarray, disp: np.ndarray):
+    """(B, P) each body point's probability of being covered after each of B candidate
+    actions, from a coverage model (``robe.model.point_coverage``) given its trunk's
+    displacements ``disp``; None for a model that predicts displacements only."""
+    if not hasattr(model, "coverage"):
+        return None
+    valid = problem.grasp_valid(actions)
+    disp = np.where(valid[:, None, None], disp, 0.0)  # as ``Problem.score`` reads them
+    return model.coverage(problem.points, problem.nodes, disp, actions)
+
+
 def population_objective(
-    problem: Problem, actions: np.ndarray, disp: np.ndarray, risk: float
+    problem: Problem,
+    actions: np.ndarray,
+    disp: np.ndarray,
+    risk: float,
+    coverage: np.ndarray | None = None,
 ) -> np.ndarray:
-    """(B,) what CMA-ES maximises: O of the prediction; for an ensemble the members' mean O
-    minus ``risk`` times their standard deviation."""
+    """(B,) what CMA-ES maximises: O of the prediction (of a coverage model's ``coverage``
+    where given); for an ensemble the members' mean O minus ``risk`` times their standard
+    deviation."""
     if disp.ndim == 3:
-        return problem.score(actions, disp)[0]
+        return problem.score(actions, disp, coverage)[0]
     totals = np.stack([problem.score(actions, d)[0] for d in disp])  # (K, B)
     return totals.mean(axis=0) - risk * totals.std(axis=0)

@@ -187,6 +187,7 @@ def cross_key_problems(config: dict) -> list[str]:
         if "near_sigma" in spec and "near_rule" not in spec:
             problems.append(f"models.{name}.near_sigma: only with near_rule")
         problems += pair_problems(models, name, spec)
+        problems += coverage_problems(models, name, spec)
     unknown = [v for v in config["ranking"]["variants"] if v not in models and v not in rounds]
     if unknown:
         problems.append(f"ranking.variants: {unknown} are not model variants (keys of models)")
@@ -236,6 +237,36 @@ def pair_problems(models: dict, name: str, spec: dict) -> list[str]:
     clash = [k for k in ("shards_of", "extra_shards", "data_of") if k in spec]
     if clash:
         out.append(f"models.{name}: a search-and-choose variant trains nothing ({clash})")
+    return out
+
+
+#: A coverage variant's keys besides those the schema fills in for every variant.
+COVERAGE_KEYS = frozenset(
+    {"coverage_of", "coverage_shards", "neighbours", "hidden", "weight_decay"}
+    | {"epochs", "batch_size", "lr", "seed"}
+)
+#: Keys the schema fills in for every variant, whatever its kind.
+FILLED_KEYS = frozenset({"mode", "observation", "features", "body", "bed", "train_samples"})
+
+
+def coverage_problems(models: dict, name: str, spec: dict) -> list[str]:
+    """What is wrong with a coverage variant's keys (nothing for other variants)."""
+    if kind_of(name, spec) != "coverage":
+        if {"coverage_shards", "neighbours", "weight_decay"} & set(spec):
+            return [f"models.{name}: coverage_shards, neighbours and weight_decay need coverage_of"]
+        return []
+    out = []
+    trunk = models.get(spec["coverage_of"])
+    if trunk is None or kind_of(spec["coverage_of"], trunk) not in (TRAINED, "imported"):
+        out.append(
+            f"models.{name}.coverage_of: {spec['coverage_of']!r} is not a trained or imported "
+            "model variant"
+        )
+    elif trunk.get("mode", "2d") != "2d":
+        out.append(f"models.{name}.coverage_of: {spec['coverage_of']!r} is not a 2D model")
+    stray = sorted(set(spec) - COVERAGE_KEYS - FILLED_KEYS)
+    if stray:
+        out.append(f"models.{name}: a coverage variant does not take {', '.join(stray)}")
     return out
 
 

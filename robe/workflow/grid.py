@@ -147,6 +147,26 @@ def round_shards(config: dict, variant: str, ext: str) -> list[str]:
     return base + [f"results/data/training/shard-{k}.{ext}" for k in range(n, n + extra)]
 
 
+def coverage_shards(config: dict, variant: str, ext: str) -> list[str]:
+    """The random training shards a coverage variant's head learns from (``coverage_shards``
+    of them), numbered after the trunk's (the configured ones and its ``extra_shards``), so
+    that the head sees the trunk's errors on samples it never trained on."""
+    spec = config["models"][variant]
+    trunk = config["models"][spec["coverage_of"]]
+    start = config["data"]["shards"]["training"] + int(trunk.get("extra_shards", 0))
+    n = int(spec["coverage_shards"])
+    return [f"results/data/training/shard-{k}.{ext}" for k in range(start, start + n)]
+
+
+def coverage_manifest(config: dict, variant: str) -> str:
+    """The dataset a coverage variant's head learns from: its own shards', or its trunk's
+    training data (``training_manifest``)."""
+    spec = config["models"][variant]
+    if spec.get("coverage_shards"):
+        return f"results/data/coverage/{variant}/manifest.json"
+    return training_manifest(config, spec["coverage_of"])
+
+
 def own_shards(config: dict, shards_of: dict, ext: str, variant: str | None = None) -> list[str]:
     """A ``shards_of`` dataset's shards: per distribution, that many random shards numbered
     after the ones ``data.shards`` configures. So they are fresh scenes, never in a

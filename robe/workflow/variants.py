@@ -7,7 +7,9 @@ A variant's kind says how its model file comes to be, and so which rule makes it
   aggregation rounds and the rounds' random control are trained variants too;
 * ``ensemble``: K trained members combined (``ensemble_of``, ``members``);
 * ``imported``: a model file read in (``file``);
-* ``pair``: search with one variant, choose with another (``search_with``, ``choose_with``).
+* ``pair``: search with one variant, choose with another (``search_with``, ``choose_with``);
+* ``coverage``: a head that predicts each body point's coverage, trained on the predictions
+  of a trunk variant (``coverage_of``; ``robe.model.point_coverage``).
 
 A kind is marked by its keys (``KINDS``); a variant without any kind's key is trained. A new
 kind is one more ``Kind`` here, with its rule. What a trained variant trains on (the random
@@ -24,7 +26,7 @@ TRAINED = "trained"
 #: The keys of a search-and-choose variant (``robe.model.pair``) besides what defaults fill in.
 PAIR_KEYS = frozenset({"search_with", "choose_with", "choose_among", "choose_weight"})
 #: A model variant's keys that say where its data comes from (the workflow's, not training's).
-DATA_KEYS = ("extra_shards", "shards_of", "data_of", "near_rule", "near_sigma")
+DATA_KEYS = ("extra_shards", "shards_of", "data_of", "near_rule", "near_sigma", "coverage_shards")
 
 
 @dataclass(frozen=True)
@@ -40,6 +42,7 @@ KINDS: tuple[Kind, ...] = (
     Kind("ensemble", frozenset({"ensemble_of"})),
     Kind("imported", frozenset({"file"})),
     Kind("pair", PAIR_KEYS),
+    Kind("coverage", frozenset({"coverage_of"})),
 )
 #: Every kind's name, trained first.
 KIND_NAMES: tuple[str, ...] = (TRAINED, *(k.name for k in KINDS))

@@ -135,6 +135,20 @@ def test_a_variant_trains_on_fresh_shards_of_other_distributions(tmp_path):
     ]
 
 
+def test_a_coverage_variant_learns_from_its_trunks_data_or_shards_of_its_own(tmp_path):
+    models = {
+        "own": {"coverage_of": "gnn2d", "coverage_shards": 2},
+        "plain": {"coverage_of": "gnn2d"},
+    }
+    cfg = config(extra={"models": models}, tmp_path=tmp_path)
+    n = cfg["data"]["shards"]["training"]
+    assert grid.coverage_shards(cfg, "own", "npz") == [
+        f"results/data/training/shard-{k}.npz" for k in (n, n + 1)
+    ]
+    assert grid.coverage_manifest(cfg, "own") == "results/data/coverage/own/manifest.json"
+    assert grid.coverage_manifest(cfg, "plain") == "results/data/training/manifest.json"
+
+
 @pytest.mark.parametrize(
     ("extra", "message"),
     [
@@ -151,6 +165,9 @@ def test_a_variant_trains_on_fresh_shards_of_other_distributions(tmp_path):
             {"models": {"x": {"search_with": "gnn2d", "choose_with": "gnn2d", "data_of": "y"}}},
             "trains nothing",
         ),
+        ({"models": {"x": {"coverage_of": "no"}}}, "x.coverage_of: 'no' is not a trained"),
+        ({"models": {"x": {"coverage_of": "gnn2d", "steps": 2}}}, "does not take steps"),
+        ({"models": {"x": {"neighbours": 4}}}, "need coverage_of"),
         (
             {"models": {"x": {"search_with": "gnn2d", "choose_with": "gnn2d", "file": "m.pt"}}},
             r"models.x: a variant is of one kind, not imported \(file\), pair \(choose_with, ",

@@ -17,6 +17,7 @@ def test_each_variant_has_the_kind_its_keys_mark():
             "f": {"file": "m.pt"},
             "p": {"search_with": "a", "choose_with": "f"},
             "own": {"shards_of": {"combo": 2}, "near_rule": 0.5},
+            "c": {"coverage_of": "f", "coverage_shards": 2, "neighbours": 4},
         },
     }
     found = variants(config)
@@ -27,12 +28,14 @@ def test_each_variant_has_the_kind_its_keys_mark():
         "f": "imported",
         "p": "pair",
         "own": "trained",
+        "c": "coverage",
     }
     assert [found[v].round for v in ("a", "a_r1")] == [0, 1]
     assert [(found[v].own_data, found[v].near) for v in ("a", "own")] == [(0, 0), (1, 1)]
     assert found["own"].training == {}
+    assert found["c"].training == {"coverage_of": "f", "neighbours": 4}
     assert of_kind(config, "trained") == ["a", "a_r1", "own"]
-    assert KIND_NAMES == ("trained", "ensemble", "imported", "pair")
+    assert KIND_NAMES == ("trained", "ensemble", "imported", "pair", "coverage")
     with pytest.raises(ValueError, match="unknown variant kind 'x'"):
         of_kind(config, "x")
 

@@ -1,0 +1,231 @@
+"""Training the coverage head (``robe.model.point_coverage``) on a frozen trunk.
+
+Each sample of a merged dataset gives one example per body point: the head's inputs from
+the trunk's predicted displacement of the sample's graph, and the label, whether the point
+is covered under the simulated final nodes (the evaluation's scorer: the same voxel nodes
+read off the final cloud, a node within ``COVER_RADIUS``). The trunk is frozen, so the
+inputs are computed once and each epoch only runs the head. The kept epoch is the one of
+the lowest validation cross-entropy.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import Tensor
+
+from robe.data.dataset import ClothGraphDataset
+from robe.geometry.body import TARGETS, body_points, head_mask, target_mask
+from robe.geometry.objective import COVER_RADIUS, covered, f1_batch
+from robe.model.network import ClothDynamics
+from robe.model.point_coverage import CoverageHead, CoverageModel, HeadConfig, features
+from robe.model.training import seed_everything
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class HeadTrainConfig:
+    """epochs, batch_size (samples, each of every body point, per step), lr (Adam), seed
+    (initial weights and the order of the samples), weight_decay (Adam's L2)."""
+
+    epochs: int = 60
+    batch_size: int = 8
+    lr: float = 1e-3
+    seed: int = 0
+    weight_decay: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.epochs < 1 or self.batch_size < 1 or not self.lr > 0 or self.weight_decay < 0:
+            raise ValueError("the head's epochs, batch_size and lr must be positive")
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass
+class Examples:
+    """The head's inputs and labels of n samples: edge (n, P, K, EDGE_IN), point
+    (n, P, POINT_IN), label (n, P) simulated coverage, trunk (n, P) the trunk's hard
+    coverage, before (n, P) coverage before, and each sample's masks for the F-scores."""
+
+    edge: Tensor
+    point: Tensor
+    label: Tensor
+    trunk: np.ndarray
+    before: np.ndarray
+    targets: np.ndarray  # (n, T, P) bool
+    head: np.ndarray  # (n, P) bool
+    scene: np.ndarray  # (n,) the settled scene each pull was made on
+
+    def __len__(self) -> int:
+        return len(self.label)
+
+
+def examples(trunk: ClothDynamics, dataset: ClothGraphDataset, k: int) -> Examples:
+    """Every sample of ``dataset`` as the head's examples under ``trunk``'s predictions."""
+    rows = {name: [] for name in ("edge", "point", "label", "trunk", "before", "targets", "head")}
+    scenes = dataset.raw.get("scene_seed", np.arange(len(dataset)))
+    trunk.eval()
+    with torch.inference_mode():
+        for g, pose, body in zip(dataset, dataset.raw["pose"], dataset.raw["body"], strict=True):
+            bp = body_points(pose, body)
+            pts = torch.as_tensor(bp.points, dtype=torch.float32)
+            nodes = g.pos[:, :2]
+            disp = trunk.predict(g)[:, :2]
+            edge, point = features(pts, nodes, disp[None], g.action.view(1, 4), k)
+            rows["edge"].append(edge[0])
+            rows["point"].append(point[0])
+            pos = nodes.numpy()
+            rows["label"].append(covered(bp.points, pos + g.y.numpy()[:, :2], COVER_RADIUS))
+            rows["trunk"].append(covered(bp.points, pos + disp.numpy(), COVER_RADIUS))
+            rows["before"].append(covered(bp.points, pos, COVER_RADIUS))
+            rows["targets"].append(np.stack([target_mask(t, bp.segments) for t in TARGETS]))
+            rows["head"].append(head_mask(bp.segments))
+    return Examples(
+        edge=torch.stack(rows["edge"]),
+        point=torch.stack(rows["point"]),
+        label=torch.as_tensor(np.stack(rows["label"]), dtype=torch.float32),
+        trunk=np.stack(rows["trunk"]),
+        before=np.stack(rows["before"]),
+        targets=np.stack(rows["targets"]),
+        head=np.stack(rows["head"]),
+        scene=np.asarray(scenes),
+    )
+
+
+def train_head(
+    trunk: ClothDynamics,
+    train_set: Examples,
+    val_set: Examples,
+    head_config: HeadConfig,
+    cfg: HeadTrainConfig,
+    on_epoch: Callable[[dict], None] | None = None,
+) -> tuple[CoverageModel, list[dict]]:
+    """Train a head on ``train_set``; the kept weights are the epoch's of the lowest
+    validation cross-entropy. Returns the model and one record per epoch."""
+    seed_everything(cfg.seed)
+    head = CoverageHead(head_config)
+    opt = torch.optim.Adam(head.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    gen = torch.Generator().manual_seed(cfg.seed)
+    best, best_state, history = float("inf"), None, []
+    for epoch in range(1, cfg.epochs + 1):
+        t0 = time.perf_counter()
+        head.train()
+        order = torch.randperm(len(train_set), generator=gen)
+        total = 0.0
+        for start in range(0, len(order), cfg.batch_size):
+            i = order[start : start + cfg.batch_size]
+            loss = F.binary_cross_entropy_with_logits(
+                head(train_set.edge[i], train_set.point[i]), train_set.label[i]
+            )
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            total += float(loss.detach()) * len(i)
+        val = cross_entropy(head, val_set)
+        record = {
+            "epoch": epoch,
+            "train_loss": total / len(train_set),
+            "val_loss": val,
+            "seconds": time.perf_counter() - t0,
+        }
+        history.append(record)
+        if on_epoch is not None:
+            on_epoch(record)
+        if val < best:
+            best = val
+            best_state = {k: v.detach().clone() for k, v in head.state_dict().items()}
+    head.load_state_dict(best_state)
+    return CoverageModel(trunk, head).eval(), history
+
+
+def probabilities(head: CoverageHead, ex: Examples, batch: int = 32) -> Tensor:
+    """(n, P) the head's probability of each example point being covered."""
+    head.eval()
+    with torch.inference_mode():
+        return torch.cat(
+            [
+                torch.sigmoid(head(ex.edge[s : s + batch], ex.point[s : s + batch]))
+                for s in range(0, len(ex), batch)
+            ]
+        )
+
+
+def cross_entropy(head: CoverageHead, ex: Examples) -> float:
+    """Mean binary cross-entropy of the head over every example point."""
+    p = probabilities(head, ex).clamp(1e-6, 1 - 1e-6)
+    return float(F.binary_cross_entropy(p, ex.label))
+
+
+def agreement(head: CoverageHead, ex: Examples) -> dict[str, float]:
+    """How the head's expected F1 and the trunk's hard F1 agree with the simulated F1 over
+    every sample x target, and the head's cross-entropy and Brier score against the trunk's
+    hard coverage's."""
+    p = probabilities(head, ex).double().numpy()
+    label = ex.label.numpy().astype(bool)
+    f1 = {"head": [], "trunk": [], "sim": []}
+    for j in range(len(TARGETS)):
+        t = ex.targets[:, j]
+        for name, after in (("head", p), ("trunk", ex.trunk), ("sim", label)):
+            f1[name].append(_f1_rows(t, ex.before, after, ex.head))
+    head_f1, trunk_f1, sim = (np.concatenate(f1[k]) for k in ("head", "trunk", "sim"))
+    scene = np.tile(ex.scene, len(TARGETS)) * len(TARGETS) + np.repeat(
+        np.arange(len(TARGETS)), len(ex)
+    )
+    return {
+        "samples": len(ex),
+        "cross_entropy": cross_entropy(head, ex),
+        "brier": float(np.mean((p - label) ** 2)),
+        "trunk_brier": float(np.mean((ex.trunk.astype(float) - label) ** 2)),
+        "f1_abs_error": float(np.mean(np.abs(head_f1 - sim))),
+        "f1_bias": float(np.mean(head_f1 - sim)),
+        "trunk_f1_abs_error": float(np.mean(np.abs(trunk_f1 - sim))),
+        "trunk_f1_bias": float(np.mean(trunk_f1 - sim)),
+        "f1_simulated_mean": float(sim.mean()),
+        **{f"{k}": v for k, v in pull_order(head_f1, sim, scene).items()},
+        **{f"trunk_{k}": v for k, v in pull_order(trunk_f1, sim, scene).items()},
+    }
+
+
+def pull_order(pred: np.ndarray, sim: np.ndarray, group: np.ndarray) -> dict[str, float]:
+    """How a prediction orders the pulls of one settled scene for one target (``group``),
+    which is all the planner asks of it: the share of pairs of pulls whose simulated F1
+    differ by more than 0.02 that it puts in the simulator's order (``order``), and the mean
+    simulated F1 lost by taking its best pull of each group instead of the simulator's
+    (``regret``); NaN without groups of two pulls."""
+    good, pairs, regret = 0, 0, []
+    for g in np.unique(group):
+        i = np.flatnonzero(group == g)
+        if len(i) < 2:
+            continue
+        p, s = pred[i], sim[i]
+        regret.append(s.max() - s[np.argmax(p)])
+        a, b = np.triu_indices(len(i), 1)
+        apart = np.abs(s[a] - s[b]) > 0.02
+        pairs += int(apart.sum())
+        good += int((np.sign(p[a] - p[b]) == np.sign(s[a] - s[b]))[apart].sum())
+    return {
+        "order": good / pairs if pairs else float("nan"),
+        "regret": float(np.mean(regret)) if regret else float("nan"),
+    }
+
+
+def _f1_rows(target: np.ndarray, before, after, head) -> np.ndarray:
+    """(n,) F1 of n samples, each with its own masks (target, before, head (n, P))."""
+    return np.array(
+        [f1_batch(target[i], before[i], after[i][None], head[i])[0] for i in range(len(target))]
+    )
+
+
+def datasets_examples(
+    trunk: ClothDynamics, sets: Sequence[ClothGraphDataset], k: int
+) -> list[Examples]:
+    """``examples`` of each dataset."""
+    return [examples(trunk, s, k) for s in sets]

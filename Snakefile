@@ -16,6 +16,8 @@
 #   results/tables/readings.{csv,md}                          objective readings vs their ceiling
 #   results/ranking/scenes|fixed|models/...                 the ranking measurement
 #   results/tables/ranking.{csv,md}                           its table, one row per model
+#   results/tables/protocol.{csv,md}                          recipes by their seeds' mean
+#   results/data/coverage/{variant}/manifest.json         a coverage head's own shards
 #   results/figures/*.png                                     figures for the report
 #   logs/{rule}/{wildcards}.log                           every rule's log
 #   benchmarks/{rule}/{wildcards}.tsv                     heavy rules' benchmarks
@@ -54,3 +56,4 @@ rule all:
         "results/figures/examples.png",
         "results/figures/ppo_learning_curves.png",
         ["results/tables/ranking.md"] if config["ranking"]["variants"] else [],
+        ["results/tables/protocol.md"] if config["evaluate"]["protocol"].get("recipes") else [],

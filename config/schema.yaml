@@ -329,4 +329,15 @@ properties:
           ceiling: {type: [integer, "null"], minimum: 1}
           headroom: {type: [integer, "null"], minimum: 1}
       action_space: {type: string, enum: [sim, robot], description: Action space of every method.}
+      protocol:
+        description: "The comparison protocol (robe.evaluation.protocol; results/tables/protocol.md): recipes, each a list of model variants (its trainings, for example one per seed) planned with the main planner on the grid's scenes; per scene a recipe's F1 is its variants' mean, compared paired by scene with geometric and with the reference recipe. Empty: no protocol table."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          recipes:
+            type: object
+            propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+            additionalProperties: {type: array, minItems: 1, items: {type: string}}
+          reference: {type: string, description: "The recipe the others are compared with (the main row's)."}
       scene_seed: {type: integer, minimum: 0, description: "Base seed of the evaluation's scenes (default: seed): another number draws a scene stream of its own, on the same models (their data and training follow seed), for a comparison on scenes no earlier choice saw."}

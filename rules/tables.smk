@@ -81,3 +81,23 @@ rule readings:
     threads: 1
     script:
         "scripts/readings.py"
+
+
+# The comparison protocol (evaluate.protocol): recipes by their seeds' mean, paired by scene.
+rule protocol:
+    input:
+        grid.method_outputs(config),
+    output:
+        table=report("results/tables/protocol.md", caption="../report/protocol.rst", category="Tables"),
+        csv="results/tables/protocol.csv",
+    log:
+        "logs/tables/protocol.log",
+    params:
+        protocol=config["evaluate"]["protocol"],
+        main_variant=config["evaluate"]["main_variant"],
+        main_planner=main_planner(config),
+        seed=config["seed"],
+        code=script_hash("protocol"),
+    threads: 1
+    script:
+        "scripts/protocol.py"

@@ -27,7 +27,9 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import torch
+from scipy.spatial import cKDTree
 from torch import Tensor, nn
 from torch_geometric.data import Data
 
@@ -71,7 +73,17 @@ def features(
     final = nodes[None] + disp  # (B, M, 2)
     b, m = final.shape[:2]
     k = min(k, m)
-    dist, idx = torch.cdist(points[None].expand(b, -1, -1), final).topk(k, dim=2, largest=False)
+    # The neighbours by a k-d tree per outcome (a dense (P, M) distance matrix and its top k
+    # cost about half the trunk's prediction); their distances are recomputed from them.
+    query = points.detach().double().numpy()
+    idx = torch.from_numpy(
+        np.stack(
+            [
+                cKDTree(f).query(query, k=k)[1].reshape(len(query), k)
+                for f in final.detach().double().numpy()
+            ]
+        )
+    )
     flat = idx.reshape(b, -1)  # (B, P * K)
 
     def gather(x: Tensor) -> Tensor:  # (B, M, 2) -> (B, P, K, 2)
@@ -79,17 +91,18 @@ def features(
 
     p = points[None, :, None, :]
     moved = gather(disp)
+    offset = gather(final) - p
     edge = torch.cat(
         [
-            (gather(final) - p) / SCALE,
-            dist[..., None] / SCALE,
+            offset / SCALE,
+            offset.norm(dim=-1, keepdim=True) / SCALE,
             moved / SCALE,
             moved.norm(dim=-1, keepdim=True) / SCALE,
             (gather(nodes[None].expand(b, -1, -1)) - p) / SCALE,
         ],
         dim=-1,
     )
-    start = torch.cdist(points, nodes).amin(dim=1)  # (P,)
+    start = torch.from_numpy(cKDTree(nodes.double().numpy()).query(query)[0]).to(points.dtype)
     grasp, release = actions[:, None, :2], actions[:, None, 2:]
     point = torch.cat(
         [

@@ -188,6 +188,7 @@ def cross_key_problems(config: dict) -> list[str]:
             problems.append(f"models.{name}.near_sigma: only with near_rule")
         problems += pair_problems(models, name, spec)
         problems += coverage_problems(models, name, spec)
+    problems += protocol_problems(ev)
     unknown = [v for v in config["ranking"]["variants"] if v not in models and v not in rounds]
     if unknown:
         problems.append(f"ranking.variants: {unknown} are not model variants (keys of models)")
@@ -237,6 +238,25 @@ def pair_problems(models: dict, name: str, spec: dict) -> list[str]:
     clash = [k for k in ("shards_of", "extra_shards", "data_of") if k in spec]
     if clash:
         out.append(f"models.{name}: a search-and-choose variant trains nothing ({clash})")
+    return out
+
+
+def protocol_problems(ev: dict) -> list[str]:
+    """What is wrong with ``evaluate.protocol``: its recipes' variants must be evaluated,
+    and its reference must be one of them."""
+    recipes = ev["protocol"].get("recipes", {})
+    if not recipes:
+        return []
+    out = []
+    reference = ev["protocol"].get("reference")
+    if reference not in recipes:
+        out.append(f"evaluate.protocol.reference: {reference!r} is not one of its recipes")
+    if "robe" not in ev["methods"] or "geometric" not in ev["methods"]:
+        out.append("evaluate.protocol: needs robe and geometric in evaluate.methods")
+    for name, members in recipes.items():
+        stray = [v for v in members if v not in ev["variants"]]
+        if stray:
+            out.append(f"evaluate.protocol.recipes.{name}: {stray} are not in evaluate.variants")
     return out
 
 

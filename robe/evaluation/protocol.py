@@ -1,0 +1,203 @@
+"""The comparison protocol: recipes judged by the mean of several trainings, on paired scenes.
+
+Two trainings of one recipe differ on combo by about as much as recipes do, so a recipe is
+a set of model variants (its seeds), all planned with the main planner on the same scenes.
+Per scene, the recipe's F1 is its seeds' mean; the recipe is compared, paired by scene,
+with geometric and with a reference recipe (the main row), each by the stratified bootstrap
+of ``robe.evaluation.bootstrap`` (resampled within targets). Each seed's own difference
+from geometric is listed beside the mean, and the plans' over-rating (predicted minus
+simulated F1, the seeds' mean).
+
+A recipe is adopted when, on every distribution, its mean is not below geometric's, and on
+combo its interval against the reference lies above 0.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from robe.evaluation.bootstrap import paired_differences
+from robe.evaluation.formats import to_csv
+from robe.evaluation.methods import BY_NAME
+from robe.evaluation.records import distribution_order, method_label, with_labels
+from robe.files import write_text
+
+KEY = ["distribution", "scene_seed"]
+#: Where the reference must be beaten for a recipe to be adopted.
+DECIDING = "combo"
+COLUMNS = [
+    "recipe",
+    "distribution",
+    "seeds",
+    "n",
+    "f1",
+    "vs_geometric",
+    "vs_geometric_low",
+    "vs_geometric_high",
+    "vs_reference",
+    "vs_reference_low",
+    "vs_reference_high",
+    "bias",
+    "each_seed_vs_geometric",
+]
+
+
+def recipe_label(name: str) -> str:
+    return f"recipe {name}"
+
+
+def seeds_mean(df: pd.DataFrame, labels: Sequence[str], name: str) -> pd.DataFrame:
+    """One record per scene that every one of ``labels`` planned: the first label's record
+    with its F1 and predicted F1 replaced by their mean over the labels, labelled ``name``."""
+    part = df[df["label"].isin(labels)].dropna(subset=["f1"])
+    counts = part.groupby(KEY)["label"].nunique()
+    full = counts[counts == len(labels)].index
+    part = part.set_index(KEY).loc[full].reset_index()
+    means = part.groupby(KEY)[["f1", "predicted_f1"]].mean()
+    first = part[part["label"] == labels[0]].set_index(KEY)
+    first = first.assign(f1=means["f1"], predicted_f1=means["predicted_f1"], label=name)
+    return first.reset_index()
+
+
+def protocol_table(
+    df: pd.DataFrame,
+    recipes: Mapping[str, Sequence[str]],
+    reference: str,
+    main_variant: str,
+    main_planner: str,
+    n_boot: int = 2000,
+    seed: int = 0,
+) -> pd.DataFrame:
+    """One row per recipe and distribution (``COLUMNS``); ``recipes`` maps a name to its
+    variants (planned with ``main_planner``), ``reference`` names the recipe the others are
+    compared with."""
+    if reference not in recipes:
+        raise ValueError(f"the reference recipe {reference!r} is not one of {sorted(recipes)}")
+    df = with_labels(df, main_variant, main_planner)
+    geometric = BY_NAME["geometric"].label
+    labels = {
+        name: [method_label("robe", v, main_planner, main_variant, main_planner) for v in vs]
+        for name, vs in recipes.items()
+    }
+    missing = sorted({x for ls in labels.values() for x in ls} - set(df["label"]))
+    if missing:
+        raise ValueError(f"no records for {', '.join(missing)}: evaluate these variants")
+    means = [seeds_mean(df, ls, recipe_label(name)) for name, ls in labels.items()]
+    pooled = pd.concat([df[df["label"] == geometric], *means], ignore_index=True)
+    ref = recipe_label(reference)
+    rows = []
+    for name, ls in labels.items():
+        me = recipe_label(name)
+        vs_g = _by_distribution(paired_differences(pooled, me, geometric, n_boot, seed))
+        vs_r = (
+            {}
+            if name == reference
+            else _by_distribution(paired_differences(pooled, me, ref, n_boot, seed))
+        )
+        each = [_by_distribution(paired_differences(df, x, geometric, n_boot, seed)) for x in ls]
+        mine = pooled[pooled["label"] == me]
+        for dist in [d for d in distribution_order(vs_g) if d in vs_g]:
+            g, r = vs_g[dist], vs_r.get(dist)
+            cell = mine[mine["distribution"] == dist]
+            rows.append(
+                {
+                    "recipe": name,
+                    "distribution": dist,
+                    "seeds": len(ls),
+                    "n": int(g["n"]),
+                    "f1": float(g["mean_a"]),
+                    "vs_geometric": float(g["mean_diff"]),
+                    "vs_geometric_low": float(g["ci_low"]),
+                    "vs_geometric_high": float(g["ci_high"]),
+                    "vs_reference": float(r["mean_diff"]) if r is not None else np.nan,
+                    "vs_reference_low": float(r["ci_low"]) if r is not None else np.nan,
+                    "vs_reference_high": float(r["ci_high"]) if r is not None else np.nan,
+                    "bias": float((cell["predicted_f1"] - cell["f1"]).mean()),
+                    "each_seed_vs_geometric": " ".join(
+                        f"{e[dist]['mean_diff']:+.3f}" if dist in e else "-" for e in each
+                    ),
+                }
+            )
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def _by_distribution(diffs: pd.DataFrame) -> dict[str, pd.Series]:
+    return {row["distribution"]: row for _, row in diffs.iterrows()}
+
+
+def adopted(table: pd.DataFrame, reference: str) -> dict[str, bool]:
+    """Per recipe but the reference: whether it meets the adoption rule (module docstring)."""
+    out = {}
+    for name, part in table.groupby("recipe", sort=False):
+        if name == reference:
+            continue
+        deciding = part[part["distribution"] == DECIDING]
+        beats = bool(len(deciding)) and bool((deciding["vs_reference_low"] > 0).all())
+        out[name] = beats and bool((part["vs_geometric"] >= 0).all())
+    return out
+
+
+def protocol_markdown(table: pd.DataFrame, reference: str, n_boot: int, seed: int) -> str:
+    """The table as Markdown, with the rule and each recipe's verdict."""
+    verdict = adopted(table, reference)
+
+    def interval(row, key):
+        if np.isnan(row[key]):
+            return "-"
+        return f"{row[key]:+.3f} [{row[f'{key}_low']:+.3f}, {row[f'{key}_high']:+.3f}]"
+
+    header = [
+        "recipe",
+        "distribution",
+        "seeds",
+        "pairs",
+        "F1 (seeds' mean)",
+        "- Geometric",
+        f"- {reference}",
+        "plan bias",
+        "each seed - Geometric",
+    ]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for _, row in table.iterrows():
+        cells = [
+            row["recipe"],
+            row["distribution"],
+            str(row["seeds"]),
+            str(row["n"]),
+            f"{row['f1']:.3f}",
+            interval(row, "vs_geometric"),
+            interval(row, "vs_reference"),
+            f"{row['bias']:+.3f}",
+            row["each_seed_vs_geometric"],
+        ]
+        lines.append("| " + " | ".join(cells) + " |")
+    verdicts = ", ".join(f"{k}: {'adopted' if v else 'not adopted'}" for k, v in verdict.items())
+    note = (
+        "Each recipe's F1 per scene is its seeds' mean; differences paired by scene, 95% "
+        f"percentile intervals of a bootstrap resampled within targets ({n_boot} resamples, "
+        f"seed {seed}); plan bias = predicted minus simulated F1. A recipe is adopted when "
+        f"no distribution's mean is below geometric and its interval against {reference} "
+        f"on {DECIDING} lies above 0. {verdicts or 'No recipe besides the reference'}."
+    )
+    return note + "\n\n" + "\n".join(lines) + "\n"
+
+
+def write_protocol(
+    df: pd.DataFrame,
+    recipes: Mapping[str, Sequence[str]],
+    reference: str,
+    main_variant: str,
+    main_planner: str,
+    out_md,
+    out_csv,
+    n_boot: int = 2000,
+    seed: int = 0,
+) -> pd.DataFrame:
+    """Write the protocol's table as Markdown and CSV; same input, byte-identical files."""
+    table = protocol_table(df, recipes, reference, main_variant, main_planner, n_boot, seed)
+    write_text(out_md, protocol_markdown(table, reference, n_boot, seed))
+    write_text(out_csv, to_csv(table))
+    return table

@@ -1,0 +1,82 @@
+"""The comparison protocol: recipes by their seeds' mean, paired by scene."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from helpers import record
+
+from robe.evaluation.protocol import adopted, protocol_markdown, protocol_table, write_protocol
+from robe.geometry.body import TARGETS
+
+PLANNER = "fscore-warm"
+
+
+def records(gains: dict[str, float], scenes: int = 20) -> pd.DataFrame:
+    """Geometric at F1 0.5 (+ noise) on training and combo; each RoBE variant ``v`` at
+    geometric + gains[v] on every scene, predicting 0.1 more than it gets."""
+    rng = np.random.default_rng(0)
+    rows = []
+    for dist in ("training", "combo"):
+        for k in range(scenes):
+            base = 0.5 + rng.normal(0, 0.05)
+            common = {"distribution": dist, "scene_seed": k, "target": TARGETS[k % 10]}
+            rows.append(record(method="geometric", f1=base, **common))
+            for v, gain in gains.items():
+                f1 = base + gain + rng.normal(0, 0.005)
+                rows.append(
+                    record(
+                        method="robe",
+                        variant=v,
+                        planner=PLANNER,
+                        f1=f1,
+                        predicted_f1=f1 + 0.1,
+                        **common,
+                    )
+                )
+    return pd.DataFrame(rows)
+
+
+RECIPES = {"main": ["m"], "cov": ["c0", "c1", "c2"]}
+
+
+def test_a_recipe_is_its_seeds_mean_against_geometric_and_the_reference():
+    df = records({"m": 0.02, "c0": 0.04, "c1": 0.06, "c2": 0.08})
+    table = protocol_table(df, RECIPES, "main", "m", PLANNER, n_boot=200)
+    cov = table[(table["recipe"] == "cov") & (table["distribution"] == "combo")].iloc[0]
+    assert cov["seeds"] == 3
+    assert cov["n"] == 20
+    assert cov["vs_geometric"] == pytest.approx(0.06, abs=0.005)
+    assert cov["vs_reference"] == pytest.approx(0.04, abs=0.005)
+    assert cov["vs_reference_low"] > 0
+    assert cov["bias"] == pytest.approx(0.1)
+    each = [float(x) for x in cov["each_seed_vs_geometric"].split()]
+    assert each == pytest.approx([0.04, 0.06, 0.08], abs=0.005)
+    main = table[table["recipe"] == "main"]
+    assert main["vs_reference"].isna().all()
+    assert adopted(table, "main") == {"cov": True}
+
+
+def test_a_recipe_below_geometric_anywhere_is_not_adopted(tmp_path):
+    df = records({"m": 0.02, "c0": -0.01, "c1": -0.01, "c2": 0.2})
+    df.loc[(df["distribution"] == "training") & (df["variant"] == "c2"), "f1"] -= 0.3
+    table = write_protocol(
+        df, RECIPES, "main", "m", PLANNER, tmp_path / "p.md", tmp_path / "p.csv", n_boot=200
+    )
+    assert adopted(table, "main") == {"cov": False}
+    text = (tmp_path / "p.md").read_text()
+    assert "cov: not adopted" in text
+    assert text == protocol_markdown(table, "main", 200, 0)
+
+
+def test_a_scene_is_counted_only_where_every_seed_planned_it():
+    df = records({"m": 0.0, "c0": 0.0, "c1": 0.0, "c2": 0.0})
+    df = df[~((df["variant"] == "c1") & (df["scene_seed"] == 3))]
+    table = protocol_table(df, RECIPES, "main", "m", PLANNER, n_boot=50)
+    assert set(table.loc[table["recipe"] == "cov", "n"]) == {19}
+
+
+def test_a_recipe_without_records_is_named():
+    with pytest.raises(ValueError, match=r"no records for RoBE \(c2\)"):
+        protocol_table(records({"m": 0.0, "c0": 0.0, "c1": 0.0}), RECIPES, "main", "m", PLANNER)

@@ -6,7 +6,9 @@ Per scene, the recipe's F1 is its seeds' mean; the recipe is compared, paired by
 with geometric and with a reference recipe (the main row), each by the stratified bootstrap
 of ``robe.evaluation.bootstrap`` (resampled within targets). Each seed's own difference
 from geometric is listed beside the mean, and the plans' over-rating (predicted minus
-simulated F1, the seeds' mean).
+simulated F1, the seeds' mean), and how a split-conformal calibration of the plans'
+predicted F1 does on held-out shards (``cross_conformal``): the bias left and the share of
+simulated F1 inside the calibrated interval.
 
 A recipe is adopted when, on every distribution, its mean is not below geometric's, and on
 combo its interval against the reference lies above 0.
@@ -42,7 +44,12 @@ COLUMNS = [
     "vs_reference_high",
     "bias",
     "each_seed_vs_geometric",
+    "calibrated_bias",
+    "interval_coverage",
+    "interval_half_width",
 ]
+#: The share of simulated F1 the calibrated interval is meant to hold.
+LEVEL = 0.8
 
 
 def recipe_label(name: str) -> str:
@@ -119,9 +126,48 @@ def protocol_table(
                     "each_seed_vs_geometric": " ".join(
                         f"{e[dist]['mean_diff']:+.3f}" if dist in e else "-" for e in each
                     ),
+                    **cross_conformal(df[df["label"].isin(ls) & (df["distribution"] == dist)]),
                 }
             )
     return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def split_conformal(residuals: np.ndarray, level: float = LEVEL) -> tuple[float, float]:
+    """(shift, half width) from calibration residuals (simulated minus predicted F1): the
+    shift is their median, which removes the plans' bias; the half width the
+    ceil((n + 1) level)-th smallest |residual - shift|, so that a new plan's simulated F1
+    lies within predicted + shift +- half width with probability at least ``level`` (split
+    conformal, exchangeable plans); inf when n is too small for that level."""
+    r = np.asarray(residuals, dtype=float)
+    shift = float(np.median(r))
+    scores = np.sort(np.abs(r - shift))
+    rank = int(np.ceil((len(r) + 1) * level))
+    return shift, float(scores[rank - 1]) if rank <= len(r) else float("inf")
+
+
+def cross_conformal(records: pd.DataFrame, level: float = LEVEL) -> dict[str, float]:
+    """Split conformal checked on held-out scenes: for each evaluation shard, the shift and
+    width are fitted on the other shards' plans and applied to its own; the calibrated
+    plans' bias, the share of simulated F1 inside their intervals and the mean half width
+    over every plan. NaN with fewer than two shards (nothing to hold out)."""
+    r = records.dropna(subset=["predicted_f1"])
+    shards = sorted(r["shard"].unique())
+    if len(shards) < 2:
+        nan = float("nan")
+        return {"calibrated_bias": nan, "interval_coverage": nan, "interval_half_width": nan}
+    bias, inside, width = [], [], []
+    for k in shards:
+        fit, held = r[r["shard"] != k], r[r["shard"] == k]
+        shift, half = split_conformal(fit["f1"] - fit["predicted_f1"], level)
+        error = held["predicted_f1"] + shift - held["f1"]
+        bias += list(error)
+        inside += list(np.abs(error) <= half)
+        width += [half] * len(held)
+    return {
+        "calibrated_bias": float(np.mean(bias)),
+        "interval_coverage": float(np.mean(inside)),
+        "interval_half_width": float(np.mean(width)),
+    }
 
 
 def _by_distribution(diffs: pd.DataFrame) -> dict[str, pd.Series]:
@@ -138,6 +184,15 @@ def adopted(table: pd.DataFrame, reference: str) -> dict[str, bool]:
         beats = bool(len(deciding)) and bool((deciding["vs_reference_low"] > 0).all())
         out[name] = beats and bool((part["vs_geometric"] >= 0).all())
     return out
+
+
+def _calibrated(row) -> str:
+    if np.isnan(row["interval_coverage"]):
+        return "-"
+    return (
+        f"{row['calibrated_bias']:+.3f}, {row['interval_coverage']:.0%} "
+        f"(+-{row['interval_half_width']:.3f})"
+    )
 
 
 def protocol_markdown(table: pd.DataFrame, reference: str, n_boot: int, seed: int) -> str:
@@ -159,6 +214,7 @@ def protocol_markdown(table: pd.DataFrame, reference: str, n_boot: int, seed: in
         f"- {reference}",
         "plan bias",
         "each seed - Geometric",
+        "calibrated: bias, coverage (+- width)",
     ]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for _, row in table.iterrows():
@@ -172,6 +228,7 @@ def protocol_markdown(table: pd.DataFrame, reference: str, n_boot: int, seed: in
             interval(row, "vs_reference"),
             f"{row['bias']:+.3f}",
             row["each_seed_vs_geometric"],
+            _calibrated(row),
         ]
         lines.append("| " + " | ".join(cells) + " |")
     verdicts = ", ".join(f"{k}: {'adopted' if v else 'not adopted'}" for k, v in verdict.items())
@@ -180,7 +237,10 @@ def protocol_markdown(table: pd.DataFrame, reference: str, n_boot: int, seed: in
         f"percentile intervals of a bootstrap resampled within targets ({n_boot} resamples, "
         f"seed {seed}); plan bias = predicted minus simulated F1. A recipe is adopted when "
         f"no distribution's mean is below geometric and its interval against {reference} "
-        f"on {DECIDING} lies above 0. {verdicts or 'No recipe besides the reference'}."
+        f"on {DECIDING} lies above 0. {verdicts or 'No recipe besides the reference'}. "
+        f"Calibrated: split conformal at {LEVEL:.0%} fitted on the other evaluation shards' "
+        "plans of the recipe's seeds, applied to each shard's own (the calibrated plans' "
+        "bias, the share of simulated F1 inside the interval, its mean half width)."
     )
     return note + "\n\n" + "\n".join(lines) + "\n"
 

@@ -7,7 +7,14 @@ import pandas as pd
 import pytest
 from helpers import record
 
-from robe.evaluation.protocol import adopted, protocol_markdown, protocol_table, write_protocol
+from robe.evaluation.protocol import (
+    adopted,
+    cross_conformal,
+    protocol_markdown,
+    protocol_table,
+    split_conformal,
+    write_protocol,
+)
 from robe.geometry.body import TARGETS
 
 PLANNER = "fscore-warm"
@@ -80,3 +87,20 @@ def test_a_scene_is_counted_only_where_every_seed_planned_it():
 def test_a_recipe_without_records_is_named():
     with pytest.raises(ValueError, match=r"no records for RoBE \(c2\)"):
         protocol_table(records({"m": 0.0, "c0": 0.0, "c1": 0.0}), RECIPES, "main", "m", PLANNER)
+
+
+def test_split_conformal_shifts_by_the_median_and_widens_to_the_level():
+    residuals = np.linspace(-0.2, 0.0, 21)  # plans 0.1 too high, spread 0.1
+    shift, half = split_conformal(residuals, 0.8)
+    assert shift == pytest.approx(-0.1)
+    assert half == pytest.approx(0.09)  # the 18th of 21 sorted |r - shift|
+    assert split_conformal(residuals[:3], 0.8)[1] == float("inf")
+
+
+def test_the_calibration_is_fitted_on_other_shards_and_removes_the_bias():
+    df = records({"m": 0.02}, scenes=40).assign(shard=lambda d: d["scene_seed"] % 2)
+    df = df[df["method"] == "robe"]
+    out = cross_conformal(df[df["distribution"] == "combo"])
+    assert out["calibrated_bias"] == pytest.approx(0.0, abs=0.005)
+    assert 0.6 <= out["interval_coverage"] <= 1.0
+    assert np.isnan(cross_conformal(df[df["shard"] == 0])["interval_coverage"])

@@ -153,7 +153,7 @@ def cross_key_problems(config: dict) -> list[str]:
         if kinds[name] != "ensemble":
             continue
         base = spec["ensemble_of"]
-        if base not in models or kinds[base] == "ensemble":
+        if base not in models or kinds[base] in ("ensemble", "coverage"):
             problems.append(f"models.{name}.ensemble_of: {base!r} is not a trained model variant")
         if "members" not in spec:
             problems.append(f"models.{name}: an ensemble needs members (K >= 1)")
@@ -233,7 +233,7 @@ def pair_problems(models: dict, name: str, spec: dict) -> list[str]:
     out = []
     for role in ("search_with", "choose_with"):
         other = models.get(spec[role])
-        if other is None or kind_of(spec[role], other) in ("pair", "ensemble"):
+        if other is None or kind_of(spec[role], other) in ("pair", "ensemble", "coverage"):
             out.append(f"models.{name}.{role}: {spec[role]!r} is not a single model variant")
     clash = [k for k in ("shards_of", "extra_shards", "data_of") if k in spec]
     if clash:

@@ -1,12 +1,15 @@
-# Which data should the coverage head learn from? The shipped model (the default run's
-# gnn2d_bed, read in) is the trunk; one head learns from the trunk's own training data (its
-# train split, the kept epoch by its validation split), one from four random training shards
-# the trunk never saw (200 samples, numbered after the trunk's). Each head's metrics.json
+# Which data should the coverage head learn from, and does a ranking loss help it order the
+# pulls of a scene? The shipped model (the default run's gnn2d_bed, read in) is the trunk;
+# one head learns from the trunk's own training data (its train split, the kept epoch by its
+# validation split), one from four random training shards the trunk never saw (200 samples,
+# numbered after the trunk's), one from those with the ranking loss beside the
+# cross-entropy (rank_weight). Each head's metrics.json
 # holds its cross-entropy, expected-F1 error and its order of the four pulls of each settled
 # scene, beside the trunk's hard figures, on the trunk's test split and on combo. No
 # planning: this chooses the head's data, the protocol (protocol.yaml) confirms. On top of
 # the default configuration:
 #   snakemake results/models/cov_trunkdata/metrics.json results/models/cov_heldout/metrics.json \
+#     results/models/cov_rank/metrics.json \
 #     --cores 2 --configfile config/config.yaml experiments/coverage_model/heads.yaml
 # Findings: experiments/coverage_model/README.md.
 data:
@@ -15,6 +18,7 @@ models:
   gnn2d_bed_shipped: {file: robe/shipped/gnn2d_bed-526436522a76.pt}
   cov_trunkdata: {coverage_of: gnn2d_bed_shipped}
   cov_heldout: {coverage_of: gnn2d_bed_shipped, coverage_shards: 4}
+  cov_rank: {coverage_of: gnn2d_bed_shipped, coverage_shards: 4, rank_weight: 1.0}
 evaluate:
   methods: [robe, geometric]
   readings: [fscore-warm]

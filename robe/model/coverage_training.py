@@ -33,20 +33,33 @@ log = logging.getLogger(__name__)
 @dataclass(frozen=True)
 class HeadTrainConfig:
     """epochs, batch_size (samples, each of every body point, per step), lr (Adam), seed
-    (initial weights and the order of the samples), weight_decay (Adam's L2)."""
+    (initial weights and the order of the samples), weight_decay (Adam's L2), rank_weight
+    (weight of the ranking loss beside the cross-entropy: for every target and every two
+    pulls of one settled scene whose simulated F1 differ by more than ``RANK_GAP``, a
+    logistic loss on the difference of their expected F1 in the simulator's order; batches
+    then hold whole scenes; 0 = cross-entropy alone)."""
 
     epochs: int = 60
     batch_size: int = 8
     lr: float = 1e-3
     seed: int = 0
     weight_decay: float = 0.0
+    rank_weight: float = 0.0
 
     def __post_init__(self) -> None:
-        if self.epochs < 1 or self.batch_size < 1 or not self.lr > 0 or self.weight_decay < 0:
+        if self.epochs < 1 or self.batch_size < 1 or not self.lr > 0:
             raise ValueError("the head's epochs, batch_size and lr must be positive")
+        if self.weight_decay < 0 or self.rank_weight < 0:
+            raise ValueError("the head's weight_decay and rank_weight must be >= 0")
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+
+#: Pulls whose simulated F1 differ by less than this are not ordered by the ranking loss.
+RANK_GAP = 0.02
+#: Scale of the ranking loss's logistic: an F1 difference of 1 / RANK_SCALE is one logit.
+RANK_SCALE = 20.0
 
 
 @dataclass
@@ -66,6 +79,66 @@ class Examples:
 
     def __len__(self) -> int:
         return len(self.label)
+
+    def sim_f1(self) -> Tensor:
+        """(n, T) the simulated F1 of every sample for every target."""
+        return expected_f1(self, self.label, slice(None))
+
+
+def expected_f1(ex: Examples, covered: Tensor, rows) -> Tensor:
+    """(len(rows), T) the F-score of expected counts (``robe.geometry.objective.f1_batch``
+    in torch, so that it carries gradients) of ``covered`` (len(rows), P) probabilities,
+    for every target, with the samples' own masks."""
+    t = torch.as_tensor(ex.targets[rows], dtype=covered.dtype)  # (n, T, P)
+    before = torch.as_tensor(ex.before[rows])[:, None, :]
+    head = torch.as_tensor(ex.head[rows])[:, None, :]
+    counted = (before & ~t.bool() & ~head).to(covered.dtype)  # covered non-target points
+    n_t = t.sum(-1)
+    w = n_t / (n_t + counted.sum(-1)).clamp_min(1.0)
+    bare = 1.0 - covered[:, None, :]
+    tp = (bare * t).sum(-1)
+    rho = (bare * counted).sum(-1)
+    k = torch.minimum(rho, torch.floor(1.0 / w.clamp_min(1e-9)))
+    fp = w * k * (k + 1) / 2 + (rho - k)
+    denom = tp + 0.5 * (fp + n_t - tp)
+    return torch.where(denom > 0, tp / denom.clamp_min(1e-9), torch.zeros_like(tp))
+
+
+def ranking_loss(ex: Examples, rows: Tensor, logits: Tensor, sim: Tensor) -> Tensor:
+    """The logistic ranking loss over every two pulls of one scene among ``rows`` and every
+    target whose simulated F1 (``sim`` (n, T)) differ by more than ``RANK_GAP``; 0 where
+    none do."""
+    pred = expected_f1(ex, torch.sigmoid(logits), rows.numpy())
+    s = sim[rows]
+    a, b = torch.triu_indices(len(rows), len(rows), offset=1)
+    same = torch.as_tensor(ex.scene[rows.numpy()][a] == ex.scene[rows.numpy()][b])
+    a, b = a[same], b[same]
+    gap = s[a] - s[b]  # (pairs, T)
+    apart = gap.abs() > RANK_GAP
+    if not bool(apart.any()):
+        return logits.sum() * 0.0
+    margin = torch.sign(gap) * (pred[a] - pred[b]) * RANK_SCALE
+    return F.softplus(-margin)[apart].mean()
+
+
+def _batches(ex: Examples, cfg: HeadTrainConfig, gen: torch.Generator) -> list[Tensor]:
+    """One epoch's batches of sample rows: shuffled samples, or with the ranking loss
+    shuffled whole scenes (about ``batch_size`` samples a batch)."""
+    if not cfg.rank_weight:
+        order = torch.randperm(len(ex), generator=gen)
+        return [order[s : s + cfg.batch_size] for s in range(0, len(order), cfg.batch_size)]
+    scenes = np.unique(ex.scene)
+    per = {sc: np.flatnonzero(ex.scene == sc) for sc in scenes}
+    order = torch.randperm(len(scenes), generator=gen).numpy()
+    out, batch = [], []
+    for j in order:
+        batch.extend(per[scenes[j]])
+        if len(batch) >= cfg.batch_size:
+            out.append(torch.as_tensor(batch))
+            batch = []
+    if batch:
+        out.append(torch.as_tensor(batch))
+    return out
 
 
 def examples(trunk: ClothDynamics, dataset: ClothGraphDataset, k: int) -> Examples:
@@ -115,16 +188,16 @@ def train_head(
     opt = torch.optim.Adam(head.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     gen = torch.Generator().manual_seed(cfg.seed)
     best, best_state, history = float("inf"), None, []
+    sim = train_set.sim_f1() if cfg.rank_weight else None
     for epoch in range(1, cfg.epochs + 1):
         t0 = time.perf_counter()
         head.train()
-        order = torch.randperm(len(train_set), generator=gen)
         total = 0.0
-        for start in range(0, len(order), cfg.batch_size):
-            i = order[start : start + cfg.batch_size]
-            loss = F.binary_cross_entropy_with_logits(
-                head(train_set.edge[i], train_set.point[i]), train_set.label[i]
-            )
+        for i in _batches(train_set, cfg, gen):
+            logits = head(train_set.edge[i], train_set.point[i])
+            loss = F.binary_cross_entropy_with_logits(logits, train_set.label[i])
+            if cfg.rank_weight:
+                loss = loss + cfg.rank_weight * ranking_loss(train_set, i, logits, sim)
             opt.zero_grad()
             loss.backward()
             opt.step()

@@ -262,7 +262,7 @@ def protocol_problems(ev: dict) -> list[str]:
 
 #: A coverage variant's keys besides those the schema fills in for every variant.
 COVERAGE_KEYS = frozenset(
-    {"coverage_of", "coverage_shards", "neighbours", "hidden", "weight_decay"}
+    {"coverage_of", "coverage_shards", "neighbours", "hidden", "weight_decay", "rank_weight"}
     | {"epochs", "batch_size", "lr", "seed"}
 )
 #: Keys the schema fills in for every variant, whatever its kind.
@@ -272,8 +272,9 @@ FILLED_KEYS = frozenset({"mode", "observation", "features", "body", "bed", "trai
 def coverage_problems(models: dict, name: str, spec: dict) -> list[str]:
     """What is wrong with a coverage variant's keys (nothing for other variants)."""
     if kind_of(name, spec) != "coverage":
-        if {"coverage_shards", "neighbours", "weight_decay"} & set(spec):
-            return [f"models.{name}: coverage_shards, neighbours and weight_decay need coverage_of"]
+        if {"coverage_shards", "neighbours", "weight_decay", "rank_weight"} & set(spec):
+            keys = "coverage_shards, neighbours, weight_decay and rank_weight"
+            return [f"models.{name}: {keys} need coverage_of"]
         return []
     out = []
     trunk = models.get(spec["coverage_of"])

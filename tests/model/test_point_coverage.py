@@ -13,7 +13,13 @@ from robe.geometry.body import body_points
 from robe.geometry.cloud import process_cloud
 from robe.geometry.objective import f1_batch
 from robe.geometry.pose import DEFAULT_BODY, DEFAULT_POSE
-from robe.model.coverage_training import HeadTrainConfig, agreement, examples, train_head
+from robe.model.coverage_training import (
+    HeadTrainConfig,
+    agreement,
+    examples,
+    expected_f1,
+    train_head,
+)
 from robe.model.files import ModelFileError
 from robe.model.loading import load_model
 from robe.model.point_coverage import (
@@ -146,3 +152,28 @@ def test_the_head_learns_the_simulated_coverage_and_reruns_the_same():
     assert scores["brier"] < scores["trunk_brier"]
     assert 0 <= scores["f1_abs_error"] <= 1
     assert scores["samples"] == 6
+
+
+def test_the_torch_f_score_of_expected_counts_is_the_objectives():
+    ex = examples(tiny_model(), paper_fold_samples(3, 0), 4)
+    p = torch.rand(
+        3, ex.label.shape[1], dtype=torch.float64, generator=torch.Generator().manual_seed(0)
+    )
+    got = expected_f1(ex, p, slice(None)).numpy()
+    for i in range(3):
+        for j in range(got.shape[1]):
+            want = f1_batch(ex.targets[i, j], ex.before[i], p[i : i + 1].numpy(), ex.head[i])[0]
+            assert got[i, j] == pytest.approx(want, abs=1e-12)
+
+
+def test_the_ranking_loss_trains_on_whole_scenes_and_reruns_the_same():
+    trunk = tiny_model()
+    samples = paper_fold_samples(8, 0)
+    samples.raw["scene_seed"] = np.repeat([7, 8], 4)  # two scenes of four pulls
+    fit, val = examples(trunk, samples, 4), examples(trunk, paper_fold_samples(4, 1), 4)
+    cfg = HeadTrainConfig(epochs=3, batch_size=4, seed=0, rank_weight=1.0)
+    runs = [train_head(trunk, fit, val, HeadConfig(neighbours=4, hidden=16), cfg) for _ in range(2)]
+    assert runs[0][1] == [
+        {**r, "seconds": runs[0][1][k]["seconds"]} for k, r in enumerate(runs[1][1])
+    ]
+    assert all(np.isfinite(r["train_loss"]) for r in runs[0][1])

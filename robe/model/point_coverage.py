@@ -44,14 +44,19 @@ SCALE = COVER_RADIUS
 #: Inputs per (point, neighbour) pair and per point; see ``features``.
 EDGE_IN = 8
 POINT_IN = 7
+#: The point inputs that say where it lies on the bed (the first ones).
+PLACE_IN = 2
 
 
 @dataclass(frozen=True)
 class HeadConfig:
-    """neighbours: predicted nodes each body point reads (K); hidden: width of its MLPs."""
+    """neighbours: predicted nodes each body point reads (K); hidden: width of its MLPs;
+    place: whether it sees the point's position on the bed (``features``' first two point
+    inputs), which the training distribution's fixed blanket placement can make it lean on."""
 
     neighbours: int = 8
     hidden: int = 64
+    place: bool = True
 
     def __post_init__(self) -> None:
         if self.neighbours < 1 or self.hidden < 1:
@@ -125,11 +130,14 @@ class CoverageHead(nn.Module):
         self.config = config
         h = config.hidden
         self.edge = nn.Sequential(nn.Linear(EDGE_IN, h // 2), nn.ReLU(), nn.Linear(h // 2, h // 2))
+        n_point = POINT_IN if config.place else POINT_IN - PLACE_IN
         self.point = nn.Sequential(
-            nn.Linear(h + POINT_IN, h), nn.ReLU(), nn.Linear(h, h), nn.ReLU(), nn.Linear(h, 1)
+            nn.Linear(h + n_point, h), nn.ReLU(), nn.Linear(h, h), nn.ReLU(), nn.Linear(h, 1)
         )
 
     def forward(self, edge: Tensor, point: Tensor) -> Tensor:
+        if not self.config.place:
+            point = point[..., PLACE_IN:]
         e = torch.relu(self.edge(edge))
         pooled = torch.cat([e.mean(dim=2), e.amax(dim=2)], dim=-1)
         return self.point(torch.cat([pooled, point], dim=-1)).squeeze(-1)

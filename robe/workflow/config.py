@@ -263,6 +263,7 @@ def protocol_problems(ev: dict) -> list[str]:
 #: A coverage variant's keys besides those the schema fills in for every variant.
 COVERAGE_KEYS = frozenset(
     {"coverage_of", "coverage_shards", "neighbours", "hidden", "weight_decay", "rank_weight"}
+    | {"place"}
     | {"epochs", "batch_size", "lr", "seed"}
 )
 #: Keys the schema fills in for every variant, whatever its kind.
@@ -272,8 +273,8 @@ FILLED_KEYS = frozenset({"mode", "observation", "features", "body", "bed", "trai
 def coverage_problems(models: dict, name: str, spec: dict) -> list[str]:
     """What is wrong with a coverage variant's keys (nothing for other variants)."""
     if kind_of(name, spec) != "coverage":
-        if {"coverage_shards", "neighbours", "weight_decay", "rank_weight"} & set(spec):
-            keys = "coverage_shards, neighbours, weight_decay and rank_weight"
+        if {"coverage_shards", "neighbours", "weight_decay", "rank_weight", "place"} & set(spec):
+            keys = "coverage_shards, neighbours, weight_decay, rank_weight and place"
             return [f"models.{name}: {keys} need coverage_of"]
         return []
     out = []

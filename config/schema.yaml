@@ -148,7 +148,12 @@ properties:
         near_sigma: {type: number, exclusiveMinimum: 0, description: "With near_rule: the Gaussian's standard deviation in the normalised [-1, 1]^4 action space (default plan.sigma0, the planner's initial step, which is the same scale with the sim action space and no trust region)."}
         data_of: {type: string, description: "Train on the dataset of this aggregation round's variant or of a variant with extra_shards (for example a round's data at another number of epochs)."}
         coverage_of: {type: string, pattern: "^[A-Za-z0-9_]+$", description: "A coverage-model variant (robe.model.point_coverage): a head that predicts each body point's probability of being covered, trained with binary cross-entropy on the simulated coverage, on the predictions of this trunk (a trained or imported 2D variant, frozen); the planner scores the F-score of expected counts. Takes hidden, neighbours, coverage_shards and the head's epochs, batch_size, lr, seed, weight_decay, rank_weight and place; no other keys."}
-        coverage_shards: {type: integer, minimum: 1, description: "With coverage_of: the head learns from this many random training shards of its own (numbered after the trunk's, so samples the trunk never saw; results/data/coverage/<variant>/) instead of the trunk's training data."}
+        coverage_shards:
+          type: [integer, object]
+          minimum: 1
+          propertyNames: {enum: [training, body, pose, blanket, combo]}
+          additionalProperties: {type: integer, minimum: 0}
+          description: "With coverage_of: the head learns from random shards of its own (results/data/coverage/<variant>/) instead of the trunk's training data: a number of training shards, or a number per distribution (a mixture, for example {combo: 4}), numbered after the configured ones (the training distribution's after the trunk's), so samples the trunk never saw."
         neighbours: {type: integer, minimum: 1, description: "With coverage_of: the predicted nodes nearest each body point that the head reads (default 8)."}
         weight_decay: {type: number, minimum: 0, description: "With coverage_of: the head's Adam weight decay (default 0)."}
         place: {type: boolean, description: "With coverage_of: whether the head sees each body point's position on the bed (default true); without it, only offsets from the predicted nodes, the grasp and the release."}

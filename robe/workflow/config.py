@@ -286,6 +286,9 @@ def coverage_problems(models: dict, name: str, spec: dict) -> list[str]:
         )
     elif trunk.get("mode", "2d") != "2d":
         out.append(f"models.{name}.coverage_of: {spec['coverage_of']!r} is not a 2D model")
+    own = spec.get("coverage_shards", {})
+    if isinstance(own, dict) and "coverage_shards" in spec and not any(own.values()):
+        out.append(f"models.{name}.coverage_shards: no shards (at least one distribution > 0)")
     stray = sorted(set(spec) - COVERAGE_KEYS - FILLED_KEYS)
     if stray:
         out.append(f"models.{name}: a coverage variant does not take {', '.join(stray)}")

@@ -148,14 +148,22 @@ def round_shards(config: dict, variant: str, ext: str) -> list[str]:
 
 
 def coverage_shards(config: dict, variant: str, ext: str) -> list[str]:
-    """The random training shards a coverage variant's head learns from (``coverage_shards``
-    of them), numbered after the trunk's (the configured ones and its ``extra_shards``), so
-    that the head sees the trunk's errors on samples it never trained on."""
+    """The shards a coverage variant's head learns from: ``coverage_shards`` random shards
+    of its own (a number: of the training distribution; or one per distribution), numbered
+    after the configured ones (the training distribution's after the trunk's own, with its
+    ``extra_shards``), so that the head sees the trunk's errors on samples it never trained
+    on."""
     spec = config["models"][variant]
     trunk = config["models"][spec["coverage_of"]]
-    start = config["data"]["shards"]["training"] + int(trunk.get("extra_shards", 0))
-    n = int(spec["coverage_shards"])
-    return [f"results/data/training/shard-{k}.{ext}" for k in range(start, start + n)]
+    own = spec["coverage_shards"]
+    own = {"training": own} if isinstance(own, int) else own
+    configured = config["data"]["shards"]
+    extra = int(trunk.get("extra_shards", 0))
+    out = []
+    for d in DISTRIBUTIONS:
+        start = configured.get(d, 0) + (extra if d == "training" else 0)
+        out += [f"results/data/{d}/shard-{k}.{ext}" for k in range(start, start + own.get(d, 0))]
+    return out
 
 
 def coverage_manifest(config: dict, variant: str) -> str:

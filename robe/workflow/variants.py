@@ -26,7 +26,14 @@ TRAINED = "trained"
 #: The keys of a search-and-choose variant (``robe.model.pair``) besides what defaults fill in.
 PAIR_KEYS = frozenset({"search_with", "choose_with", "choose_among", "choose_weight"})
 #: A model variant's keys that say where its data comes from (the workflow's, not training's).
-DATA_KEYS = ("extra_shards", "shards_of", "data_of", "near_rule", "near_sigma", "coverage_shards")
+DATA_KEYS = (
+    "extra_shards",
+    "shards_of",
+    "data_of",
+    "near_rule",
+    "near_sigma",
+    "coverage_shards",
+)
 
 
 @dataclass(frozen=True)

@@ -146,6 +146,12 @@ def test_a_coverage_variant_learns_from_its_trunks_data_or_shards_of_its_own(tmp
         f"results/data/training/shard-{k}.npz" for k in (n, n + 1)
     ]
     assert grid.coverage_manifest(cfg, "own") == "results/data/coverage/own/manifest.json"
+    cfg["models"]["mix"] = {"coverage_of": "gnn2d", "coverage_shards": {"training": 1, "combo": 2}}
+    c = cfg["data"]["shards"]["combo"]
+    assert grid.coverage_shards(cfg, "mix", "npz") == [
+        f"results/data/training/shard-{n}.npz",
+        *(f"results/data/combo/shard-{k}.npz" for k in (c, c + 1)),
+    ]
     assert grid.coverage_manifest(cfg, "plain") == "results/data/training/manifest.json"
 
 
@@ -168,6 +174,7 @@ def test_a_coverage_variant_learns_from_its_trunks_data_or_shards_of_its_own(tmp
         ({"models": {"x": {"coverage_of": "no"}}}, "x.coverage_of: 'no' is not a trained"),
         ({"models": {"x": {"coverage_of": "gnn2d", "steps": 2}}}, "does not take steps"),
         ({"models": {"x": {"neighbours": 4}}}, "need coverage_of"),
+        ({"models": {"x": {"coverage_of": "gnn2d", "coverage_shards": {"combo": 0}}}}, "no shards"),
         (
             {"models": {"x": {"search_with": "gnn2d", "choose_with": "gnn2d", "file": "m.pt"}}},
             r"models.x: a variant is of one kind, not imported \(file\), pair \(choose_with, ",

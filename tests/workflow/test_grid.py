@@ -174,6 +174,14 @@ def test_a_coverage_variant_learns_from_its_trunks_data_or_shards_of_its_own(tmp
         ({"models": {"x": {"coverage_of": "no"}}}, "x.coverage_of: 'no' is not a trained"),
         ({"models": {"x": {"coverage_of": "gnn2d", "steps": 2}}}, "does not take steps"),
         ({"models": {"x": {"neighbours": 4}}}, "need coverage_of"),
+        (
+            {"evaluate": {"protocol": {"recipes": {"a": ["gnn2d"]}, "reference": "b"}}},
+            "protocol.reference: 'b' is not one of its recipes",
+        ),
+        (
+            {"evaluate": {"protocol": {"recipes": {"a": ["nowhere"]}, "reference": "a"}}},
+            r"protocol.recipes.a: \['nowhere'\] are not in evaluate.variants",
+        ),
         ({"models": {"x": {"coverage_of": "gnn2d", "coverage_shards": {"combo": 0}}}}, "no shards"),
         (
             {"models": {"x": {"search_with": "gnn2d", "choose_with": "gnn2d", "file": "m.pt"}}},

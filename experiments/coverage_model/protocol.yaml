@@ -1,6 +1,7 @@
 # Does the coverage model plan better than the main row? The protocol: three trainings of
 # the coverage head (seeds 0, 1, 2) on the shipped model's predictions, learning from four
-# random training shards the trunk never saw (heads.yaml chose that data), against the
+# random training and four combo shards the trunk never saw (heads.yaml chose that data:
+# the least regret among each scene's pulls on the test split and on combo), against the
 # shipped model (the default run's gnn2d_bed, read in) planned with the main planner, paired
 # with geometric, on 50 training and 100 combo scenes of a scene stream that no training
 # nor earlier choice used (evaluate.scene_seed: 2). The protocol's table gives the heads'
@@ -13,9 +14,9 @@ data:
   shards: {training: 10, body: 0, pose: 0, blanket: 0, combo: 1}
 models:
   gnn2d_bed_shipped: {file: robe/shipped/gnn2d_bed-526436522a76.pt}
-  cov_s0: {coverage_of: gnn2d_bed_shipped, coverage_shards: 4, seed: 0}
-  cov_s1: {coverage_of: gnn2d_bed_shipped, coverage_shards: 4, seed: 1}
-  cov_s2: {coverage_of: gnn2d_bed_shipped, coverage_shards: 4, seed: 2}
+  cov_s0: {coverage_of: gnn2d_bed_shipped, coverage_shards: {training: 4, combo: 4}, seed: 0}
+  cov_s1: {coverage_of: gnn2d_bed_shipped, coverage_shards: {training: 4, combo: 4}, seed: 1}
+  cov_s2: {coverage_of: gnn2d_bed_shipped, coverage_shards: {training: 4, combo: 4}, seed: 2}
 evaluate:
   methods: [robe, geometric]
   readings: [fscore-warm]

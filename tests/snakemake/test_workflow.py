@@ -392,19 +392,21 @@ def test_the_expected_coverage_experiment_plans_the_shipped_model_on_fresh_scene
 
 
 def test_the_coverage_protocol_trains_three_heads_on_shards_the_trunk_never_saw(tmp_path):
-    """protocol.yaml on the default: the shipped model is read in, four training shards
-    beyond the trunk's are collected once for three heads, and the five rows plan on two
+    """protocol.yaml on the default: the shipped model is read in, four training and four
+    combo shards beyond the configured ones are collected once for three heads, and the
+    five rows plan on two
     shards each of training and combo from scene stream 2, then the protocol's table."""
     out = planned_overlay(tmp_path, "results/tables/protocol.md", "protocol.yaml")
     counts = job_counts(out)
     assert "train_model" not in counts
     assert counts["import_model"] == 1
     assert counts["train_coverage"] == 3
-    assert counts["collect_shard"] == 10 + 4 + 1  # the trunk's own data is its metrics' test
+    assert counts["collect_shard"] == 10 + 4 + 1 + 4  # the trunk's data gives the heads' test
     assert counts["evaluate"] == (4 + 1) * 2 * 2
     assert counts["protocol"] == 1
     assert "results/data/training/shard-13.npz" in out
     assert "results/data/training/shard-14.npz" not in out
+    assert "results/data/combo/shard-4.npz" in out
 
 
 def test_the_choice_experiment_joins_trained_models_and_trains_no_pair(tmp_path):

@@ -86,8 +86,33 @@ def cmd_plan(args: argparse.Namespace) -> int:
     out = result.to_json()
     if args.model:
         out["model"] = str(args.model)
+    if args.method == "robe" and "predicted_f1" in out:
+        out.update(_calibrated(args, out["predicted_f1"]))
     print(json.dumps(out))
     return 0
+
+
+def _calibrated(args: argparse.Namespace, predicted_f1: float) -> dict:
+    """The calibrated F1 and interval (``robe.planning.calibration``) from ``--calibration``
+    or the model's calibration file beside it, where one fits the planner; else nothing."""
+    from robe.planning.calibration import CalibrationError, beside, load_calibration
+
+    path = Path(args.calibration) if args.calibration else beside(args.model)
+    if not path.is_file():
+        if args.calibration:
+            raise UsageError(f"--calibration {args.calibration}: no such file")
+        return {}
+    try:
+        cal = load_calibration(path)
+    except CalibrationError as err:
+        raise UsageError(str(err)) from err
+    if cal.planner != args.planner:
+        if args.calibration:
+            raise UsageError(
+                f"--calibration {path} was fitted for planner {cal.planner}, not {args.planner}"
+            )
+        return {}
+    return {**cal.apply(predicted_f1), "calibration": str(path)}
 
 
 def cmd_config(args: argparse.Namespace) -> int:
@@ -177,6 +202,12 @@ def build_parser() -> argparse.ArgumentParser:
         type=int,
         default=None,
         help="CMA-ES iterations (default the planner's: 38, or its -iterations<n>)",
+    )
+    pl.add_argument(
+        "--calibration",
+        help="calibration of the predicted F1 on planned-and-simulated scenes (default: the "
+        "model's <stem>.calibration.json where there is one for this planner): adds the "
+        "calibrated F1 and an interval that holds its level of simulated F1",
     )
     pl.add_argument("--png", help="optional picture of the predicted outcome")
     pl.set_defaults(func=cmd_plan)

@@ -101,3 +101,20 @@ rule protocol:
     threads: 1
     script:
         "scripts/protocol.py"
+
+
+# A variant's predicted-F1 calibration (robe.planning.calibration) on the grid's plans, for
+# robe plan (copy it beside the model file as <stem>.calibration.json).
+rule calibrate:
+    input:
+        grid.method_outputs(config),
+    output:
+        "results/models/{variant}/calibration.json",
+    log:
+        "logs/calibrate/{variant}.log",
+    params:
+        planner=main_planner(config),
+        code=script_hash("calibrate"),
+    threads: 1
+    script:
+        "scripts/calibrate.py"

@@ -17,6 +17,7 @@ combo its interval against the reference lies above 0.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -26,6 +27,7 @@ from robe.evaluation.formats import to_csv
 from robe.evaluation.methods import BY_NAME
 from robe.evaluation.records import distribution_order, method_label, with_labels
 from robe.files import write_text
+from robe.planning.calibration import LEVEL, Calibration, split_conformal
 
 KEY = ["distribution", "scene_seed"]
 #: Where the reference must be beaten for a recipe to be adopted.
@@ -48,8 +50,6 @@ COLUMNS = [
     "interval_coverage",
     "interval_half_width",
 ]
-#: The share of simulated F1 the calibrated interval is meant to hold.
-LEVEL = 0.8
 
 
 def recipe_label(name: str) -> str:
@@ -130,19 +130,6 @@ def protocol_table(
                 }
             )
     return pd.DataFrame(rows, columns=COLUMNS)
-
-
-def split_conformal(residuals: np.ndarray, level: float = LEVEL) -> tuple[float, float]:
-    """(shift, half width) from calibration residuals (simulated minus predicted F1): the
-    shift is their median, which removes the plans' bias; the half width the
-    ceil((n + 1) level)-th smallest |residual - shift|, so that a new plan's simulated F1
-    lies within predicted + shift +- half width with probability at least ``level`` (split
-    conformal, exchangeable plans); inf when n is too small for that level."""
-    r = np.asarray(residuals, dtype=float)
-    shift = float(np.median(r))
-    scores = np.sort(np.abs(r - shift))
-    rank = int(np.ceil((len(r) + 1) * level))
-    return shift, float(scores[rank - 1]) if rank <= len(r) else float("inf")
 
 
 def cross_conformal(records: pd.DataFrame, level: float = LEVEL) -> dict[str, float]:
@@ -261,3 +248,41 @@ def write_protocol(
     write_text(out_md, protocol_markdown(table, reference, n_boot, seed))
     write_text(out_csv, to_csv(table))
     return table
+
+
+def calibrate(df: pd.DataFrame, variant: str, planner: str, level: float = LEVEL) -> Calibration:
+    """The calibration (``robe.planning.calibration``) of one variant's plans with one
+    planner, fitted on every planned-and-simulated record of it in ``df`` (all
+    distributions pooled: at run time the distribution is unknown)."""
+    mine = df[(df["method"] == "robe") & (df["variant"] == variant) & (df["planner"] == planner)]
+    mine = mine.dropna(subset=["predicted_f1", "f1"])
+    if mine.empty:
+        raise ValueError(f"no planned records of {variant} with {planner} to calibrate on")
+    counts = mine.groupby("distribution").size()
+    source = ", ".join(f"{n} {d}" for d, n in counts.items()) + " plans"
+    cal = Calibration.fit(mine["predicted_f1"], mine["f1"], planner, level, source)
+    return replace(cal, held_out=pooled_held_out(mine, level))
+
+
+def pooled_held_out(records: pd.DataFrame, level: float = LEVEL) -> dict[str, dict]:
+    """How a pooled calibration does on plans it was not fitted on: for each evaluation
+    shard, fitted on the other shards' plans of every distribution and applied to its own;
+    per distribution the calibrated bias and the share of simulated F1 inside the interval
+    (nothing with fewer than two shards)."""
+    shards = sorted(records["shard"].unique())
+    if len(shards) < 2:
+        return {}
+    parts = []
+    for k in shards:
+        fit, held = records[records["shard"] != k], records[records["shard"] == k]
+        shift, half = split_conformal(fit["f1"] - fit["predicted_f1"], level)
+        error = held["predicted_f1"] + shift - held["f1"]
+        parts.append(held.assign(error=error, inside=error.abs() <= half))
+    both = pd.concat(parts)
+    return {
+        d: {
+            "bias": round(float(g["error"].mean()), 4),
+            "coverage": round(float(g["inside"].mean()), 4),
+        }
+        for d, g in both.groupby("distribution")
+    }

@@ -9,10 +9,10 @@ from helpers import record
 
 from robe.evaluation.protocol import (
     adopted,
+    calibrate,
     cross_conformal,
     protocol_markdown,
     protocol_table,
-    split_conformal,
     write_protocol,
 )
 from robe.geometry.body import TARGETS
@@ -89,14 +89,6 @@ def test_a_recipe_without_records_is_named():
         protocol_table(records({"m": 0.0, "c0": 0.0, "c1": 0.0}), RECIPES, "main", "m", PLANNER)
 
 
-def test_split_conformal_shifts_by_the_median_and_widens_to_the_level():
-    residuals = np.linspace(-0.2, 0.0, 21)  # plans 0.1 too high, spread 0.1
-    shift, half = split_conformal(residuals, 0.8)
-    assert shift == pytest.approx(-0.1)
-    assert half == pytest.approx(0.09)  # the 18th of 21 sorted |r - shift|
-    assert split_conformal(residuals[:3], 0.8)[1] == float("inf")
-
-
 def test_the_calibration_is_fitted_on_other_shards_and_removes_the_bias():
     df = records({"m": 0.02}, scenes=40).assign(shard=lambda d: d["scene_seed"] % 2)
     df = df[df["method"] == "robe"]
@@ -104,3 +96,15 @@ def test_the_calibration_is_fitted_on_other_shards_and_removes_the_bias():
     assert out["calibrated_bias"] == pytest.approx(0.0, abs=0.005)
     assert 0.6 <= out["interval_coverage"] <= 1.0
     assert np.isnan(cross_conformal(df[df["shard"] == 0])["interval_coverage"])
+
+
+def test_a_variants_plans_calibrate_its_predicted_f1():
+    df = records({"m": 0.02, "c0": 0.0}).assign(shard=lambda d: d["scene_seed"] % 2)
+    cal = calibrate(df, "m", PLANNER)
+    assert set(cal.held_out) == {"training", "combo"}
+    assert cal.held_out["combo"]["bias"] == pytest.approx(0.0, abs=0.01)
+    assert cal.shift == pytest.approx(-0.1, abs=0.01)  # the records predict 0.1 too high
+    assert cal.plans == 40
+    assert cal.source == "20 combo, 20 training plans"
+    with pytest.raises(ValueError, match="no planned records of x"):
+        calibrate(df, "x", PLANNER)

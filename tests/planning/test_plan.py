@@ -447,3 +447,33 @@ def test_a_model_that_predicts_nan_is_a_clear_error():
     model = StandInModel(lambda nodes, actions: np.full((len(actions), *nodes.shape), np.nan))
     with pytest.raises(ValueError, match="not finite"):
         plan(model, sheet(), DEFAULT_POSE, DEFAULT_BODY, "right_arm", PlanConfig(iterations=2))
+
+
+def test_plan_cli_prints_the_calibrated_f1_from_the_file_beside_the_model(tmp_path, capsys):
+    import shutil
+
+    from robe.planning.calibration import Calibration, beside
+    from robe.planning.shipped import default_model
+
+    model = tmp_path / "m.pt"
+    shutil.copy(default_model(), model)
+    args = ["plan", "--cloud", str(EXAMPLES / "cloud.npy"), "--pose"]
+    args += [str(EXAMPLES / "person.json"), "--target", "right_arm", "--iterations", "2"]
+    args += ["--model", str(model)]
+    assert main(args) == 0
+    assert "predicted_f1_calibrated" not in json.loads(capsys.readouterr().out)
+    Calibration("fscore-warm", shift=-0.1, half_width=0.15, plans=100).save(beside(model))
+    assert main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["predicted_f1_calibrated"] == pytest.approx(
+        max(0.0, out["predicted_f1"] - 0.1), abs=1e-4
+    )
+    low, high = out["predicted_f1_interval"]
+    assert low <= out["predicted_f1_calibrated"] <= high
+    assert out["calibration"] == str(beside(model))
+    # Another planner: the file beside is not its calibration; named, it is an error.
+    assert main([*args, "--planner", "fscore"]) == 0
+    assert "predicted_f1_calibrated" not in json.loads(capsys.readouterr().out)
+    bad = [*args, "--planner", "fscore", "--calibration", str(beside(model))]
+    assert main(bad) == 2
+    assert "fitted for planner fscore-warm, not fscore" in capsys.readouterr().err

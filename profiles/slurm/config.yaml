@@ -24,7 +24,7 @@ default-resources:
 # One entry per rule that is submitted (mlflow_setup is a localrule: it runs where
 # Snakemake runs). runtime in minutes at paper scale (config/paper.yaml); the rules without
 # a measured cost (demo_rollout, combine_ensemble, combine_pair, tables, examples, learning_curves,
-# ablation, ranking_*) have generous estimates.
+# ablation, ranking_*, merge_coverage, protocol, calibrate) have generous estimates.
 set-resources:
   demo_rollout:
     runtime: 30            # one simulated pick-and-place and its picture
@@ -59,6 +59,12 @@ set-resources:
   import_model:
     runtime: 10            # copies a model file in and logs it
     mem_mb: 2000
+  merge_coverage:
+    runtime: 60            # as merge_data, on a coverage head's own shards
+    mem_mb: 16000
+  train_coverage:
+    runtime: 120           # the trunk's predictions once, then the head (measured: 40-80 s
+    mem_mb: 16000          # on one core for 400 samples here)
   ppo_first_rollout:
     runtime: 240           # one PPO rollout (n_steps x n_envs pick-and-places, ~3.5 s each)
     mem_mb: 8000
@@ -77,6 +83,12 @@ set-resources:
   tables:
     runtime: 60            # bootstrap intervals over every record
     mem_mb: 4000
+  protocol:
+    runtime: 30            # a few bootstrap intervals per recipe
+    mem_mb: 4000
+  calibrate:
+    runtime: 10            # a median and a quantile of the records
+    mem_mb: 2000
   readings:
     runtime: 30            # the readings table: a few bootstrap intervals
     mem_mb: 4000

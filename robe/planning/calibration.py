@@ -3,7 +3,7 @@ scenes (split conformal).
 
 CMA-ES keeps the candidates its model over-rates, so a plan's predicted F1 runs high by
 about 0.1-0.2 (the default run's diagnostics), however well the model does on random
-actions. A calibration file holds, for one model and planner, the median of simulated minus
+actions. A calibration file holds, for one model and planner, the mean of simulated minus
 predicted F1 over a calibration set of its plans (the shift, which removes that bias) and
 the half width that holds ``level`` of them: the ceil((n + 1) level)-th smallest
 |residual - shift|. For a new plan exchangeable with the calibration set, the simulated F1
@@ -34,12 +34,13 @@ class CalibrationError(ValueError):
 
 def split_conformal(residuals, level: float = LEVEL) -> tuple[float, float]:
     """(shift, half width) from calibration residuals (simulated minus predicted F1): their
-    median, and the ceil((n + 1) level)-th smallest |residual - shift| (inf when n is too
-    small for that level)."""
+    mean (the plans' bias, removed; a few plans over-rated by far make the residuals skewed,
+    so their median would leave a mean bias), and the ceil((n + 1) level)-th smallest
+    |residual - shift| (inf when n is too small for that level)."""
     r = np.asarray(residuals, dtype=float)
     if r.size == 0 or not np.isfinite(r).all():
         raise CalibrationError("calibration needs finite residuals of at least one plan")
-    shift = float(np.median(r))
+    shift = float(np.mean(r))
     scores = np.sort(np.abs(r - shift))
     rank = math.ceil((len(r) + 1) * level)
     return shift, float(scores[rank - 1]) if rank <= len(r) else float("inf")

@@ -16,7 +16,7 @@ from robe.planning.calibration import (
 )
 
 
-def test_split_conformal_shifts_by_the_median_and_widens_to_the_level():
+def test_split_conformal_shifts_by_the_mean_and_widens_to_the_level():
     residuals = np.linspace(-0.2, 0.0, 21)  # plans 0.1 too high, spread 0.1
     shift, half = split_conformal(residuals, 0.8)
     assert shift == pytest.approx(-0.1)

@@ -134,9 +134,11 @@ def protocol_table(
 
 def cross_conformal(records: pd.DataFrame, level: float = LEVEL) -> dict[str, float]:
     """Split conformal checked on held-out scenes: for each evaluation shard, the shift and
-    width are fitted on the other shards' plans and applied to its own; the calibrated
-    plans' bias, the share of simulated F1 inside their intervals and the mean half width
-    over every plan. NaN with fewer than two shards (nothing to hold out)."""
+    width are fitted on the other shards' plans and applied to its own. Returns the
+    calibrated plans' bias on a held-out shard in absolute value, averaged over the shards
+    (their signed mean is 0 by construction with two equal shards), the share of simulated
+    F1 inside their intervals and the mean half width over every plan. NaN with fewer than
+    two shards (nothing to hold out)."""
     r = records.dropna(subset=["predicted_f1"])
     shards = sorted(r["shard"].unique())
     if len(shards) < 2:
@@ -147,7 +149,7 @@ def cross_conformal(records: pd.DataFrame, level: float = LEVEL) -> dict[str, fl
         fit, held = r[r["shard"] != k], r[r["shard"] == k]
         shift, half = split_conformal(fit["f1"] - fit["predicted_f1"], level)
         error = held["predicted_f1"] + shift - held["f1"]
-        bias += list(error)
+        bias.append(abs(float(error.mean())))
         inside += list(np.abs(error) <= half)
         width += [half] * len(held)
     return {
@@ -177,7 +179,7 @@ def _calibrated(row) -> str:
     if np.isnan(row["interval_coverage"]):
         return "-"
     return (
-        f"{row['calibrated_bias']:+.3f}, {row['interval_coverage']:.0%} "
+        f"{row['calibrated_bias']:.3f}, {row['interval_coverage']:.0%} "
         f"(+-{row['interval_half_width']:.3f})"
     )
 
@@ -201,7 +203,7 @@ def protocol_markdown(table: pd.DataFrame, reference: str, n_boot: int, seed: in
         f"- {reference}",
         "plan bias",
         "each seed - Geometric",
-        "calibrated: bias, coverage (+- width)",
+        "calibrated: abs. bias, coverage (+- width)",
     ]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for _, row in table.iterrows():
@@ -227,7 +229,8 @@ def protocol_markdown(table: pd.DataFrame, reference: str, n_boot: int, seed: in
         f"on {DECIDING} lies above 0. {verdicts or 'No recipe besides the reference'}. "
         f"Calibrated: split conformal at {LEVEL:.0%} fitted on the other evaluation shards' "
         "plans of the recipe's seeds, applied to each shard's own (the calibrated plans' "
-        "bias, the share of simulated F1 inside the interval, its mean half width)."
+        "bias on a held-out shard in absolute value, the share of simulated F1 inside the "
+        "interval, its mean half width)."
     )
     return note + "\n\n" + "\n".join(lines) + "\n"
 

@@ -9,10 +9,11 @@ point it reads the K predicted final nodes nearest to it (a bipartite graph from
 to body points), their displacements and where they started, plus the point's place on the
 bed and relative to the grasp and release, and outputs the probability that the point is
 covered. It is trained with binary cross-entropy on the simulated coverage of every body
-point under the evaluation's scorer (``robe.model.coverage_training``), on samples the
-trunk was not trained on, so that it learns the trunk's error on new scenes rather than on
-its own training data. The planner then scores a candidate by the F-score of expected counts
-(``robe.geometry.objective.f1_batch`` with probabilities).
+point under the evaluation's scorer (``robe.model.coverage_training``): on the trunk's own
+training data (the trunk barely overfits it), or on samples the trunk never saw, so that it
+learns the trunk's error on new scenes (and, with shards of other distributions, where the
+trunk is worse: experiments/coverage_model). The planner then scores a candidate by the
+F-score of expected counts (``robe.geometry.objective.f1_batch`` with probabilities).
 
 ``CoverageModel`` holds the trunk and the head; anything that only predicts displacements
 (the PPO model environment, the data-size curves) uses the trunk.

@@ -18,7 +18,7 @@ from robe.model.ensemble import Ensemble, fit_scale, save_ensemble
 from robe.model.files import graph_settings
 from robe.model.loading import load_model
 from robe.model.quality import calibration, member_f1
-from robe.workflow.tracking import TrackingConfig, run
+from robe.workflow.tracking import TrackingConfig, run, write_run
 
 log = logging.getLogger(__name__)
 
@@ -73,5 +73,5 @@ def combine_ensemble(
         mlflow.log_artifact(str(out_model))
         run_id = active.info.run_id
     write_json(out_metrics, metrics)
-    write_json(out_run, {"run_id": run_id, "variant": name, "run_name": f"train-{name}"})
+    write_run(out_run, run_id, name)
     return metrics

@@ -14,7 +14,7 @@ from robe.files import write_json
 from robe.model.loading import load_model
 from robe.model.network import ClothDynamics
 from robe.model.pair import SearchChoose, save_pair
-from robe.workflow.tracking import TrackingConfig, run
+from robe.workflow.tracking import TrackingConfig, run, write_run
 
 log = logging.getLogger(__name__)
 
@@ -56,5 +56,5 @@ def combine_pair(
         mlflow.log_artifact(str(out_model))
         run_id = active.info.run_id
     write_json(out_metrics, metrics)
-    write_json(out_run, {"run_id": run_id, "variant": name, "run_name": f"train-{name}"})
+    write_run(out_run, run_id, name)
     return metrics

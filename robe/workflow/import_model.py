@@ -16,7 +16,7 @@ from pathlib import Path
 
 from robe.files import write_bytes, write_json
 from robe.model.loading import load_model
-from robe.workflow.tracking import TrackingConfig, run
+from robe.workflow.tracking import TrackingConfig, run, write_run
 
 log = logging.getLogger(__name__)
 
@@ -66,5 +66,5 @@ def import_model(
         mlflow.log_artifact(str(out_model))
         run_id = active.info.run_id
     write_json(out_metrics, metrics)
-    write_json(out_run, {"run_id": run_id, "variant": name, "run_name": f"train-{name}"})
+    write_run(out_run, run_id, name)
     return metrics

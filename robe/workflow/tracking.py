@@ -119,3 +119,8 @@ def run(
         all_tags["mlflow.parentRunId"] = parent_run_id
     with mlflow.start_run(experiment_id=exp.experiment_id, run_name=name, tags=all_tags) as r:
         yield r
+
+
+def write_run(path: str | Path, run_id: str, variant: str) -> Path:
+    """A model variant's ``run.json``: its MLflow run, for evaluation runs to link to."""
+    return write_json(path, {"run_id": run_id, "variant": variant, "run_name": f"train-{variant}"})

@@ -23,7 +23,7 @@ from robe.model.files import graph_settings
 from robe.model.loading import load_model
 from robe.model.network import ClothDynamics
 from robe.model.point_coverage import HeadConfig, save_coverage
-from robe.workflow.tracking import TrackingConfig, run
+from robe.workflow.tracking import TrackingConfig, run, write_run
 
 log = logging.getLogger(__name__)
 
@@ -124,8 +124,6 @@ def train_coverage(
         mlflow.log_artifact(str(out_model))
         run_id = active.info.run_id
     write_json(out_metrics, metrics)
-    write_json(
-        out_run, {"run_id": run_id, "variant": params.name, "run_name": f"train-{params.name}"}
-    )
+    write_run(out_run, run_id, params.name)
     log.info("%s done: best epoch %d, val %.4f", params.name, best["epoch"], best["val_loss"])
     return metrics

@@ -25,7 +25,7 @@ from robe.model.network import ClothDynamics, ModelConfig
 from robe.model.quality import f1_agreement, quality
 from robe.model.settings import TrainConfig
 from robe.model.training import seed_everything, train
-from robe.workflow.tracking import TrackingConfig, run
+from robe.workflow.tracking import TrackingConfig, run, write_run
 
 log = logging.getLogger(__name__)
 
@@ -180,9 +180,7 @@ def train_variant(
         mlflow.log_artifact(str(out_model))
         run_id = active.info.run_id
     write_json(out_metrics, metrics)
-    write_json(
-        out_run, {"run_id": run_id, "variant": params.name, "run_name": f"train-{params.name}"}
-    )
+    write_run(out_run, run_id, params.name)
     log.info(
         "%s done: best epoch %d, val %.5f, run %s",
         params.name,

@@ -186,3 +186,16 @@ def test_artifact_uris_of_any_scheme_are_kept_and_the_ui_link_opens_the_runs():
         assert TrackingConfig("sqlite:///x.db", root).resolved().artifact_root == root
     url = ui_url("http://127.0.0.1:5000/", "3")
     assert url == "http://127.0.0.1:5000/#/experiments/3?workflowType=machine_learning"
+
+
+def test_a_variants_run_file_names_its_run_for_evaluations_to_link_to(tmp_path):
+    import json
+
+    from robe.workflow.tracking import write_run
+
+    path = write_run(tmp_path / "run.json", "abc123", "gnn2d_bed")
+    assert json.loads(path.read_text()) == {
+        "run_id": "abc123",
+        "variant": "gnn2d_bed",
+        "run_name": "train-gnn2d_bed",
+    }

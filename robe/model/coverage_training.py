@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -22,7 +22,7 @@ from torch import Tensor
 
 from robe.data.dataset import ClothGraphDataset
 from robe.geometry.body import TARGETS, body_points, head_mask, target_mask
-from robe.geometry.objective import COVER_RADIUS, covered, f1_batch
+from robe.geometry.objective import COVER_RADIUS, covered
 from robe.model.network import ClothDynamics
 from robe.model.point_coverage import CoverageHead, CoverageModel, HeadConfig, features
 from robe.model.training import seed_everything
@@ -98,7 +98,10 @@ def expected_f1(ex: Examples, covered: Tensor, rows) -> Tensor:
     bare = 1.0 - covered[:, None, :]
     tp = (bare * t).sum(-1)
     rho = (bare * counted).sum(-1)
-    k = torch.minimum(rho, torch.floor(1.0 / w.clamp_min(1e-9)))
+    # gamma's closed form (robe.geometry.objective.gamma), its floor(1 / w) guarded alike.
+    k_max = torch.floor(1.0 / w.clamp_min(1e-9))
+    k_max = k_max + (w * (k_max + 1) <= 1).to(w.dtype) - (w * k_max > 1).to(w.dtype)
+    k = torch.minimum(rho, k_max)
     fp = w * k * (k + 1) / 2 + (rho - k)
     denom = tp + 0.5 * (fp + n_t - tp)
     return torch.where(denom > 0, tp / denom.clamp_min(1e-9), torch.zeros_like(tp))
@@ -241,14 +244,15 @@ def agreement(head: CoverageHead, ex: Examples) -> dict[str, float]:
     """How the head's expected F1 and the trunk's hard F1 agree with the simulated F1 over
     every sample x target, and the head's cross-entropy and Brier score against the trunk's
     hard coverage's."""
-    p = probabilities(head, ex).double().numpy()
+    p = probabilities(head, ex).double()
     label = ex.label.numpy().astype(bool)
-    f1 = {"head": [], "trunk": [], "sim": []}
-    for j in range(len(TARGETS)):
-        t = ex.targets[:, j]
-        for name, after in (("head", p), ("trunk", ex.trunk), ("sim", label)):
-            f1[name].append(_f1_rows(t, ex.before, after, ex.head))
-    head_f1, trunk_f1, sim = (np.concatenate(f1[k]) for k in ("head", "trunk", "sim"))
+
+    def f1(covered: Tensor) -> np.ndarray:  # every target's F1, target by target
+        return expected_f1(ex, covered.double(), slice(None)).T.reshape(-1).numpy()
+
+    head_f1, sim = f1(p), f1(ex.label)
+    trunk_f1 = f1(torch.from_numpy(ex.trunk))
+    p = p.numpy()
     scene = np.tile(ex.scene, len(TARGETS)) * len(TARGETS) + np.repeat(
         np.arange(len(TARGETS)), len(ex)
     )
@@ -288,17 +292,3 @@ def pull_order(pred: np.ndarray, sim: np.ndarray, group: np.ndarray) -> dict[str
         "order": good / pairs if pairs else float("nan"),
         "regret": float(np.mean(regret)) if regret else float("nan"),
     }
-
-
-def _f1_rows(target: np.ndarray, before, after, head) -> np.ndarray:
-    """(n,) F1 of n samples, each with its own masks (target, before, head (n, P))."""
-    return np.array(
-        [f1_batch(target[i], before[i], after[i][None], head[i])[0] for i in range(len(target))]
-    )
-
-
-def datasets_examples(
-    trunk: ClothDynamics, sets: Sequence[ClothGraphDataset], k: int
-) -> list[Examples]:
-    """``examples`` of each dataset."""
-    return [examples(trunk, s, k) for s in sets]

@@ -177,3 +177,17 @@ def test_the_ranking_loss_trains_on_whole_scenes_and_reruns_the_same():
         {**r, "seconds": runs[0][1][k]["seconds"]} for k, r in enumerate(runs[1][1])
     ]
     assert all(np.isfinite(r["train_loss"]) for r in runs[0][1])
+
+
+def test_the_torch_f_score_guards_gamma_where_one_over_w_is_whole():
+    ex = examples(tiny_model(), paper_fold_samples(1, 0), 4)
+    n = ex.label.shape[1]
+    ex.targets = np.zeros((1, 1, n), dtype=bool)
+    ex.targets[0, 0, :3] = True
+    ex.head = np.zeros((1, n), dtype=bool)
+    ex.before = np.zeros((1, n), dtype=bool)
+    ex.before[0, 3:6] = True  # w = 3 / (3 + 3) = 0.5: 1 / w is 2 exactly
+    p = torch.zeros(1, n, dtype=torch.float64)
+    p[0, :3] = torch.tensor([0.0, 0.2, 1.0])
+    want = f1_batch(ex.targets[0, 0], ex.before[0], p.numpy(), ex.head[0])[0]
+    assert float(expected_f1(ex, p, slice(None))[0, 0]) == pytest.approx(want, abs=1e-12)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 import torch
@@ -25,35 +25,10 @@ from robe.geometry.body import TARGETS, body_points, head_mask, target_mask
 from robe.geometry.objective import COVER_RADIUS, covered
 from robe.model.network import ClothDynamics
 from robe.model.point_coverage import CoverageHead, CoverageModel, HeadConfig, features
+from robe.model.settings import HeadTrainConfig
 from robe.model.training import seed_everything
 
 log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class HeadTrainConfig:
-    """epochs, batch_size (samples, each of every body point, per step), lr (Adam), seed
-    (initial weights and the order of the samples), weight_decay (Adam's L2), rank_weight
-    (weight of the ranking loss beside the cross-entropy: for every target and every two
-    pulls of one settled scene whose simulated F1 differ by more than ``RANK_GAP``, a
-    logistic loss on the difference of their expected F1 in the simulator's order; batches
-    then hold whole scenes; 0 = cross-entropy alone)."""
-
-    epochs: int = 60
-    batch_size: int = 8
-    lr: float = 1e-3
-    seed: int = 0
-    weight_decay: float = 0.0
-    rank_weight: float = 0.0
-
-    def __post_init__(self) -> None:
-        if self.epochs < 1 or self.batch_size < 1 or not self.lr > 0:
-            raise ValueError("the head's epochs, batch_size and lr must be positive")
-        if self.weight_decay < 0 or self.rank_weight < 0:
-            raise ValueError("the head's weight_decay and rank_weight must be >= 0")
-
-    def to_dict(self) -> dict:
-        return asdict(self)
 
 
 #: Pulls whose simulated F1 differ by less than this are not ordered by the ranking loss.

@@ -24,7 +24,7 @@ head's settings and weights, in one ``torch.save``, read back with ``weights_onl
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -38,6 +38,7 @@ from robe.files import write_torch
 from robe.geometry.objective import COVER_RADIUS
 from robe.model.files import ModelFileError, graph_settings, model_from_payload, model_payload
 from robe.model.network import ClothDynamics
+from robe.model.settings import HeadConfig
 
 FORMAT = "robe-coverage-v1"
 #: Length scale of the head's inputs (m): distances read in cover radii.
@@ -47,21 +48,6 @@ EDGE_IN = 8
 POINT_IN = 7
 #: The point inputs that say where it lies on the bed (the first ones).
 PLACE_IN = 2
-
-
-@dataclass(frozen=True)
-class HeadConfig:
-    """neighbours: predicted nodes each body point reads (K); hidden: width of its MLPs;
-    place: whether it sees the point's position on the bed (``features``' first two point
-    inputs), which the training distribution's fixed blanket placement can make it lean on."""
-
-    neighbours: int = 8
-    hidden: int = 64
-    place: bool = True
-
-    def __post_init__(self) -> None:
-        if self.neighbours < 1 or self.hidden < 1:
-            raise ValueError("the coverage head's neighbours and hidden must be positive")
 
 
 def features(
@@ -126,9 +112,9 @@ class CoverageHead(nn.Module):
     """(B, P, K, EDGE_IN), (B, P, POINT_IN) -> (B, P) logit of each point being covered:
     an MLP over each neighbour, mean- and max-pooled, then an MLP with the point's inputs."""
 
-    def __init__(self, config: HeadConfig = HeadConfig()):
+    def __init__(self, config: HeadConfig | None = None):
         super().__init__()
-        self.config = config
+        self.config = config = config or HeadConfig()
         h = config.hidden
         self.edge = nn.Sequential(nn.Linear(EDGE_IN, h // 2), nn.ReLU(), nn.Linear(h // 2, h // 2))
         n_point = POINT_IN if config.place else POINT_IN - PLACE_IN

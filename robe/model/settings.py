@@ -75,3 +75,44 @@ class TrainConfig:
         frac = (epoch - 1) / (self.epochs - 1)
         low = self.lr * self.lr_final_factor
         return low + 0.5 * (self.lr - low) * (1 + math.cos(math.pi * frac))
+
+
+@dataclass(frozen=True)
+class HeadConfig:
+    """neighbours: predicted nodes each body point reads (K); hidden: width of its MLPs;
+    place: whether it sees the point's position on the bed (``features``' first two point
+    inputs), which the training distribution's fixed blanket placement can make it lean on."""
+
+    neighbours: int = 8
+    hidden: int = 64
+    place: bool = True
+
+    def __post_init__(self) -> None:
+        if self.neighbours < 1 or self.hidden < 1:
+            raise ValueError("the coverage head's neighbours and hidden must be positive")
+
+
+@dataclass(frozen=True)
+class HeadTrainConfig:
+    """epochs, batch_size (samples, each of every body point, per step), lr (Adam), seed
+    (initial weights and the order of the samples), weight_decay (Adam's L2), rank_weight
+    (weight of the ranking loss beside the cross-entropy: for every target and every two
+    pulls of one settled scene whose simulated F1 differ by more than ``RANK_GAP``, a
+    logistic loss on the difference of their expected F1 in the simulator's order; batches
+    then hold whole scenes; 0 = cross-entropy alone)."""
+
+    epochs: int = 60
+    batch_size: int = 8
+    lr: float = 1e-3
+    seed: int = 0
+    weight_decay: float = 0.0
+    rank_weight: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.epochs < 1 or self.batch_size < 1 or not self.lr > 0:
+            raise ValueError("the head's epochs, batch_size and lr must be positive")
+        if self.weight_decay < 0 or self.rank_weight < 0:
+            raise ValueError("the head's weight_decay and rank_weight must be >= 0")
+
+    def to_dict(self) -> dict:
+        return asdict(self)

@@ -27,7 +27,7 @@ import yaml
 from robe.baselines.ppo.config import PPOConfig
 from robe.geometry.body import TARGETS
 from robe.geometry.objective import READINGS
-from robe.model.settings import DEVICES, SELECTIONS, TrainConfig
+from robe.model.settings import DEVICES, SELECTIONS, HeadConfig, HeadTrainConfig, TrainConfig
 from robe.planning.methods import METHODS
 from robe.planning.settings import NAMED, PlanConfig
 from robe.planning.spec import PATTERN, parse
@@ -262,9 +262,9 @@ def protocol_problems(ev: dict) -> list[str]:
 
 #: A coverage variant's keys besides those the schema fills in for every variant.
 COVERAGE_KEYS = frozenset(
-    {"coverage_of", "coverage_shards", "neighbours", "hidden", "weight_decay", "rank_weight"}
-    | {"place"}
-    | {"epochs", "batch_size", "lr", "seed"}
+    {"coverage_of", "coverage_shards"}
+    | set(HeadConfig.__dataclass_fields__)
+    | set(HeadTrainConfig.__dataclass_fields__)
 )
 #: Keys the schema fills in for every variant, whatever its kind.
 FILLED_KEYS = frozenset({"mode", "observation", "features", "body", "bed", "train_samples"})

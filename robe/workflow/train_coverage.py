@@ -18,11 +18,12 @@ from pathlib import Path
 
 from robe.data.dataset import ClothGraphDataset
 from robe.files import write_json
-from robe.model.coverage_training import HeadTrainConfig, agreement, examples, train_head
+from robe.model.coverage_training import agreement, examples, train_head
 from robe.model.files import graph_settings
 from robe.model.loading import load_model
 from robe.model.network import ClothDynamics
-from robe.model.point_coverage import HeadConfig, save_coverage
+from robe.model.point_coverage import save_coverage
+from robe.model.settings import HeadConfig, HeadTrainConfig
 from robe.workflow.tracking import TrackingConfig, run, write_run
 
 log = logging.getLogger(__name__)

@@ -6,6 +6,13 @@ is covered under the simulated final nodes (the evaluation's scorer: the same vo
 read off the final cloud, a node within ``COVER_RADIUS``). The trunk is frozen, so the
 inputs are computed once and each epoch only runs the head. The kept epoch is the one of
 the lowest validation cross-entropy.
+
+Conservative training (``HeadTrainConfig.conservative``, after Trabucco et al., Conservative
+Objective Models, ICML 2021): the planner picks, per scene and target, the action the model
+scores highest, so the model's errors upward are what it finds. Beside the cross-entropy, the
+head is penalised by its expected F1 of the candidates it would pick (``Finds``: actions
+around the geometric rule's, where the warm-started search looks, with no simulation and so
+no labels) minus its expected F1 of the scene's own simulated pulls.
 """
 
 from __future__ import annotations
@@ -20,7 +27,9 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor
 
+from robe.baselines.geometric import geometric_action
 from robe.data.dataset import ClothGraphDataset
+from robe.geometry.bed import ACTION_HIGH, ACTION_LOW, scale_action, unscale_action
 from robe.geometry.body import TARGETS, body_points, head_mask, target_mask
 from robe.geometry.objective import COVER_RADIUS, covered
 from robe.model.network import ClothDynamics
@@ -35,6 +44,9 @@ log = logging.getLogger(__name__)
 RANK_GAP = 0.02
 #: Scale of the ranking loss's logistic: an F1 difference of 1 / RANK_SCALE is one logit.
 RANK_SCALE = 20.0
+#: Temperature (in F1) of the soft pick among a scene's candidates: those within about this
+#: much of the head's best share the penalty, as a search ends among near-equals.
+PICK_TEMPERATURE = 0.02
 
 
 @dataclass
@@ -99,10 +111,118 @@ def ranking_loss(ex: Examples, rows: Tensor, logits: Tensor, sim: Tensor) -> Ten
     return F.softplus(-margin)[apart].mean()
 
 
+@dataclass
+class Finds:
+    """Candidate actions of S settled scenes, C per target: the head's inputs edge
+    (S, T, C, P, K, EDGE_IN) and point (S, T, C, P, POINT_IN) under the trunk's prediction,
+    each scene's first example row (``row``, whose masks score them) and its scene id."""
+
+    edge: Tensor
+    point: Tensor
+    row: np.ndarray
+    scene: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.row)
+
+
+def finds(
+    trunk: ClothDynamics,
+    dataset: ClothGraphDataset,
+    ex: Examples,
+    k: int,
+    per_target: int,
+    sigma: float,
+    seed: int,
+) -> Finds:
+    """Per settled scene of ``dataset`` (``ex`` its examples) and target, ``per_target``
+    actions drawn by a Gaussian of ``sigma`` around the geometric rule's action in the
+    normalised action space (clipped into it), each grasp moved to the nearest cloth node
+    inside the action space, as the planner moves its candidates."""
+    rng = np.random.default_rng(seed)
+    _, first = np.unique(ex.scene, return_index=True)
+    first = np.sort(first)
+    edges, points = [], []
+    trunk.eval()
+    with torch.inference_mode():
+        for i in first:
+            g = dataset[int(i)]
+            pose, body = dataset.raw["pose"][i], dataset.raw["body"][i]
+            nodes = g.pos[:, :2]
+            cloud = nodes.double().numpy()
+            inside = np.all((cloud >= ACTION_LOW[:2]) & (cloud <= ACTION_HIGH[:2]), axis=1)
+            grasps = cloud[inside] if inside.any() else cloud
+            centres = np.stack(
+                [
+                    unscale_action(
+                        np.clip(geometric_action(pose, cloud, t).action, ACTION_LOW, ACTION_HIGH)
+                    )
+                    for t in TARGETS
+                ]
+            )
+            z = centres[:, None, :] + sigma * rng.standard_normal((len(TARGETS), per_target, 4))
+            actions = scale_action(np.clip(z, -1.0, 1.0).reshape(-1, 4))
+            nearest = np.argmin(((grasps[None, :, :] - actions[:, None, :2]) ** 2).sum(-1), axis=1)
+            actions[:, :2] = grasps[nearest]
+            acts = torch.as_tensor(actions, dtype=torch.float32)
+            disp = trunk.predict_actions(g, acts)[..., :2]
+            pts = torch.as_tensor(body_points(pose, body).points, dtype=torch.float32)
+            edge, point = features(pts, nodes, disp, acts, k)
+            shape = (len(TARGETS), per_target)
+            edges.append(edge.reshape(*shape, *edge.shape[1:]))
+            points.append(point.reshape(*shape, *point.shape[1:]))
+    return Finds(torch.stack(edges), torch.stack(points), first, ex.scene[first])
+
+
+def pick_gap(
+    head: CoverageHead, ex: Examples, rows: Tensor, logits: Tensor, found: Finds
+) -> Tensor:
+    """The mean over the scenes among ``rows`` (whole scenes) and the targets of the head's
+    expected F1 of the candidates it would pick (a soft maximum over ``found``'s, at
+    ``PICK_TEMPERATURE``) minus its mean expected F1 of the scene's own pulls (``logits``
+    the head's on ``rows``)."""
+    r = rows.numpy()
+    scenes = np.unique(ex.scene[r])
+    at = np.flatnonzero(np.isin(found.scene, scenes))
+    if not len(at):
+        return logits.sum() * 0.0
+    s, t, c = len(at), len(TARGETS), found.edge.shape[2]
+    p = torch.sigmoid(head(found.edge[at].flatten(0, 2), found.point[at].flatten(0, 2)))
+    f1 = expected_f1(ex, p, np.repeat(found.row[at], t * c))  # (s * t * c, T)
+    own = torch.arange(t).repeat_interleave(c).repeat(s)
+    f1 = f1[torch.arange(len(f1)), own].view(s, t, c)
+    weights = torch.softmax(f1.detach() / PICK_TEMPERATURE, dim=-1)
+    picked = (weights * f1).sum(-1)  # (s, T)
+    data = expected_f1(ex, torch.sigmoid(logits), r)  # (n, T)
+    per_scene = torch.stack(
+        [data[torch.as_tensor(ex.scene[r] == sc)].mean(0) for sc in found.scene[at]]
+    )
+    return (picked - per_scene).mean()
+
+
+def finds_gap(head: CoverageHead, ex: Examples, found: Finds, scenes: int = 8) -> float:
+    """``pick_gap`` over every scene of ``found``, ``scenes`` at a time: how much higher the
+    head rates the candidates it would pick than the scenes' own pulls."""
+    gaps, weights = [], []
+    with torch.inference_mode():
+        for s in range(0, len(found), scenes):
+            rows = torch.as_tensor(np.flatnonzero(np.isin(ex.scene, found.scene[s : s + scenes])))
+            logits = head(ex.edge[rows], ex.point[rows])
+            part = Finds(
+                found.edge[s : s + scenes],
+                found.point[s : s + scenes],
+                found.row[s : s + scenes],
+                found.scene[s : s + scenes],
+            )
+            gaps.append(float(pick_gap(head, ex, rows, logits, part)))
+            weights.append(len(part))
+    return float(np.average(gaps, weights=weights))
+
+
 def _batches(ex: Examples, cfg: HeadTrainConfig, gen: torch.Generator) -> list[Tensor]:
-    """One epoch's batches of sample rows: shuffled samples, or with the ranking loss
-    shuffled whole scenes (about ``batch_size`` samples a batch)."""
-    if not cfg.rank_weight:
+    """One epoch's batches of sample rows: shuffled samples, or with the ranking or the
+    conservative term shuffled whole scenes (about ``batch_size`` samples a batch)."""
+    if not cfg.by_scene:
         order = torch.randperm(len(ex), generator=gen)
         return [order[s : s + cfg.batch_size] for s in range(0, len(order), cfg.batch_size)]
     scenes = np.unique(ex.scene)
@@ -158,9 +278,13 @@ def train_head(
     head_config: HeadConfig,
     cfg: HeadTrainConfig,
     on_epoch: Callable[[dict], None] | None = None,
+    found: Finds | None = None,
 ) -> tuple[CoverageModel, list[dict]]:
     """Train a head on ``train_set``; the kept weights are the epoch's of the lowest
-    validation cross-entropy. Returns the model and one record per epoch."""
+    validation cross-entropy. With ``cfg.conservative``, ``found`` holds the candidates of
+    ``train_set``'s scenes (``finds``). Returns the model and one record per epoch."""
+    if cfg.conservative and found is None:
+        raise ValueError("conservative training needs the scenes' candidates (finds)")
     seed_everything(cfg.seed)
     head = CoverageHead(head_config)
     opt = torch.optim.Adam(head.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
@@ -176,6 +300,8 @@ def train_head(
             loss = F.binary_cross_entropy_with_logits(logits, train_set.label[i])
             if cfg.rank_weight:
                 loss = loss + cfg.rank_weight * ranking_loss(train_set, i, logits, sim)
+            if cfg.conservative:
+                loss = loss + cfg.conservative * pick_gap(head, train_set, i, logits, found)
             opt.zero_grad()
             loss.backward()
             opt.step()

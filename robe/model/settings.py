@@ -99,7 +99,12 @@ class HeadTrainConfig:
     (weight of the ranking loss beside the cross-entropy: for every target and every two
     pulls of one settled scene whose simulated F1 differ by more than ``RANK_GAP``, a
     logistic loss on the difference of their expected F1 in the simulator's order; batches
-    then hold whole scenes; 0 = cross-entropy alone)."""
+    then hold whole scenes; 0 = cross-entropy alone), conservative (weight of a penalty in
+    the manner of Conservative Objective Models: the head's expected F1 of the actions the
+    planner would pick on each settled scene, minus that of the scene's own pulls, so that
+    the search's finds are scored no higher than the data supports; 0 = none), finds (the
+    candidate actions per target and scene it picks among: ``finds_sigma`` around the
+    geometric rule's action in the normalised action space, the planner's first step)."""
 
     epochs: int = 60
     batch_size: int = 8
@@ -107,12 +112,23 @@ class HeadTrainConfig:
     seed: int = 0
     weight_decay: float = 0.0
     rank_weight: float = 0.0
+    conservative: float = 0.0
+    finds: int = 4
+    finds_sigma: float = 0.2
 
     def __post_init__(self) -> None:
         if self.epochs < 1 or self.batch_size < 1 or not self.lr > 0:
             raise ValueError("the head's epochs, batch_size and lr must be positive")
-        if self.weight_decay < 0 or self.rank_weight < 0:
-            raise ValueError("the head's weight_decay and rank_weight must be >= 0")
+        if self.weight_decay < 0 or self.rank_weight < 0 or self.conservative < 0:
+            raise ValueError("the head's weight_decay, rank_weight and conservative must be >= 0")
+        if self.finds < 1 or not self.finds_sigma > 0:
+            raise ValueError("the head's finds and finds_sigma must be positive")
+
+    @property
+    def by_scene(self) -> bool:
+        """Whether a batch holds whole settled scenes (the ranking and conservative terms
+        compare the pulls of one scene)."""
+        return bool(self.rank_weight or self.conservative)
 
     def to_dict(self) -> dict:
         return asdict(self)

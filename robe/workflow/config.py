@@ -266,6 +266,8 @@ COVERAGE_KEYS = frozenset(
     | set(HeadConfig.__dataclass_fields__)
     | set(HeadTrainConfig.__dataclass_fields__)
 )
+#: A coverage variant's keys that no trained variant takes.
+HEAD_ONLY_KEYS = COVERAGE_KEYS - set(TrainConfig.__dataclass_fields__) - {"coverage_of", "hidden"}
 #: Keys the schema fills in for every variant, whatever its kind.
 FILLED_KEYS = frozenset({"mode", "observation", "features", "body", "bed", "train_samples"})
 
@@ -273,9 +275,9 @@ FILLED_KEYS = frozenset({"mode", "observation", "features", "body", "bed", "trai
 def coverage_problems(models: dict, name: str, spec: dict) -> list[str]:
     """What is wrong with a coverage variant's keys (nothing for other variants)."""
     if kind_of(name, spec) != "coverage":
-        if {"coverage_shards", "neighbours", "weight_decay", "rank_weight", "place"} & set(spec):
-            keys = "coverage_shards, neighbours, weight_decay, rank_weight and place"
-            return [f"models.{name}: {keys} need coverage_of"]
+        stray = sorted(HEAD_ONLY_KEYS & set(spec))
+        if stray:
+            return [f"models.{name}: {', '.join(stray)} need coverage_of"]
         return []
     out = []
     trunk = models.get(spec["coverage_of"])

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from robe.data.dataset import ClothGraphDataset
 from robe.files import write_json
-from robe.model.coverage_training import agreement, examples, train_head
+from robe.model.coverage_training import agreement, examples, finds, finds_gap, train_head
 from robe.model.files import graph_settings
 from robe.model.loading import load_model
 from robe.model.network import ClothDynamics
@@ -70,9 +70,17 @@ def train_coverage(
     graph = graph_settings(trunk)
     if graph.mode != "2d":
         raise ValueError(f"{params.name}: a coverage head reads a 2D trunk's nodes")
-    k = params.head.neighbours
-    fit, val = (examples(trunk, ClothGraphDataset(manifest, s, graph), k) for s in ("train", "val"))
+    k, cfg = params.head.neighbours, params.train
+    fit_set = ClothGraphDataset(manifest, "train", graph)
+    fit = examples(trunk, fit_set, k)
+    val = examples(trunk, ClothGraphDataset(manifest, "val", graph), k)
     log.info("%s: %d train / %d val samples of %s", params.name, len(fit), len(val), manifest)
+    found = None
+    if cfg.conservative:
+        found = finds(trunk, fit_set, fit, k, cfg.finds, cfg.finds_sigma, cfg.seed)
+        log.info(
+            "%s: %d candidates on %d scenes", params.name, found.edge.shape[:3].numel(), len(found)
+        )
     tags = {"variant": params.name, "rule": "train_coverage", "trunk": Path(trunk_path).parent.name}
     with run(tracking, f"train-{params.name}", tags=tags) as active:
         import mlflow
@@ -100,7 +108,7 @@ def train_coverage(
                 record["seconds"],
             )
 
-        model, history = train_head(trunk, fit, val, params.head, params.train, on_epoch)
+        model, history = train_head(trunk, fit, val, params.head, cfg, on_epoch, found)
         best = min(history, key=lambda r: r["val_loss"])
         metrics = {
             "trunk": tags["trunk"],
@@ -109,6 +117,9 @@ def train_coverage(
             "fit": agreement(model.head, fit),  # the trunk's error on what it trained on
             "val": agreement(model.head, val),
         }
+        if found is not None:
+            # How much higher than the data the head rates what the planner would pick.
+            metrics["fit"]["pick_gap"] = finds_gap(model.head, fit, found)
         for dist, path in heldout.items():
             split = "test" if dist == "training" else "all"
             ex = examples(trunk, ClothGraphDataset(path, split, graph), k)

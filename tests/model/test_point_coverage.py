@@ -18,6 +18,8 @@ from robe.model.coverage_training import (
     agreement,
     examples,
     expected_f1,
+    finds,
+    finds_gap,
     train_head,
 )
 from robe.model.files import ModelFileError
@@ -177,6 +179,25 @@ def test_the_ranking_loss_trains_on_whole_scenes_and_reruns_the_same():
         {**r, "seconds": runs[0][1][k]["seconds"]} for k, r in enumerate(runs[1][1])
     ]
     assert all(np.isfinite(r["train_loss"]) for r in runs[0][1])
+
+
+def test_conservative_training_rates_its_picks_lower_against_the_data_and_reruns_the_same():
+    trunk = tiny_model()
+    samples = paper_fold_samples(8, 0)
+    samples.raw["scene_seed"] = np.repeat([7, 8], 4)  # two scenes of four pulls
+    fit, val = examples(trunk, samples, 4), examples(trunk, paper_fold_samples(4, 1), 4)
+    found = finds(trunk, samples, fit, 4, per_target=3, sigma=0.2, seed=0)
+    assert found.edge.shape[:3] == (2, 10, 3) and list(found.row) == [0, 4]
+    head = HeadConfig(neighbours=4, hidden=16)
+    plain = HeadTrainConfig(epochs=8, batch_size=4, lr=3e-3, seed=0)
+    cautious = HeadTrainConfig(epochs=8, batch_size=4, lr=3e-3, seed=0, conservative=5.0)
+    with pytest.raises(ValueError, match="needs the scenes' candidates"):
+        train_head(trunk, fit, val, head, cautious)
+    base = train_head(trunk, fit, val, head, plain)[0]
+    runs = [train_head(trunk, fit, val, head, cautious, found=found)[0] for _ in range(2)]
+    for a, b in zip(runs[0].head.state_dict().values(), runs[1].head.state_dict().values()):
+        assert torch.equal(a, b)
+    assert finds_gap(runs[0].head, fit, found) < finds_gap(base.head, fit, found)
 
 
 def test_the_torch_f_score_guards_gamma_where_one_over_w_is_whole():

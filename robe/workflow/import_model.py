@@ -21,6 +21,19 @@ from robe.workflow.tracking import TrackingConfig, run, write_run
 log = logging.getLogger(__name__)
 
 
+def _measure(model, dataset) -> dict:
+    """A model's figures on held-out samples: a displacement model's (``quality``), or a
+    coverage model's head beside its trunk's hard coverage (``agreement``)."""
+    if hasattr(model, "head"):
+        from robe.model.coverage_training import agreement, examples
+
+        k = model.head.config.neighbours
+        return agreement(model.head, examples(model.trunk, dataset, k))
+    from robe.model.quality import quality
+
+    return quality(model, dataset)
+
+
 def import_model(
     name: str,
     source: str | Path,
@@ -40,12 +53,11 @@ def import_model(
     if heldout:
         from robe.data.dataset import ClothGraphDataset
         from robe.model.files import graph_settings
-        from robe.model.quality import quality
 
         graph = graph_settings(model)
         for dist, path in heldout.items():
             if dist != "training":  # the file's own training data is unknown: no test split
-                metrics[dist] = quality(model, ClothGraphDataset(path, "all", graph))
+                metrics[dist] = _measure(model, ClothGraphDataset(path, "all", graph))
     digest = hashlib.sha256(data).hexdigest()
     log.info("%s: %s (%d bytes, sha256 %s)", name, source, len(data), digest[:12])
     tags = {"variant": name, "rule": "import_model"}

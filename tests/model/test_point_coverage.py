@@ -212,3 +212,11 @@ def test_the_torch_f_score_guards_gamma_where_one_over_w_is_whole():
     p[0, :3] = torch.tensor([0.0, 0.2, 1.0])
     want = f1_batch(ex.targets[0, 0], ex.before[0], p.numpy(), ex.head[0])[0]
     assert float(expected_f1(ex, p, slice(None))[0, 0]) == pytest.approx(want, abs=1e-12)
+
+
+def test_an_imported_coverage_model_is_measured_by_its_head():
+    from robe.workflow.import_model import _measure
+
+    scores = _measure(coverage_model(), paper_fold_samples(3, 0))
+    assert scores["samples"] == 3
+    assert {"cross_entropy", "f1_abs_error", "trunk_f1_abs_error"} <= set(scores)

@@ -44,6 +44,9 @@ log = logging.getLogger(__name__)
 RANK_GAP = 0.02
 #: Scale of the ranking loss's logistic: an F1 difference of 1 / RANK_SCALE is one logit.
 RANK_SCALE = 20.0
+#: Targets of each batch's conservative term, drawn anew per batch: an unbiased share of
+#: the mean over all ten at a fifth of the cost (the candidates outnumber the pulls 10:1).
+PICK_TARGETS = 2
 #: Temperature (in F1) of the soft pick among a scene's candidates: those within about this
 #: much of the head's best share the penalty, as a search ends among near-equals.
 PICK_TEMPERATURE = 0.02
@@ -175,25 +178,33 @@ def finds(
 
 
 def pick_gap(
-    head: CoverageHead, ex: Examples, rows: Tensor, logits: Tensor, found: Finds
+    head: CoverageHead,
+    ex: Examples,
+    rows: Tensor,
+    logits: Tensor,
+    found: Finds,
+    targets: Tensor | None = None,
 ) -> Tensor:
-    """The mean over the scenes among ``rows`` (whole scenes) and the targets of the head's
-    expected F1 of the candidates it would pick (a soft maximum over ``found``'s, at
-    ``PICK_TEMPERATURE``) minus its mean expected F1 of the scene's own pulls (``logits``
-    the head's on ``rows``)."""
+    """The mean over the scenes among ``rows`` (whole scenes) and ``targets`` (indices into
+    ``TARGETS``; None: all) of the head's expected F1 of the candidates it would pick (a
+    soft maximum over ``found``'s, at ``PICK_TEMPERATURE``) minus its mean expected F1 of
+    the scene's own pulls (``logits`` the head's on ``rows``)."""
     r = rows.numpy()
     scenes = np.unique(ex.scene[r])
     at = np.flatnonzero(np.isin(found.scene, scenes))
     if not len(at):
         return logits.sum() * 0.0
-    s, t, c = len(at), len(TARGETS), found.edge.shape[2]
-    p = torch.sigmoid(head(found.edge[at].flatten(0, 2), found.point[at].flatten(0, 2)))
+    if targets is None:
+        targets = torch.arange(len(TARGETS))
+    edge, point = found.edge[at][:, targets], found.point[at][:, targets]
+    s, t, c = edge.shape[:3]
+    p = torch.sigmoid(head(edge.flatten(0, 2), point.flatten(0, 2)))
     f1 = expected_f1(ex, p, np.repeat(found.row[at], t * c))  # (s * t * c, T)
-    own = torch.arange(t).repeat_interleave(c).repeat(s)
+    own = targets.repeat_interleave(c).repeat(s)
     f1 = f1[torch.arange(len(f1)), own].view(s, t, c)
     weights = torch.softmax(f1.detach() / PICK_TEMPERATURE, dim=-1)
-    picked = (weights * f1).sum(-1)  # (s, T)
-    data = expected_f1(ex, torch.sigmoid(logits), r)  # (n, T)
+    picked = (weights * f1).sum(-1)  # (s, t)
+    data = expected_f1(ex, torch.sigmoid(logits), r)[:, targets]  # (n, t)
     per_scene = torch.stack(
         [data[torch.as_tensor(ex.scene[r] == sc)].mean(0) for sc in found.scene[at]]
     )
@@ -301,7 +312,9 @@ def train_head(
             if cfg.rank_weight:
                 loss = loss + cfg.rank_weight * ranking_loss(train_set, i, logits, sim)
             if cfg.conservative:
-                loss = loss + cfg.conservative * pick_gap(head, train_set, i, logits, found)
+                some = torch.randperm(len(TARGETS), generator=gen)[:PICK_TARGETS]
+                gap = pick_gap(head, train_set, i, logits, found, some)
+                loss = loss + cfg.conservative * gap
             opt.zero_grad()
             loss.backward()
             opt.step()

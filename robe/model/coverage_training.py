@@ -27,7 +27,6 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor
 
-from robe.baselines.geometric import geometric_action
 from robe.data.dataset import ClothGraphDataset
 from robe.geometry.bed import ACTION_HIGH, ACTION_LOW, scale_action, unscale_action
 from robe.geometry.body import TARGETS, body_points, head_mask, target_mask
@@ -137,10 +136,12 @@ def finds(
     per_target: int,
     sigma: float,
     seed: int,
+    rule: Callable[[np.ndarray, np.ndarray, str], np.ndarray],
 ) -> Finds:
     """Per settled scene of ``dataset`` (``ex`` its examples) and target, ``per_target``
-    actions drawn by a Gaussian of ``sigma`` around the geometric rule's action in the
-    normalised action space (clipped into it), each grasp moved to the nearest cloth node
+    actions drawn by a Gaussian of ``sigma`` around ``rule``'s action (pose, 2D cloud,
+    target -> metric action: the geometric rule's, where the warm-started planner starts) in
+    the normalised action space (clipped into it), each grasp moved to the nearest cloth node
     inside the action space, as the planner moves its candidates."""
     rng = np.random.default_rng(seed)
     _, first = np.unique(ex.scene, return_index=True)
@@ -157,9 +158,7 @@ def finds(
             grasps = cloud[inside] if inside.any() else cloud
             centres = np.stack(
                 [
-                    unscale_action(
-                        np.clip(geometric_action(pose, cloud, t).action, ACTION_LOW, ACTION_HIGH)
-                    )
+                    unscale_action(np.clip(rule(pose, cloud, t), ACTION_LOW, ACTION_HIGH))
                     for t in TARGETS
                 ]
             )

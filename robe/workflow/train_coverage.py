@@ -50,6 +50,13 @@ class CoverageParams:
         return cls(name, head, train)
 
 
+def _rule(pose, cloud, target: str):
+    """The geometric rule's metric action, where the warm-started planner starts."""
+    from robe.baselines.geometric import geometric_action
+
+    return geometric_action(pose, cloud, target).action
+
+
 def train_coverage(
     params: CoverageParams,
     trunk_path: str | Path,
@@ -77,7 +84,7 @@ def train_coverage(
     log.info("%s: %d train / %d val samples of %s", params.name, len(fit), len(val), manifest)
     found = None
     if cfg.conservative:
-        found = finds(trunk, fit_set, fit, k, cfg.finds, cfg.finds_sigma, cfg.seed)
+        found = finds(trunk, fit_set, fit, k, cfg.finds, cfg.finds_sigma, cfg.seed, _rule)
         log.info(
             "%s: %d candidates on %d scenes", params.name, found.edge.shape[:3].numel(), len(found)
         )

@@ -7,6 +7,7 @@ import pytest
 import torch
 from helpers import tiny_model
 
+from robe.baselines.geometric import geometric_action
 from robe.baselines.ppo.standin import PaperFoldScene
 from robe.data.graph import build_graph
 from robe.geometry.body import body_points
@@ -186,8 +187,10 @@ def test_conservative_training_rates_its_picks_lower_against_the_data_and_reruns
     samples = paper_fold_samples(8, 0)
     samples.raw["scene_seed"] = np.repeat([7, 8], 4)  # two scenes of four pulls
     fit, val = examples(trunk, samples, 4), examples(trunk, paper_fold_samples(4, 1), 4)
-    found = finds(trunk, samples, fit, 4, per_target=3, sigma=0.2, seed=0)
-    assert found.edge.shape[:3] == (2, 10, 3) and list(found.row) == [0, 4]
+    rule = lambda pose, cloud, target: geometric_action(pose, cloud, target).action  # noqa: E731
+    found = finds(trunk, samples, fit, 4, per_target=3, sigma=0.2, seed=0, rule=rule)
+    assert found.edge.shape[:3] == (2, 10, 3)
+    assert list(found.row) == [0, 4]
     head = HeadConfig(neighbours=4, hidden=16)
     plain = HeadTrainConfig(epochs=8, batch_size=4, lr=3e-3, seed=0)
     cautious = HeadTrainConfig(epochs=8, batch_size=4, lr=3e-3, seed=0, conservative=5.0)
@@ -195,8 +198,8 @@ def test_conservative_training_rates_its_picks_lower_against_the_data_and_reruns
         train_head(trunk, fit, val, head, cautious)
     base = train_head(trunk, fit, val, head, plain)[0]
     runs = [train_head(trunk, fit, val, head, cautious, found=found)[0] for _ in range(2)]
-    for a, b in zip(runs[0].head.state_dict().values(), runs[1].head.state_dict().values()):
-        assert torch.equal(a, b)
+    weights = [r.head.state_dict().values() for r in runs]
+    assert all(torch.equal(a, b) for a, b in zip(*weights, strict=True))
     assert finds_gap(runs[0].head, fit, found) < finds_gap(base.head, fit, found)
 
 

@@ -99,11 +99,10 @@ def protocol_table(
     for name, ls in labels.items():
         me = recipe_label(name)
         vs_g = _by_distribution(paired_differences(pooled, me, geometric, n_boot, seed))
-        vs_r = (
-            {}
-            if name == reference
-            else _by_distribution(paired_differences(pooled, me, ref, n_boot, seed))
-        )
+        # A recipe holding some of the reference's seeds is not compared with it: the
+        # difference would be partly of a training with itself.
+        shares = bool(set(recipes[name]) & set(recipes[reference]))
+        vs_r = {} if shares else _by_distribution(paired_differences(pooled, me, ref, n_boot, seed))
         each = [_by_distribution(paired_differences(df, x, geometric, n_boot, seed)) for x in ls]
         mine = pooled[pooled["label"] == me]
         for dist in [d for d in distribution_order(vs_g) if d in vs_g]:
@@ -164,10 +163,11 @@ def _by_distribution(diffs: pd.DataFrame) -> dict[str, pd.Series]:
 
 
 def adopted(table: pd.DataFrame, reference: str) -> dict[str, bool]:
-    """Per recipe but the reference: whether it meets the adoption rule (module docstring)."""
+    """Per recipe compared with the reference (not the reference, nor one sharing its seeds):
+    whether it meets the adoption rule (module docstring)."""
     out = {}
     for name, part in table.groupby("recipe", sort=False):
-        if name == reference:
+        if name == reference or part["vs_reference"].isna().all():
             continue
         deciding = part[part["distribution"] == DECIDING]
         beats = bool(len(deciding)) and bool((deciding["vs_reference_low"] > 0).all())
@@ -221,6 +221,11 @@ def protocol_markdown(table: pd.DataFrame, reference: str, n_boot: int, seed: in
         ]
         lines.append("| " + " | ".join(cells) + " |")
     verdicts = ", ".join(f"{k}: {'adopted' if v else 'not adopted'}" for k, v in verdict.items())
+    apart = [r for r in dict.fromkeys(table["recipe"]) if r != reference and r not in verdict]
+    if apart:
+        verdicts += (", " if verdicts else "") + ", ".join(
+            f"{r}: shares seeds with {reference}, not compared" for r in apart
+        )
     note = (
         "Each recipe's F1 per scene is its seeds' mean; differences paired by scene, 95% "
         f"percentile intervals of a bootstrap resampled within targets ({n_boot} resamples, "

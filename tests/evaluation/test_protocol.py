@@ -77,6 +77,16 @@ def test_a_recipe_below_geometric_anywhere_is_not_adopted(tmp_path):
     assert text == protocol_markdown(table, "main", 200, 0)
 
 
+def test_a_recipe_holding_a_seed_of_the_reference_is_not_compared_with_it():
+    df = records({"m": 0.02, "m1": 0.03, "c0": 0.04})
+    recipes = {"main": ["m", "m1"], "first": ["m"], "cov": ["c0"]}
+    table = protocol_table(df, recipes, "main", "m", PLANNER, n_boot=200)
+    assert table[table["recipe"] == "first"]["vs_reference"].isna().all()
+    assert table[table["recipe"] == "first"]["vs_geometric"].notna().all()
+    assert adopted(table, "main") == {"cov": True}
+    assert "first: shares seeds with main, not compared" in protocol_markdown(table, "main", 200, 0)
+
+
 def test_a_scene_is_counted_only_where_every_seed_planned_it():
     df = records({"m": 0.0, "c0": 0.0, "c1": 0.0, "c2": 0.0})
     df = df[~((df["variant"] == "c1") & (df["scene_seed"] == 3))]

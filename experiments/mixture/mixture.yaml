@@ -8,7 +8,7 @@
 # stream 2, paired with geometric) judges each recipe's three-seed mean against the main
 # row's. On top of the default configuration and that overlay:
 #   snakemake results/tables/protocol.md --cores 2 --configfile config/config.yaml \
-#     experiments/coverage_model/protocol.yaml experiments/mixture/protocol.yaml
+#     experiments/coverage_model/protocol.yaml experiments/mixture/mixture.yaml
 # Findings: experiments/mixture/README.md.
 models:
   main_s1: {recipe: gnn2d_bed, seed: 1}

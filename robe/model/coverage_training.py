@@ -216,16 +216,11 @@ def finds_gap(head: CoverageHead, ex: Examples, found: Finds, scenes: int = 8) -
     gaps, weights = [], []
     with torch.inference_mode():
         for s in range(0, len(found), scenes):
-            rows = torch.as_tensor(np.flatnonzero(np.isin(ex.scene, found.scene[s : s + scenes])))
+            chunk = found.scene[s : s + scenes]
+            rows = torch.as_tensor(np.flatnonzero(np.isin(ex.scene, chunk)))
             logits = head(ex.edge[rows], ex.point[rows])
-            part = Finds(
-                found.edge[s : s + scenes],
-                found.point[s : s + scenes],
-                found.row[s : s + scenes],
-                found.scene[s : s + scenes],
-            )
-            gaps.append(float(pick_gap(head, ex, rows, logits, part)))
-            weights.append(len(part))
+            gaps.append(float(pick_gap(head, ex, rows, logits, found)))
+            weights.append(len(chunk))
     return float(np.average(gaps, weights=weights))
 
 

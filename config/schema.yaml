@@ -350,4 +350,9 @@ properties:
             propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
             additionalProperties: {type: array, minItems: 1, items: {type: string}}
           reference: {type: string, description: "The recipe the others are compared with (the main row's)."}
+          planners:
+            type: object
+            description: "A recipe's planner where it is not the main one (a shorter search of the same trainings, say): recipe name to planner name; its variants must plan with it (evaluate.variant_readings)."
+            default: {}
+            additionalProperties: {type: string, x-robe-pattern: planners}
       scene_seed: {type: integer, minimum: 0, description: "Base seed of the evaluation's scenes (default: seed): another number draws a scene stream of its own, on the same models (their data and training follow seed), for a comparison on scenes no earlier choice saw."}

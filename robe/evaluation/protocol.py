@@ -77,16 +77,25 @@ def protocol_table(
     main_planner: str,
     n_boot: int = 2000,
     seed: int = 0,
+    planners: Mapping[str, str] | None = None,
 ) -> pd.DataFrame:
     """One row per recipe and distribution (``COLUMNS``); ``recipes`` maps a name to its
-    variants (planned with ``main_planner``), ``reference`` names the recipe the others are
-    compared with."""
+    variants, planned with ``planners[name]`` where given (a shorter search of the same
+    trainings, say) and else with ``main_planner``; ``reference`` names the recipe the
+    others are compared with."""
     if reference not in recipes:
         raise ValueError(f"the reference recipe {reference!r} is not one of {sorted(recipes)}")
     df = with_labels(df, main_variant, main_planner)
     geometric = BY_NAME["geometric"].label
+    planners = dict(planners or {})
+    stray = sorted(set(planners) - set(recipes))
+    if stray:
+        raise ValueError(f"planners for {', '.join(stray)}, which are not recipes")
     labels = {
-        name: [method_label("robe", v, main_planner, main_variant, main_planner) for v in vs]
+        name: [
+            method_label("robe", v, planners.get(name, main_planner), main_variant, main_planner)
+            for v in vs
+        ]
         for name, vs in recipes.items()
     }
     missing = sorted({x for ls in labels.values() for x in ls} - set(df["label"]))
@@ -99,9 +108,9 @@ def protocol_table(
     for name, ls in labels.items():
         me = recipe_label(name)
         vs_g = _by_distribution(paired_differences(pooled, me, geometric, n_boot, seed))
-        # A recipe holding some of the reference's seeds is not compared with it: the
-        # difference would be partly of a training with itself.
-        shares = bool(set(recipes[name]) & set(recipes[reference]))
+        # A recipe holding some of the reference's plans (a seed's, with the same planner)
+        # is not compared with it: the difference would be partly of a plan with itself.
+        shares = bool(set(ls) & set(labels[reference]))
         vs_r = {} if shares else _by_distribution(paired_differences(pooled, me, ref, n_boot, seed))
         each = [_by_distribution(paired_differences(df, x, geometric, n_boot, seed)) for x in ls]
         mine = pooled[pooled["label"] == me]
@@ -250,9 +259,12 @@ def write_protocol(
     out_csv,
     n_boot: int = 2000,
     seed: int = 0,
+    planners: Mapping[str, str] | None = None,
 ) -> pd.DataFrame:
     """Write the protocol's table as Markdown and CSV; same input, byte-identical files."""
-    table = protocol_table(df, recipes, reference, main_variant, main_planner, n_boot, seed)
+    table = protocol_table(
+        df, recipes, reference, main_variant, main_planner, n_boot, seed, planners
+    )
     write_text(out_md, protocol_markdown(table, reference, n_boot, seed))
     write_text(out_csv, to_csv(table))
     return table

@@ -257,7 +257,23 @@ def protocol_problems(ev: dict) -> list[str]:
         stray = [v for v in members if v not in ev["variants"]]
         if stray:
             out.append(f"evaluate.protocol.recipes.{name}: {stray} are not in evaluate.variants")
+    for name, planner in ev["protocol"].get("planners", {}).items():
+        if name not in recipes:
+            out.append(f"evaluate.protocol.planners: {name!r} is not one of its recipes")
+            continue
+        unplanned = [v for v in recipes[name] if planner not in _readings_of(ev, v)]
+        if unplanned:
+            out.append(
+                f"evaluate.protocol.planners.{name}: {unplanned} do not plan with {planner}"
+                " (add it to evaluate.variant_readings)"
+            )
     return out
+
+
+def _readings_of(ev: dict, variant: str) -> list[str]:
+    """The planners ``variant`` is evaluated with (as ``grid.group_methods`` reads them)."""
+    default = ev["readings"] if variant == ev["main_variant"] else ev["readings"][:1]
+    return ev["variant_readings"].get(variant, default)
 
 
 #: A coverage variant's keys besides those the schema fills in for every variant.

@@ -16,4 +16,5 @@ write_protocol(
     snakemake.output.table,
     snakemake.output.csv,
     seed=int(snakemake.params.seed),
+    planners=protocol.get("planners") or {},
 )

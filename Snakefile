@@ -9,6 +9,7 @@
 #   results/scenes/{distribution}/shard-{shard}.npz|.json the evaluation's settled scenes
 #   results/mlflow/mlflow.db, results/mlflow/experiment.json  the tracking store
 #   results/models/{variant}/model.pt|run.json|metrics.json   trained dynamics models
+#   results/models/{variant}/calibration.json                 its plans' predicted-F1 calibration
 #   results/ppo/{env}/{target}/policy.pt|run.json             PPO policies (env: sim, model)
 #   results/ppo/sim/first_rollout.npz                         the rollout every policy shares
 #   results/eval/{group}/{distribution}/shard-{shard}.parquet per-rollout records
@@ -57,3 +58,9 @@ rule all:
         "results/figures/ppo_learning_curves.png",
         ["results/tables/ranking.md"] if config["ranking"]["variants"] else [],
         ["results/tables/protocol.md"] if config["evaluate"]["protocol"].get("recipes") else [],
+        # the main variant's calibration, which docs/ship_model.py ships beside it
+        (
+            [f"results/models/{config['evaluate']['main_variant']}/calibration.json"]
+            if "robe" in config["evaluate"]["methods"]
+            else []
+        ),

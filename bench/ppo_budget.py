@@ -153,6 +153,7 @@ def _model_env(args, tmp: Path):
     from robe.sim.distributions import make_scene
 
     model = load_method("robe", args.model or default_model())
+    model = getattr(model, "trunk", model)  # a coverage model's dynamics, as ppo_model trains on
     pool = tmp / "pool.npz"
     settle_shard(
         "training", args.pool_shard, args.pool, pool, pool.with_suffix(".json"), base_seed=args.seed

@@ -64,15 +64,21 @@ train:
 # mode (2d/3d), observation (surface/vertices), features (absolute/relative), train_samples
 # (null = all), hidden, steps (message passing), and any key of `train` to override it.
 # A variant may also take a named recipe of config/recipes.yaml (recipe: gnn2d_bed) and
-# override its keys; the two below are written out so that the default reads on its own.
+# override its keys; the ones below are written out so that the default reads on its own.
 # The 2D models see nodes from the grasp (features: relative): in the model ablation
 # (experiments/ablation) that planned best off the training distribution.
-# The main model, gnn2d_bed, also gives every node its signed distance to the mattress's
+# The dynamics model, gnn2d_bed, also gives every node its signed distance to the mattress's
 # edges (bed: true), trained on the same training data as the paper; gnn2d is the cloth-only
 # model the paper describes, a labelled row (experiments/bed_main). Every variant listed
 # here is trained. The 3D model and the 100-sample row are config/full.yaml's, left out to
 # keep the default within one sitting on two cores (docs/scale.md).
+# The main variant, coverage, plans on what is scored: a head on gnn2d_bed's predicted nodes
+# (frozen) that gives each body point its probability of being covered, learnt from four
+# random training and four combo shards of its own that the trunk never saw. Judged by three
+# trainings of each against gnn2d_bed's three on 100 combo and 50 training scenes of a scene
+# stream no choice used, it planned better on combo (experiments/coverage_model).
 models:
+  coverage: {coverage_of: gnn2d_bed, coverage_shards: {training: 4, combo: 4}}
   gnn2d_bed: {mode: 2d, features: relative, bed: true}
   gnn2d: {mode: 2d, features: relative}
 
@@ -106,12 +112,14 @@ plan: {}
 # (far below the others) on 10; the other variants on training and combo only.
 evaluate:
   methods: [robe, geometric, ppo_sim, ppo_model]
-  variants: [gnn2d_bed, gnn2d]
-  main_variant: gnn2d_bed
+  variants: [coverage, gnn2d_bed, gnn2d]
+  main_variant: coverage
   # The main planner plans on the predicted F-score from the geometric action (the reading
-  # whose upper bound and model-planned F1 measured best, experiments/objective); the reference
-  # code's objective stays as a labelled row.
-  readings: [fscore-warm, reference]
+  # whose upper bound and model-planned F1 measured best, experiments/objective), with 6
+  # CMA-ES generations of 8, which plan the coverage model as well as the paper's 38 in a
+  # sixth of the time (experiments/coverage_model); the reference code's objective, with the
+  # paper's 38 generations, stays as a labelled row.
+  readings: [fscore-warm-iterations6, reference-iterations38]
   distributions: [training, body, pose, blanket, combo]
   shards: 1
   variant_shards: 1

@@ -23,7 +23,7 @@ ppo:
 ppo_model:
   timesteps: 100000
 evaluate:
-  variants: [gnn2d_bed, gnn2d, gnn3d, gnn2d_bed_n100]
+  variants: [coverage, gnn2d_bed, gnn2d, gnn3d, gnn2d_bed_n100]
   shards: 10
   variant_shards: 5
   rollouts_per_shard: 10

@@ -28,7 +28,7 @@ ppo:
 # 500 rollouts per method x distribution cell: 10 shards x 50 (250 for the other variants),
 # every row on every scene.
 evaluate:
-  variants: [gnn2d_bed, gnn2d, gnn3d, gnn2d_bed_n100]
+  variants: [coverage, gnn2d_bed, gnn2d, gnn3d, gnn2d_bed_n100]
   shards: 10
   variant_shards: 5
   row_rollouts: {readings: null, variants: null, ppo_sim: null, ppo_model: null}

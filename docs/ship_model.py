@@ -6,9 +6,11 @@
 The variant is the configuration's main one (``evaluate.main_variant``) unless named.
 
 The hash (12 hex digits of SHA-256) covers what made the model: the seed and the data, graph,
-train and models.<variant> sections of the configuration in effect (``robe config``), and the
+train and models.<variant> sections of the configuration in effect (``robe config``; a
+coverage head's trunk's section too), and the
 model file's own checksum goes into the metrics file beside it, with what made the model: the
-commit of the run's checkout (``--workdir``) and the configuration files. Every earlier
+commit of the run's checkout (``--workdir``) and the configuration files; the run's
+calibration of its predicted F1 (``calibration.json``) goes beside it. Every earlier
 shipped model is removed: the package ships one, ``robe plan``'s default. ``--trained-as
 NAME`` ships the file a run trained under another variant name (for example the ablation's
 ``gnn2d_surface``) when that variant's settings, defaults filled in, are exactly the shipped
@@ -33,6 +35,9 @@ ROOT = Path(__file__).resolve().parents[1]
 def config_hash(config: dict, variant: str) -> str:
     made_by = {k: config[k] for k in ("seed", "data", "graph", "train")}
     made_by["model"] = config["models"][variant]
+    trunk = made_by["model"].get("coverage_of")
+    if trunk:  # a coverage head is made by its trunk too
+        made_by["trunk"] = config["models"][trunk]
     text = json.dumps(made_by, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
@@ -71,9 +76,12 @@ def main() -> None:
         )
     stem = f"{args.variant}-{config_hash(config, args.variant)}"
     out = ROOT / "robe" / "shipped"
-    for old in [*out.glob("*.pt"), *out.glob("*.metrics.json")]:
+    for old in [*out.glob("*.pt"), *out.glob("*.metrics.json"), *out.glob("*.calibration.json")]:
         old.unlink()
     write_bytes(out / f"{stem}.pt", model.read_bytes())
+    calibration = model.with_name("calibration.json")  # the run's, on its plans
+    if calibration.is_file():
+        write_bytes(out / f"{stem}.calibration.json", calibration.read_bytes())
     info = json.loads(metrics.read_text())
     info["model_sha256"] = sha256(model)
     info["made_by"] = {

@@ -57,8 +57,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.model}: no such file") from err
 
     from robe.planning.settings import PlanConfig, planner_settings
-    from robe.planning.spec import parse
+    from robe.planning.spec import DEFAULT_PLANNER, parse, with_iterations
 
+    if args.planner is None:  # the default planner, with --iterations as its budget if given
+        given = args.iterations
+        args.planner = DEFAULT_PLANNER if given is None else with_iterations(DEFAULT_PLANNER, given)
     try:
         planner = PlanConfig(**planner_settings(args.planner))
     except (ValueError, TypeError) as err:
@@ -192,7 +195,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     pl.add_argument(
         "--planner",
-        default=spec.DEFAULT_PLANNER,
+        default=None,
         help=f"RoBE's planner (default {spec.DEFAULT_PLANNER}, which measured best; "
         f"{DEFAULT_READING} is the paper's objective): {spec.grammar()}",
     )
@@ -201,7 +204,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--iterations",
         type=int,
         default=None,
-        help="CMA-ES iterations (default the planner's: 38, or its -iterations<n>)",
+        help="CMA-ES iterations (default the planner's -iterations<n>, else 38; without "
+        "--planner, the default planner with this budget)",
     )
     pl.add_argument(
         "--calibration",

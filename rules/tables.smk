@@ -104,10 +104,11 @@ rule protocol:
 
 
 # A variant's predicted-F1 calibration (robe.planning.calibration) on the grid's plans, for
-# robe plan (copy it beside the model file as <stem>.calibration.json).
+# robe plan (docs/ship_model.py ships the main variant's beside the model as
+# <stem>.calibration.json).
 rule calibrate:
     input:
-        grid.method_outputs(config),
+        lambda wc: grid.variant_outputs(config, wc.variant),
     output:
         "results/models/{variant}/calibration.json",
     log:

@@ -11,6 +11,7 @@ models:
   gnn3d_bed: {mode: 3d, features: relative, bed: true}
   gnn3d_combo_bed: {mode: 3d, features: relative, bed: true, shards_of: {combo: 10}}
 evaluate:
+  main_variant: gnn2d_bed  # the main row these figures were measured against
   methods: [robe, geometric]
   readings: [fscore-warm]
   distributions: [training, combo]

@@ -8,6 +8,7 @@
 models:
   gnn2d_combo_bed_ens: {ensemble_of: gnn2d_combo_bed, members: 3}
 evaluate:
+  main_variant: gnn2d_bed  # the main row these figures were measured against
   variants: [gnn2d, gnn2d_bed, gnn2d_combo_bed, gnn2d_combo_bed_ens]
   risks: [1.0]
 ranking:

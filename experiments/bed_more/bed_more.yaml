@@ -9,6 +9,7 @@ models:
   gnn2d_mix_bed_1k: {recipe: gnn2d_bed, shards_of: {training: 10, combo: 10}}
   gnn2d_combo_bed_1k: {recipe: gnn2d_bed, shards_of: {combo: 20}}
 evaluate:
+  main_variant: gnn2d_bed  # the main row these figures were measured against
   variants: [gnn2d, gnn2d_bed, gnn2d_combo_bed, gnn2d_mix_bed_1k, gnn2d_combo_bed_1k]
 ranking:
   variants: [gnn2d, gnn2d_bed, gnn2d_combo_bed, gnn2d_mix_bed_1k, gnn2d_combo_bed_1k]

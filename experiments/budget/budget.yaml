@@ -8,6 +8,7 @@
 models:
   gnn2d_combo_bed: {recipe: gnn2d_combo_bed}
 evaluate:
+  main_variant: gnn2d_bed  # the main row these figures were measured against
   methods: [robe, geometric]
   readings: [fscore-warm, fscore-warm-iterations3, fscore-warm-iterations6, fscore-warm-iterations12]
   variant_readings:

@@ -4,6 +4,7 @@
 #     --configfile config/config.yaml experiments/budget/budget_confirm.yaml
 # Findings: experiments/budget/README.md.
 evaluate:
+  main_variant: gnn2d_bed  # the main row these figures were measured against
   methods: [robe, geometric]
   readings: [fscore-warm, fscore-warm-iterations6, fscore-warm-iterations12]
   distributions: [training, combo]

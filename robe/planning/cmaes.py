@@ -248,6 +248,10 @@ def plan(
     cfg = cfg or PlanConfig()
     if target not in START_MEANS:
         raise ValueError(f"unknown target {target!r}; choose one of {', '.join(START_MEANS)}")
+    # pycma's first import (about 3 s: it loads scipy.stats and matplotlib) is paid once
+    # per process, not per plan: out of the plan's clock.
+    import cma  # noqa: F401
+
     t0 = time.perf_counter()
     if cfg.trust > 0:
         cfg = trust_region(cfg, cloud, pose, target)

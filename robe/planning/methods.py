@@ -133,7 +133,7 @@ def plan_with(
             "robe",
             target,
             res.action,
-            time.perf_counter() - t0,
+            res.seconds,  # the planner's own clock, without the one-off library imports
             pose,
             body,
             res.initial_cloth,

@@ -22,8 +22,9 @@ from dataclasses import dataclass
 from robe.geometry.objective import READINGS
 
 #: The planner that ``robe plan`` and the ranking measurement use unless told otherwise:
-#: the workflow's main planner in config/config.yaml (``evaluate.readings``' first).
-DEFAULT_PLANNER = "fscore-warm"
+#: the workflow's main planner in config/config.yaml (``evaluate.readings``' first). Six
+#: generations plan the coverage model as well as 38 (experiments/coverage_model).
+DEFAULT_PLANNER = "fscore-warm-iterations6"
 #: Display names of the readings, in the tables' labels.
 READING_NAMES = {
     "paper": "paper objective",
@@ -245,6 +246,12 @@ def planner_name(
         elif value:
             parts.append((part.token, f"{value:g}"))
     return str(Planner(reading, tuple(parts)))
+
+
+def with_iterations(planner: str, iterations: int) -> str:
+    """The same planner with a search of ``iterations`` generations (its other parts kept)."""
+    p = parse(planner).without(BUDGET)
+    return str(Planner(p.reading, (*p.parts, (BUDGET, str(int(iterations))))))
 
 
 def with_risk(planner: str, risk: float) -> str:

@@ -352,6 +352,12 @@ def method_outputs(config: dict) -> list[str]:
     return [f for f in evaluation_outputs(config) if not parse_group(f.split("/")[2])[0].bound]
 
 
+def variant_outputs(config: dict, variant: str) -> list[str]:
+    """The record files of ``variant``'s RoBE row (what its calibration is fitted on)."""
+    group = group_name("robe", variant)
+    return [f for f in evaluation_outputs(config) if f.split("/")[2] == group]
+
+
 def readings_inputs(config: dict) -> list[str]:
     """The records the readings table compares: the upper bounds, the main variant's RoBE
     rows and geometric, on the upper bounds' distributions."""

@@ -6,6 +6,8 @@ data:
 plan:
   iterations: 3
   population: 4
+models:
+  coverage: {coverage_shards: {training: 1, combo: 1}, epochs: 2}
 train:
   epochs: 2
   batch_size: 4

@@ -1,6 +1,6 @@
 """The model file's graph settings: stored once, and the older layout (the mode as the
 config's "dim", the body and bed flags in both entries, or no graph entry) still loads, the
-shipped model and the example model among them, with the same predictions."""
+example model among them, with the same predictions."""
 
 from __future__ import annotations
 
@@ -23,7 +23,6 @@ ROOT = Path(__file__).resolve().parents[2]
 #: The files kept in the older layout, and the settings they were trained with (the test
 #: model has no graph entry: it was trained on the mesh vertices).
 SHIPPED = {
-    **{p: GraphSettings(bed=True) for p in sorted((ROOT / "robe" / "shipped").glob("*.pt"))},
     **{p: GraphSettings() for p in sorted((ROOT / "examples" / "models").glob("*.pt"))},
     ROOT / "tests" / "fixtures" / "gnn2d-500.pt": LEGACY_GRAPH,
 }
@@ -52,7 +51,7 @@ def predictions(model, graph: GraphSettings | None = None) -> np.ndarray:
 
 
 def test_the_older_files_are_all_found():
-    assert len(SHIPPED) == 3
+    assert len(SHIPPED) == 2
     assert all(path.is_file() for path in SHIPPED)
 
 

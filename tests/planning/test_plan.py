@@ -76,6 +76,7 @@ def test_the_shipped_models_batched_prediction_is_its_training_paths():
     from robe.planning.shipped import default_model
 
     shipped = load_model(default_model())
+    shipped = getattr(shipped, "trunk", shipped)  # a coverage model's displacement model
     examples = EXAMPLES
     pose, body = load_person(examples / "person.json")
     cfg = PlanConfig()
@@ -462,7 +463,10 @@ def test_plan_cli_prints_the_calibrated_f1_from_the_file_beside_the_model(tmp_pa
     args += ["--model", str(model)]
     assert main(args) == 0
     assert "predicted_f1_calibrated" not in json.loads(capsys.readouterr().out)
-    Calibration("fscore-warm", shift=-0.1, half_width=0.15, plans=100).save(beside(model))
+    # --iterations without --planner: the default planner with that budget
+    Calibration("fscore-warm-iterations2", shift=-0.1, half_width=0.15, plans=100).save(
+        beside(model)
+    )
     assert main(args) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["predicted_f1_calibrated"] == pytest.approx(
@@ -476,4 +480,4 @@ def test_plan_cli_prints_the_calibrated_f1_from_the_file_beside_the_model(tmp_pa
     assert "predicted_f1_calibrated" not in json.loads(capsys.readouterr().out)
     bad = [*args, "--planner", "fscore", "--calibration", str(beside(model))]
     assert main(bad) == 2
-    assert "fitted for planner fscore-warm, not fscore" in capsys.readouterr().err
+    assert "fitted for planner fscore-warm-iterations2, not fscore" in capsys.readouterr().err

@@ -161,7 +161,8 @@ def test_the_default_planner_is_the_configs_main_planner():
     assert RankingParams("training", 1).planner == spec.DEFAULT_PLANNER
     plan = next(a for a in build_parser()._actions if a.dest == "command").choices["plan"]
     option = next(a for a in plan._actions if a.dest == "planner")
-    assert option.default == spec.DEFAULT_PLANNER
+    assert option.default is None  # resolved in plan, with --iterations as its budget
+    assert spec.DEFAULT_PLANNER in option.help
     for part in spec.PARTS:  # the help lists the grammar's every part
         assert part.argument() in option.help
 

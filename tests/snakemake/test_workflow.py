@@ -58,13 +58,15 @@ def test_dry_run_lists_expected_jobs(tmp_path):
     proc = snakemake(tmp_path, "-n")
     counts = job_counts(proc.stdout + proc.stderr)
     assert counts["demo_rollout"] == 1
-    assert counts["collect_shard"] == 6
+    assert counts["collect_shard"] == 6 + 2  # and the coverage head's own two
     assert counts["merge_data"] == 5
-    assert counts["train_model"] == 2  # the main model and the paper's cloth-only one
+    assert counts["merge_coverage"] == counts["train_coverage"] == 1  # the main variant's head
+    assert counts["train_model"] == 2  # its trunk and the paper's cloth-only model
     assert counts["train_ppo_sim"] == counts["train_ppo_model"] == 10
     assert counts["ppo_first_rollout"] == 1  # simulated once, read by every target's training
-    # (RoBE + 3 baselines) x 5 distributions + the other variant x (training, combo)
-    assert counts["evaluate"] == 4 * 5 + 1 * 2
+    # (RoBE + 3 baselines) x 5 distributions + the other two variants x (training, combo)
+    assert counts["evaluate"] == 4 * 5 + 2 * 2
+    assert counts["calibrate"] == 1  # the main variant's, for robe plan
     assert counts["tables"] == counts["examples"] == counts["learning_curves"] == 1
     assert counts["all"] == 1
 
@@ -132,8 +134,9 @@ def test_end_to_end_then_nothing_to_do(tmp_path, isolated_mlflow):
         assert 0.0 <= metrics["val_f1_error"] <= 1.0
     table1 = (tmp_path / "results/tables/table1.md").read_text()
     assert "0.77" in table1  # the paper's value beside ours
-    records = pd.read_parquet(tmp_path / "results/eval/robe-gnn2d_bed/combo/shard-0.parquet")
-    assert list(records["planner"]) == ["fscore-warm", "reference"]  # two readings, one scene
+    records = pd.read_parquet(tmp_path / "results/eval/robe-coverage/combo/shard-0.parquet")
+    # two readings, one scene
+    assert list(records["planner"]) == ["fscore-warm-iterations6", "reference-iterations38"]
     assert records["scene_seed"].nunique() == 1
     assert ((records["f1"] >= 0.0) & (records["f1"] <= 1.0)).all()
     assert (tmp_path / "results/figures/ppo_learning_curves.png").stat().st_size > 10_000
@@ -162,19 +165,22 @@ def test_end_to_end_then_nothing_to_do(tmp_path, isolated_mlflow):
     counts = job_counts(planned(snakemake(tmp_path, "-n", root=wf)))
     assert counts == {
         "demo_rollout": 1,
-        "collect_shard": 6,
+        "collect_shard": 8,
         "merge_data": 5,
+        "merge_coverage": 1,
         "settle_scenes": 5,
         "train_model": 2,
+        "train_coverage": 1,
         "ppo_first_rollout": 1,
         "train_ppo_sim": 10,
         "train_ppo_model": 10,
-        "evaluate": 22,
+        "evaluate": 24,
         "tables": 1,
         "examples": 1,
         "learning_curves": 1,
+        "calibrate": 1,
         "all": 1,
-        "total": 66,
+        "total": 73,
     }
     bed.write_text(original[bed])
     edit(tables)  # only the tables (and their figure) read it
@@ -241,12 +247,12 @@ def test_beyond_adds_the_ensemble_and_the_closed_loop_without_rerunning_the_rest
     assert more["train_model"] == base["train_model"] + 4 + 2
     assert more["combine_ensemble"] == 1
     # robe_multi-gnn2d where the default evaluates its other variants; its other variants
-    # (gnn3d, gnn2d_n100, gnn2d_ens) are two more than the default's (gnn2d), and its main
-    # row, gnn2d, is the default's gnn2d_bed's
+    # (gnn3d, gnn2d_n100, gnn2d_ens) and the closed loop are two rows more than the
+    # default's (gnn2d_bed, gnn2d), and its main row, gnn2d, is the default's coverage's
     variant_dists = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["evaluate"][
         "variant_distributions"
     ]
-    assert more["evaluate"] == base["evaluate"] + 3 * len(variant_dists)
+    assert more["evaluate"] == base["evaluate"] + 2 * len(variant_dists)
 
 
 def test_beyond_small_plans_the_laptop_size_comparison(tmp_path):

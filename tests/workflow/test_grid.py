@@ -42,12 +42,14 @@ def test_the_default_sizes_each_row_by_what_it_decides():
     for dist, n in {"training": 50, "body": 30, "pose": 30, "blanket": 30, "combo": 50}.items():
         assert grid.group_shards(cfg, "geometric") == 1
         assert rollouts_of(cfg, "geometric", dist) == {"geometric": n}
-        assert rollouts_of(cfg, "robe-gnn2d_bed", dist) == {"fscore-warm": n, "reference": 20}
+        main = {"fscore-warm-iterations6": n, "reference-iterations38": 20}
+        assert rollouts_of(cfg, "robe-coverage", dist) == main
         assert rollouts_of(cfg, "ppo-sim", dist) == rollouts_of(cfg, "ppo-model", dist)
         assert rollouts_of(cfg, "ppo-sim", dist) == {"ppo": 10}
-    # the paper's cloth-only model, a labelled row
-    assert rollouts_of(cfg, "robe-gnn2d", "combo") == {"fscore-warm": 20}
-    assert grid.group_distributions(cfg, "robe-gnn2d") == ["training", "combo"]
+    # the coverage head's trunk and the paper's cloth-only model, labelled rows
+    for row in ("robe-gnn2d_bed", "robe-gnn2d"):
+        assert rollouts_of(cfg, row, "combo") == {"fscore-warm-iterations6": 20}
+        assert grid.group_distributions(cfg, row) == ["training", "combo"]
     assert "robe-gnn3d" not in grid.eval_groups(cfg)
     # every job's scenes come from the distribution's one settled shard
     assert grid.scene_files(cfg, "body") == ["results/scenes/body/shard-0.npz"]
@@ -56,10 +58,10 @@ def test_the_default_sizes_each_row_by_what_it_decides():
 def test_the_full_grid_evaluates_every_row_on_every_scene():
     cfg = config("full.yaml")
     assert cfg["data"]["shards"]["training"] == 24
-    for group in ("geometric", "robe-gnn2d_bed", "ppo-sim", "ppo-model"):
+    for group in ("geometric", "robe-coverage", "ppo-sim", "ppo-model"):
         assert grid.group_shards(cfg, group) == 10
         assert set(rollouts_of(cfg, group, "pose").values()) == {10}
-    for other in ("robe-gnn2d", "robe-gnn3d", "robe-gnn2d_bed_n100"):  # 3D and data size here
+    for other in ("robe-gnn2d_bed", "robe-gnn2d", "robe-gnn3d", "robe-gnn2d_bed_n100"):
         assert grid.group_shards(cfg, other) == 5
         assert set(rollouts_of(cfg, other, "training").values()) == {10}
 

@@ -87,6 +87,22 @@ def test_a_recipe_holding_a_seed_of_the_reference_is_not_compared_with_it():
     assert "first: shares seeds with main, not compared" in protocol_markdown(table, "main", 200, 0)
 
 
+def test_a_recipe_may_be_the_same_trainings_planned_with_another_planner():
+    short = "fscore-warm-iterations6"
+    df = records({"m": 0.02, "c0": 0.04, "c1": 0.06})
+    again = df[df["variant"].isin(["c0", "c1"])].assign(planner=short)
+    again["f1"] -= 0.01
+    df = pd.concat([df, again], ignore_index=True)
+    recipes = {"main": ["m"], "cov": ["c0", "c1"], "short": ["c0", "c1"]}
+    table = protocol_table(df, recipes, "cov", "m", PLANNER, n_boot=200, planners={"short": short})
+    row = table[(table["recipe"] == "short") & (table["distribution"] == "combo")].iloc[0]
+    # its own plans, not the reference's: compared with it, paired by scene
+    assert row["vs_reference"] == pytest.approx(-0.01, abs=0.003)
+    assert row["vs_geometric"] == pytest.approx(0.04, abs=0.005)
+    with pytest.raises(ValueError, match="planners for long, which are not recipes"):
+        protocol_table(df, recipes, "cov", "m", PLANNER, planners={"long": short})
+
+
 def test_a_scene_is_counted_only_where_every_seed_planned_it():
     df = records({"m": 0.0, "c0": 0.0, "c1": 0.0, "c2": 0.0})
     df = df[~((df["variant"] == "c1") & (df["scene_seed"] == 3))]

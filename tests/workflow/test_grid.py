@@ -184,6 +184,18 @@ def test_a_coverage_variant_learns_from_its_trunks_data_or_shards_of_its_own(tmp
             {"evaluate": {"protocol": {"recipes": {"a": ["nowhere"]}, "reference": "a"}}},
             r"protocol.recipes.a: \['nowhere'\] are not in evaluate.variants",
         ),
+        (
+            {
+                "evaluate": {
+                    "protocol": {
+                        "recipes": {"a": ["gnn2d"]},
+                        "reference": "a",
+                        "planners": {"a": "fscore-warm-iterations3"},
+                    }
+                }
+            },
+            r"protocol.planners.a: \['gnn2d'\] do not plan with fscore-warm-iterations3",
+        ),
         ({"models": {"x": {"coverage_of": "gnn2d", "coverage_shards": {"combo": 0}}}}, "no shards"),
         (
             {"models": {"x": {"search_with": "gnn2d", "choose_with": "gnn2d", "file": "m.pt"}}},

@@ -32,7 +32,13 @@ from robe.planning.methods import METHODS
 from robe.planning.settings import NAMED, PlanConfig
 from robe.planning.spec import PATTERN, parse
 from robe.sim.distributions import DISTRIBUTIONS
-from robe.workflow.grid import EVAL_METHODS, expand_ensembles, expand_rounds, extra_variants
+from robe.workflow.grid import (
+    EVAL_METHODS,
+    expand_ensembles,
+    expand_rounds,
+    extra_variants,
+    variant_readings,
+)
 from robe.workflow.recipes import expand_recipes
 from robe.workflow.variants import (
     PAIR_KEYS,
@@ -188,7 +194,7 @@ def cross_key_problems(config: dict) -> list[str]:
             problems.append(f"models.{name}.near_sigma: only with near_rule")
         problems += pair_problems(models, name, spec)
         problems += coverage_problems(models, name, spec)
-    problems += protocol_problems(ev)
+    problems += protocol_problems(config)
     unknown = [v for v in config["ranking"]["variants"] if v not in models and v not in rounds]
     if unknown:
         problems.append(f"ranking.variants: {unknown} are not model variants (keys of models)")
@@ -241,9 +247,10 @@ def pair_problems(models: dict, name: str, spec: dict) -> list[str]:
     return out
 
 
-def protocol_problems(ev: dict) -> list[str]:
+def protocol_problems(config: dict) -> list[str]:
     """What is wrong with ``evaluate.protocol``: its recipes' variants must be evaluated,
     and its reference must be one of them."""
+    ev = config["evaluate"]
     recipes = ev["protocol"].get("recipes", {})
     if not recipes:
         return []
@@ -261,19 +268,13 @@ def protocol_problems(ev: dict) -> list[str]:
         if name not in recipes:
             out.append(f"evaluate.protocol.planners: {name!r} is not one of its recipes")
             continue
-        unplanned = [v for v in recipes[name] if planner not in _readings_of(ev, v)]
+        unplanned = [v for v in recipes[name] if planner not in variant_readings(config, v)]
         if unplanned:
             out.append(
                 f"evaluate.protocol.planners.{name}: {unplanned} do not plan with {planner}"
                 " (add it to evaluate.variant_readings)"
             )
     return out
-
-
-def _readings_of(ev: dict, variant: str) -> list[str]:
-    """The planners ``variant`` is evaluated with (as ``grid.group_methods`` reads them)."""
-    default = ev["readings"] if variant == ev["main_variant"] else ev["readings"][:1]
-    return ev["variant_readings"].get(variant, default)
 
 
 #: A coverage variant's keys besides those the schema fills in for every variant.

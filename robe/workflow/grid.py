@@ -217,6 +217,14 @@ def eval_groups(config: dict) -> list[str]:
     return groups
 
 
+def variant_readings(config: dict, variant: str) -> list[str]:
+    """The planners a RoBE variant is evaluated with: the main variant's every reading, any
+    other variant's main planner, unless ``evaluate.variant_readings`` gives its own."""
+    ev = config["evaluate"]
+    default = ev["readings"] if variant == ev["main_variant"] else [main_planner(config)]
+    return ev["variant_readings"].get(variant, default)
+
+
 def group_methods(config: dict, group: str) -> list[dict]:
     """The methods one group evaluates (``robe.evaluation.runners.common.MethodSpec`` fields)."""
     ev = config["evaluate"]
@@ -224,8 +232,7 @@ def group_methods(config: dict, group: str) -> list[dict]:
     kind = m.name
     if kind == "robe":
         main = variant == ev["main_variant"]
-        readings = ev["readings"] if main else [main_planner(config)]
-        readings = ev["variant_readings"].get(variant, readings)
+        readings = variant_readings(config, variant)
         out = [{"method": "robe", "variant": variant, "planner": r} for r in readings]
         cap = ev["row_rollouts"].get("readings")
         for spec in out[1:] if main and cap else []:

@@ -187,6 +187,7 @@ def test_workflow_logs_to_a_tracking_server(server, tmp_path):
         "  gnn3d: {mode: 3d}\n"
         "evaluate:\n"
         "  variants: [gnn2d_bed, gnn2d, gnn3d]\n"
+        "  main_variant: gnn2d_bed\n"
         "mlflow:\n"
         f"  uri: {server.url}\n"
         # The server's proxied artifact store (--serve-artifacts). Written with an empty host:

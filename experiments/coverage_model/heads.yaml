@@ -20,7 +20,7 @@
 data:
   shards: {training: 10, body: 0, pose: 0, blanket: 0, combo: 1}
 models:
-  gnn2d_bed_shipped: {file: robe/shipped/gnn2d_bed-526436522a76.pt}
+  gnn2d_bed_shipped: {file: examples/models/gnn2d_bed-526436522a76.pt}
   cov_trunkdata: {coverage_of: gnn2d_bed_shipped}
   cov_heldout: {coverage_of: gnn2d_bed_shipped, coverage_shards: 4}
   cov_rank: {coverage_of: gnn2d_bed_shipped, coverage_shards: 4, rank_weight: 1.0}

@@ -13,7 +13,7 @@
 data:
   shards: {training: 10, body: 0, pose: 0, blanket: 0, combo: 1}
 models:
-  gnn2d_bed_shipped: {file: robe/shipped/gnn2d_bed-526436522a76.pt}
+  gnn2d_bed_shipped: {file: examples/models/gnn2d_bed-526436522a76.pt}
   cov_s0: {coverage_of: gnn2d_bed_shipped, coverage_shards: {training: 4, combo: 4}, seed: 0}
   cov_s1: {coverage_of: gnn2d_bed_shipped, coverage_shards: {training: 4, combo: 4}, seed: 1}
   cov_s2: {coverage_of: gnn2d_bed_shipped, coverage_shards: {training: 4, combo: 4}, seed: 2}

@@ -9,7 +9,7 @@
 #     --configfile config/config.yaml experiments/expected_coverage/expected.yaml
 # Findings: experiments/expected_coverage/README.md.
 models:
-  gnn2d_bed_shipped: {file: robe/shipped/gnn2d_bed-526436522a76.pt}
+  gnn2d_bed_shipped: {file: examples/models/gnn2d_bed-526436522a76.pt}
 evaluate:
   methods: [robe, geometric]
   readings: [fscore-warm, fscore-warm-expected0.08, fscore-warm-expected0.035]

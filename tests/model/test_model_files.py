@@ -23,7 +23,11 @@ ROOT = Path(__file__).resolve().parents[2]
 #: The files kept in the older layout, and the settings they were trained with (the test
 #: model has no graph entry: it was trained on the mesh vertices).
 SHIPPED = {
-    **{p: GraphSettings() for p in sorted((ROOT / "examples" / "models").glob("*.pt"))},
+    **{p: GraphSettings() for p in sorted((ROOT / "examples" / "models").glob("gnn2d-*.pt"))},
+    **{
+        p: GraphSettings(bed=True)
+        for p in sorted((ROOT / "examples" / "models").glob("gnn2d_bed-*.pt"))
+    },
     ROOT / "tests" / "fixtures" / "gnn2d-500.pt": LEGACY_GRAPH,
 }
 
@@ -51,7 +55,7 @@ def predictions(model, graph: GraphSettings | None = None) -> np.ndarray:
 
 
 def test_the_older_files_are_all_found():
-    assert len(SHIPPED) == 2
+    assert len(SHIPPED) == 3
     assert all(path.is_file() for path in SHIPPED)
 
 

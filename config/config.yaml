@@ -7,7 +7,7 @@
 
 # What a run costs: the `cost` entry, from the default run's `time make run` and benchmark
 # files (experiments/default_run/README.md has the stage table and the machine).
-cost: "82.8 min wall for `make run` from a fresh clone on 2 cores (AMD EPYC, venv included); 2.64 core-hours of jobs; about 0.45 h on 16 cores (bench/workflow.py)"
+cost: "115.7 min wall for `make run` from a fresh clone on 2 cores (AMD EPYC, venv included); 3.68 core-hours of jobs; about 0.54 h on 16 cores (bench/workflow.py)"
 
 # Base seed: every random draw of the workflow derives from it.
 seed: 0

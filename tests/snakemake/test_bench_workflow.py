@@ -14,8 +14,10 @@ HEADER = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load
 
 
 def run(*args: str) -> subprocess.CompletedProcess:
+    # A projection builds two dry-run DAGs (about 30 s idle); the limit only stops a hang,
+    # and leaves room for a loaded machine.
     return subprocess.run(
-        [sys.executable, str(SCRIPT), *args], capture_output=True, text=True, timeout=60
+        [sys.executable, str(SCRIPT), *args], capture_output=True, text=True, timeout=600
     )
 
 

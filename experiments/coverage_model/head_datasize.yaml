@@ -8,7 +8,7 @@
 # protocol, the mixture and the short search:
 #   snakemake results/tables/protocol.md --cores 2 --configfile config/config.yaml \
 #     experiments/coverage_model/protocol.yaml experiments/mixture/mixture.yaml \
-#     experiments/coverage_model/short_search.yaml experiments/coverage_model/datasize.yaml
+#     experiments/coverage_model/short_search.yaml experiments/coverage_model/head_datasize.yaml
 # Findings: experiments/coverage_model/README.md.
 models:
   cov6_d2_s0: {coverage_of: gnn2d_bed_shipped, coverage_shards: {training: 2, combo: 2}, seed: 0}

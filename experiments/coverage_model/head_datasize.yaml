@@ -18,9 +18,6 @@ models:
 evaluate:
   variants: [gnn2d_bed_shipped, main_s1, main_s2, cov_s0, cov_s1, cov_s2, mix_s0, mix_s1, mix_s2, cov6_s0, cov6_s1, cov6_s2, cov6_d2_s0, cov6_d2_s1, cov6_d8_s0, cov6_d8_s1]
   variant_readings:
-    cov6_s0: [fscore-warm-iterations6]
-    cov6_s1: [fscore-warm-iterations6]
-    cov6_s2: [fscore-warm-iterations6]
     cov6_d2_s0: [fscore-warm-iterations6]
     cov6_d2_s1: [fscore-warm-iterations6]
     cov6_d8_s0: [fscore-warm-iterations6]
@@ -30,6 +27,5 @@ evaluate:
       coverage_short_200: [cov6_d2_s0, cov6_d2_s1]
       coverage_short_800: [cov6_d8_s0, cov6_d8_s1]
     planners:
-      coverage_short: fscore-warm-iterations6
       coverage_short_200: fscore-warm-iterations6
       coverage_short_800: fscore-warm-iterations6
